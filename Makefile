@@ -1,0 +1,124 @@
+# libuavjam — one entry point. `make help` lists the targets.
+#
+# Variants build out of tree: build/release (-O2) and build/asan (-O1 -g,
+# AddressSanitizer + UndefinedBehaviorSanitizer). The library is C99 with the
+# strict warning set of the project; tests and tools are built against it.
+
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+
+BUILD   ?= build
+PREFIX  ?= /usr/local
+VENV    ?= .venv
+PY      := $(VENV)/bin/python
+CC      := gcc
+AR      := ar
+
+LIB_SRCS := $(sort $(wildcard libuavjam/src/*.c))
+LIB_HDRS := $(sort $(wildcard libuavjam/include/uavjam/*.h) $(wildcard libuavjam/src/*.h))
+TEST_SRCS := $(sort $(wildcard tests/c/test_*.c))
+TEST_NAMES := $(patsubst tests/c/%.c,%,$(TEST_SRCS))
+
+# Determinism: float32 only, no contraction into FMA, no fast-math. -fno-math-errno
+# lets sqrtf compile to the IEEE instruction (no libm call, no errno).
+DETERMINISM := -ffp-contract=off -fno-math-errno
+WARN_LIB := -std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wdouble-promotion -Wshadow \
+            -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wundef
+WARN_TEST := -std=c99 -Wall -Wextra -Werror -Wshadow -Wno-unused-parameter
+INC := -Ilibuavjam/include
+
+OPT_release := -O2
+OPT_asan    := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+LDFLAGS_asan := -fsanitize=address,undefined
+LDFLAGS_release :=
+
+# Symbols the library may take from outside: compiler-emitted memory helpers only.
+ALLOWED_UNDEF := memcpy memset memmove
+
+APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev libglib2.0-0 python3-venv
+
+.PHONY: all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+
+##@ Build
+all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
+
+define VARIANT_RULES
+$(BUILD)/$(1)/obj/%.o: libuavjam/src/%.c $(LIB_HDRS) | $(BUILD)/$(1)/obj
+	$(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_$(1)) -fPIC $(INC) -c $$< -o $$@
+
+$(BUILD)/$(1)/libuavjam.a: $(patsubst libuavjam/src/%.c,$(BUILD)/$(1)/obj/%.o,$(LIB_SRCS))
+	rm -f $$@ && $(AR) rcs $$@ $$^
+
+$(BUILD)/$(1)/libuavjam.so: $(patsubst libuavjam/src/%.c,$(BUILD)/$(1)/obj/%.o,$(LIB_SRCS))
+	$(CC) -shared $(LDFLAGS_$(1)) -o $$@ $$^
+
+$(BUILD)/$(1)/tests/%: tests/c/%.c tests/c/test_util.h $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
+	$(CC) $(WARN_TEST) $(DETERMINISM) $(OPT_$(1)) $(INC) -Itests/c $$< $(BUILD)/$(1)/libuavjam.a -lcmocka -lm $(LDFLAGS_$(1)) -o $$@
+
+$(BUILD)/$(1)/obj $(BUILD)/$(1)/tests:
+	mkdir -p $$@
+
+lib-$(1): $(BUILD)/$(1)/libuavjam.a $(BUILD)/$(1)/libuavjam.so
+tests-$(1): $(addprefix $(BUILD)/$(1)/tests/,$(TEST_NAMES))
+endef
+$(foreach v,release asan,$(eval $(call VARIANT_RULES,$(v))))
+
+check-symbols: $(BUILD)/release/libuavjam.a ## Fail if the library needs anything but memcpy/memset/memmove (no heap, no stdio, no libm)
+	@bash tools/check_symbols.sh $< $(ALLOWED_UNDEF)
+
+check-source: ## Fail if libuavjam/ sources mention heap or stdio calls or include stdio/stdlib/math
+	@if grep -nE '\b(malloc|calloc|realloc|free|printf|fprintf|sprintf|snprintf|puts)\s*\(' -r libuavjam --include='*.c' --include='*.h'; then \
+	  echo "check-source: heap or stdio call in libuavjam/"; exit 1; fi
+	@if grep -nE '#\s*include\s*<(stdio|stdlib|math)\.h>' -r libuavjam --include='*.c' --include='*.h'; then \
+	  echo "check-source: forbidden include in libuavjam/"; exit 1; fi
+	@echo "check-source: no heap, stdio or libm in libuavjam/"
+
+size: $(BUILD)/release/libuavjam.a ## Code and data size of each object, and sizeof(uavjam_ctx_t)
+	@size -t $(BUILD)/release/obj/*.o
+	@printf '#include "uavjam/uavjam.h"\n#include <stdio.h>\nint main(void){printf("sizeof(uavjam_ctx_t) = %%zu bytes\\n", sizeof(uavjam_ctx_t));return 0;}\n' > $(BUILD)/sizeof.c
+	@$(CC) $(INC) $(BUILD)/sizeof.c -o $(BUILD)/sizeof && $(BUILD)/sizeof
+
+##@ Set-up
+deps: $(VENV)/.deps-stamp ## Install Debian packages (root) and the Python venv from requirements.txt (idempotent)
+
+$(VENV)/.deps-stamp: requirements.txt
+	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing Debian packages:$$missing"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "deps: need root for apt-get (or install:$$missing)"; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	fi
+	@test -x $(PY) || python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -r requirements.txt
+	@touch $@
+
+##@ Test
+test: deps ## Set up, build both variants, run every CMocka suite (release + ASan/UBSan) and pytest; prints 'N passed, N failed'
+	@$(MAKE) --no-print-directory all lib-asan tests-release tests-asan
+	@bash tools/run_tests.sh $(BUILD) $(PY) $(addprefix $(BUILD)/release/tests/,$(TEST_NAMES)) $(addprefix $(BUILD)/asan/tests/,$(TEST_NAMES))
+
+##@ Run
+demo: deps all ## Reliable-transmission-region maps (paper Figs. 2 and 4) from the C channel model
+	$(PY) -m tools.region_map --lib $(BUILD)/release/libuavjam.so --out results/demo
+
+bench: all $(BUILD)/release/bench_step ## Instructions (callgrind) and median ns per uavjam_step, no policy, 10 nodes, 2 neighbours
+	@bash tools/bench.sh $(BUILD)/release/bench_step
+
+$(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) $< $(BUILD)/release/libuavjam.a -o $@
+
+##@ Install
+install: all ## Install headers, libuavjam.a/.so and uavjam.pc under PREFIX (default /usr/local)
+	install -d $(DESTDIR)$(PREFIX)/include/uavjam $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 644 libuavjam/include/uavjam/*.h $(DESTDIR)$(PREFIX)/include/uavjam/
+	install -m 644 $(BUILD)/release/libuavjam.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(BUILD)/release/libuavjam.so $(DESTDIR)$(PREFIX)/lib/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/^#define UAVJAM_VERSION_\(MAJOR\|MINOR\|PATCH\) //p' libuavjam/include/uavjam/config.h | paste -sd.)|' \
+	  libuavjam/uavjam.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/uavjam.pc
+
+clean: ## Remove build/ (keeps the venv)
+	rm -rf $(BUILD)
+
+help: ## Show this help
+	@awk 'BEGIN {FS = ":.*##"} /^##@/ {printf "\n%s\n", substr($$0, 5)} /^[a-zA-Z_-]+:.*##/ {printf "  %-14s %s\n", $$1, $$2}' $(MAKEFILE_LIST)

@@ -1,0 +1,255 @@
+/* State parameterisation (see features.h for the layout). */
+#include "uavjam/features.h"
+
+#include <string.h>
+
+#include "uavjam/mathf.h"
+
+#define UJ_STR2(x) #x
+#define UJ_STR(x) UJ_STR2(x)
+
+#define UJ_DESC_COMMON                                                                      \
+  " own=" UJ_STR(UAVJAM_FEAT_OWN) " nfz=" UJ_STR(UAVJAM_FEAT_NFZ) "x" UJ_STR(                \
+      UAVJAM_FEAT_NFZ_W) " nb=" UJ_STR(UAVJAM_FEAT_NEIGHBOURS) "x" UJ_STR(UAVJAM_FEAT_NB_W)   \
+      " nodes=" UJ_STR(UAVJAM_FEAT_NODES) "x" UJ_STR(UAVJAM_FEAT_NODE_W) " time=" UJ_STR(     \
+          UAVJAM_FEAT_TIME) " norm=" UJ_STR(UAVJAM_FEAT_POS_NORM_M) "," UJ_STR(              \
+          UAVJAM_FEAT_AREA_NORM_M) "," UJ_STR(UAVJAM_FEAT_SENSE_NORM_M) "," UJ_STR(          \
+          UAVJAM_FEAT_RADIUS_NORM_M) "," UJ_STR(UAVJAM_FEAT_SPEED_NORM_MPS) "," UJ_STR(      \
+          UAVJAM_FEAT_DATA_NORM) "," UJ_STR(UAVJAM_FEAT_RSRP_REF_W) "," UJ_STR(              \
+          UAVJAM_FEAT_RSRP_LOG2_NORM)
+
+static const char k_desc_base[] = "uavjam.features.v1 layout=base" UJ_DESC_COMMON;
+static const char k_desc_ijdef[] = "uavjam.features.v1 layout=ijdef" UJ_DESC_COMMON
+    " jam=" UJ_STR(UAVJAM_TAU) "x" UJ_STR(UAVJAM_FEAT_JAM_W);
+
+const char *uavjam_features_descriptor(uint32_t layout) {
+  if (layout == UAVJAM_LAYOUT_BASE) return k_desc_base;
+  if (layout == UAVJAM_LAYOUT_IJDEF) return k_desc_ijdef;
+  return NULL;
+}
+
+uint32_t uavjam_features_hash(uint32_t layout) {
+  const char *s = uavjam_features_descriptor(layout);
+  uint32_t h = 2166136261u;
+  if (!s) return 0u;
+  while (*s) {
+    h ^= (uint32_t)(unsigned char)*s++;
+    h *= 16777619u;
+  }
+  return h;
+}
+
+uint32_t uavjam_features_size(uint32_t layout) {
+  if (layout == UAVJAM_LAYOUT_BASE) return UAVJAM_FEAT_N_BASE;
+  if (layout == UAVJAM_LAYOUT_IJDEF) return UAVJAM_FEAT_N_IJDEF;
+  return 0u;
+}
+
+/* Sort buffers hold the largest of the node, neighbour and no-fly-zone counts. */
+#define UJ_MAX2(a, b) ((a) > (b) ? (a) : (b))
+#define UJ_KEYN UJ_MAX2(UJ_MAX2(UAVJAM_MAX_NODES, UAVJAM_MAX_NEIGHBOURS), UJ_MAX2(UAVJAM_MAX_NFZ, 1))
+
+static float clipf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+/* Frame: x along u (unit vector to the destination). */
+typedef struct {
+  float ux, uy;
+} frame_t;
+
+static void to_frame(const frame_t *f, float wx, float wy, float *fx, float *fy) {
+  *fx = wx * f->ux + wy * f->uy;
+  *fy = -wx * f->uy + wy * f->ux;
+}
+
+/* Insertion sort of idx[0..n) by key ascending; equal keys keep index order. */
+static void sort_by_key(uint32_t *idx, const float *key, uint32_t n) {
+  uint32_t i, j;
+  for (i = 1; i < n; ++i) {
+    uint32_t v = idx[i];
+    j = i;
+    while (j > 0u && (key[idx[j - 1u]] > key[v] || (key[idx[j - 1u]] == key[v] && idx[j - 1u] > v))) {
+      idx[j] = idx[j - 1u];
+      --j;
+    }
+    idx[j] = v;
+  }
+}
+
+/* Relative position (dx, dy) in frame, distance and bearing, written as
+ * [dx/norm, dy/norm, (extra...), d/norm, bx, by] by the callers. */
+static void rel(const frame_t *f, float dx_w, float dy_w, float *fx, float *fy, float *d, float *bx,
+                float *by) {
+  float dd;
+  to_frame(f, dx_w, dy_w, fx, fy);
+  dd = uavjam_sqrtf(*fx * *fx + *fy * *fy);
+  *d = dd;
+  if (dd > 1e-6f) {
+    *bx = *fx / dd;
+    *by = *fy / dd;
+  } else {
+    *bx = 0.0f;
+    *by = 0.0f;
+  }
+}
+
+int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *out, uint32_t n_out) {
+  uint32_t n_feat = uavjam_features_size(layout);
+  frame_t fr;
+  float gx, gy, dg, tmp_x, tmp_y;
+  float key[UJ_KEYN] = {0.0f};
+  uint32_t idx[UJ_KEYN] = {0u};
+  uint32_t i, n_sel;
+  float *o;
+
+  if (!in || !out || n_feat == 0u) return UAVJAM_EINVAL;
+  if (n_out < n_feat) return UAVJAM_ESCRATCH;
+  if (!(in->vmax_mps > 0.0f) || !(in->deadline_s > 0.0f)) return UAVJAM_EINVAL;
+  if (in->n_nfz > UAVJAM_MAX_NFZ || in->n_neighbours > UAVJAM_MAX_NEIGHBOURS ||
+      in->n_nodes > UAVJAM_MAX_NODES || in->n_jam > UAVJAM_TAU) {
+    return UAVJAM_ERANGE;
+  }
+  if ((in->n_nfz && !in->nfz) || (in->n_neighbours && !in->neighbours) ||
+      (in->n_nodes && (!in->node_pos_m || !in->node_remaining || !in->node_rsrp_w)) ||
+      (layout == UAVJAM_LAYOUT_IJDEF && in->n_jam && (!in->jam_pos_m || !in->jam_observed))) {
+    return UAVJAM_EINVAL;
+  }
+  memset(out, 0, sizeof(float) * n_feat);
+
+  /* frame */
+  gx = in->dest_m[0] - in->pos_m[0];
+  gy = in->dest_m[1] - in->pos_m[1];
+  dg = uavjam_sqrtf(gx * gx + gy * gy);
+  if (dg > 1e-3f) {
+    fr.ux = gx / dg;
+    fr.uy = gy / dg;
+  } else {
+    fr.ux = 1.0f;
+    fr.uy = 0.0f;
+  }
+
+  /* own block */
+  o = out + UAVJAM_FEAT_OFF_OWN;
+  o[0] = clipf(dg / UAVJAM_FEAT_POS_NORM_M, 0.0f, 4.0f);
+  to_frame(&fr, in->vel_mps[0], in->vel_mps[1], &tmp_x, &tmp_y);
+  o[1] = clipf(tmp_x / in->vmax_mps, -2.0f, 2.0f);
+  o[2] = clipf(tmp_y / in->vmax_mps, -2.0f, 2.0f);
+  to_frame(&fr, in->heading_unit[0], in->heading_unit[1], &tmp_x, &tmp_y);
+  o[3] = clipf(tmp_x, -1.0f, 1.0f);
+  o[4] = clipf(tmp_y, -1.0f, 1.0f);
+  o[5] = fr.ux;
+  o[6] = fr.uy;
+  o[7] = clipf(in->pos_m[0] / UAVJAM_FEAT_AREA_NORM_M, -4.0f, 4.0f);
+  o[8] = clipf(in->pos_m[1] / UAVJAM_FEAT_AREA_NORM_M, -4.0f, 4.0f);
+  o[9] = clipf(in->radius_m / UAVJAM_FEAT_RADIUS_NORM_M, 0.0f, 4.0f);
+  o[10] = clipf(in->vmax_mps / UAVJAM_FEAT_SPEED_NORM_MPS, 0.0f, 4.0f);
+
+  /* no-fly zones: nearest point of each rectangle */
+  {
+    float nx[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1], ny[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
+    uint8_t inside[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
+    for (i = 0; i < in->n_nfz; ++i) {
+      const uavjam_rect_t *r = &in->nfz[i];
+      float px = clipf(in->pos_m[0], r->min_m[0], r->max_m[0]);
+      float py = clipf(in->pos_m[1], r->min_m[1], r->max_m[1]);
+      nx[i] = px - in->pos_m[0];
+      ny[i] = py - in->pos_m[1];
+      inside[i] = (uint8_t)(in->pos_m[0] >= r->min_m[0] && in->pos_m[0] <= r->max_m[0] &&
+                            in->pos_m[1] >= r->min_m[1] && in->pos_m[1] <= r->max_m[1]);
+      key[i] = nx[i] * nx[i] + ny[i] * ny[i];
+      idx[i] = i;
+    }
+    sort_by_key(idx, key, in->n_nfz);
+    n_sel = in->n_nfz < UAVJAM_FEAT_NFZ ? in->n_nfz : UAVJAM_FEAT_NFZ;
+    for (i = 0; i < n_sel; ++i) {
+      uint32_t j = idx[i];
+      float fx, fy, d, bx, by;
+      rel(&fr, nx[j], ny[j], &fx, &fy, &d, &bx, &by);
+      o = out + UAVJAM_FEAT_OFF_NFZ + i * UAVJAM_FEAT_NFZ_W;
+      o[0] = 1.0f;
+      o[1] = clipf(fx / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
+      o[2] = clipf(fy / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
+      o[3] = clipf(d / UAVJAM_FEAT_SENSE_NORM_M, 0.0f, 4.0f);
+      o[4] = inside[j] ? 1.0f : 0.0f;
+    }
+  }
+
+  /* neighbours */
+  for (i = 0; i < in->n_neighbours; ++i) {
+    float dx = in->neighbours[i].pos_m[0] - in->pos_m[0];
+    float dy = in->neighbours[i].pos_m[1] - in->pos_m[1];
+    key[i] = dx * dx + dy * dy;
+    idx[i] = i;
+  }
+  sort_by_key(idx, key, in->n_neighbours);
+  n_sel = in->n_neighbours < UAVJAM_FEAT_NEIGHBOURS ? in->n_neighbours : UAVJAM_FEAT_NEIGHBOURS;
+  for (i = 0; i < n_sel; ++i) {
+    const uavjam_neighbour_t *nb = &in->neighbours[idx[i]];
+    float fx, fy, d, bx, by, vx, vy;
+    rel(&fr, nb->pos_m[0] - in->pos_m[0], nb->pos_m[1] - in->pos_m[1], &fx, &fy, &d, &bx, &by);
+    to_frame(&fr, nb->vel_mps[0], nb->vel_mps[1], &vx, &vy);
+    o = out + UAVJAM_FEAT_OFF_NB + i * UAVJAM_FEAT_NB_W;
+    o[0] = 1.0f;
+    o[1] = clipf(fx / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
+    o[2] = clipf(fy / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
+    o[3] = clipf(vx / in->vmax_mps, -4.0f, 4.0f);
+    o[4] = clipf(vy / in->vmax_mps, -4.0f, 4.0f);
+    o[5] = clipf(d / UAVJAM_FEAT_SENSE_NORM_M, 0.0f, 4.0f);
+    o[6] = bx;
+    o[7] = by;
+    o[8] = clipf(nb->radius_m / UAVJAM_FEAT_RADIUS_NORM_M, 0.0f, 4.0f);
+  }
+
+  /* active nodes */
+  n_sel = 0;
+  for (i = 0; i < in->n_nodes; ++i) {
+    float dx, dy;
+    if (!(in->node_remaining[i] > 0.0f)) continue;
+    dx = in->node_pos_m[i][0] - in->pos_m[0];
+    dy = in->node_pos_m[i][1] - in->pos_m[1];
+    key[i] = dx * dx + dy * dy;
+    idx[n_sel++] = i;
+  }
+  sort_by_key(idx, key, n_sel);
+  if (n_sel > UAVJAM_FEAT_NODES) n_sel = UAVJAM_FEAT_NODES;
+  for (i = 0; i < n_sel; ++i) {
+    uint32_t j = idx[i];
+    float fx, fy, d, bx, by;
+    rel(&fr, in->node_pos_m[j][0] - in->pos_m[0], in->node_pos_m[j][1] - in->pos_m[1], &fx, &fy,
+        &d, &bx, &by);
+    o = out + UAVJAM_FEAT_OFF_NODES + i * UAVJAM_FEAT_NODE_W;
+    o[0] = 1.0f;
+    o[1] = clipf(fx / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[2] = clipf(fy / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[3] = clipf(d / UAVJAM_FEAT_POS_NORM_M, 0.0f, 2.0f);
+    o[4] = bx;
+    o[5] = by;
+    o[6] = clipf(in->node_remaining[j] / UAVJAM_FEAT_DATA_NORM, 0.0f, 4.0f);
+    o[7] = clipf(uavjam_log2f(in->node_rsrp_w[j] / UAVJAM_FEAT_RSRP_REF_W) /
+                     UAVJAM_FEAT_RSRP_LOG2_NORM,
+                 -4.0f, 4.0f);
+  }
+
+  /* time */
+  {
+    float left = in->deadline_s - in->elapsed_s;
+    o = out + UAVJAM_FEAT_OFF_TIME;
+    o[0] = clipf(left / in->deadline_s, -1.0f, 1.0f);
+    o[1] = clipf((left - dg / in->vmax_mps) / in->deadline_s, -1.0f, 1.0f);
+  }
+
+  /* jammer block (ijdef) */
+  if (layout == UAVJAM_LAYOUT_IJDEF) {
+    for (i = 0; i < in->n_jam; ++i) {
+      float fx, fy, d, bx, by;
+      rel(&fr, in->jam_pos_m[i][0] - in->pos_m[0], in->jam_pos_m[i][1] - in->pos_m[1], &fx, &fy,
+          &d, &bx, &by);
+      o = out + UAVJAM_FEAT_OFF_JAM + i * UAVJAM_FEAT_JAM_W;
+      o[0] = 1.0f;
+      o[1] = clipf(fx / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+      o[2] = clipf(fy / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+      o[3] = clipf(d / UAVJAM_FEAT_POS_NORM_M, 0.0f, 2.0f);
+      o[4] = in->jam_observed[i] ? 1.0f : 0.0f;
+    }
+  }
+  return (int)n_feat;
+}
