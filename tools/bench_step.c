@@ -1,0 +1,139 @@
+/* Benchmark of uavjam_step without a policy (features + scheduling + ledger +
+ * jammer filter) for 10 nodes and 2 neighbours.
+ *   bench_step time      median ns per step over repeated batches
+ *   bench_step count L   runs 1000 steps of layout L (base|ijdef) once, for callgrind
+ * Inputs are precomputed so that only the library is measured. */
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "uavjam/uavjam.h"
+
+#define N_STEPS 1000
+#define N_NODES 10
+
+static uavjam_sensor_t g_sensor[N_STEPS];
+static uavjam_radio_t g_radio[N_STEPS];
+static uavjam_mission_t g_mission;
+static uavjam_ctx_t g_ctx;
+
+static float frand(unsigned *s) {
+  *s = *s * 1664525u + 1013904223u;
+  return (float)(*s >> 8) / 16777216.0f;
+}
+
+static void setup(uint32_t layout) {
+  unsigned seed = 12345u;
+  int i, n;
+  uavjam_mission_default(&g_mission);
+  g_mission.layout = layout;
+  g_mission.n_nodes = N_NODES;
+  for (n = 0; n < N_NODES; ++n) {
+    g_mission.node_pos_m[n][0] = -30.0f + 60.0f * frand(&seed);
+    g_mission.node_pos_m[n][1] = -30.0f + 60.0f * frand(&seed);
+    g_mission.node_data[n] = 10.0f;
+  }
+  g_mission.dest_m[0] = 45.0f;
+  g_mission.dest_m[1] = 45.0f;
+  g_mission.n_nfz = 2;
+  g_mission.nfz[0] = (uavjam_rect_t){{-35.0f, 10.0f}, {-20.0f, 25.0f}};
+  g_mission.nfz[1] = (uavjam_rect_t){{15.0f, -30.0f}, {30.0f, -15.0f}};
+  for (i = 0; i < N_STEPS; ++i) {
+    uavjam_sensor_t *s = &g_sensor[i];
+    uavjam_radio_t *r = &g_radio[i];
+    float x = -45.0f + 0.09f * (float)i, y = -45.0f + 0.085f * (float)i;
+    memset(s, 0, sizeof *s);
+    memset(r, 0, sizeof *r);
+    s->seq = (uint32_t)i;
+    s->t_s = (float)i * 0.1f;
+    s->pos_m[0] = x;
+    s->pos_m[1] = y;
+    s->vel_mps[0] = 2.0f;
+    s->vel_mps[1] = 1.5f;
+    s->heading_rad = 0.6f;
+    s->n_neighbours = 2;
+    for (n = 0; n < 2; ++n) {
+      s->neighbours[n].pos_m[0] = x + 10.0f * frand(&seed) - 5.0f;
+      s->neighbours[n].pos_m[1] = y + 10.0f * frand(&seed) - 5.0f;
+      s->neighbours[n].vel_mps[0] = frand(&seed) * 3.0f;
+      s->neighbours[n].vel_mps[1] = -frand(&seed) * 3.0f;
+      s->neighbours[n].radius_m = 1.5f;
+    }
+    s->jammer_seen = (uint8_t)(((i / 20) % 2) == 0);
+    s->jammer_pos_m[0] = x + 8.0f;
+    s->jammer_pos_m[1] = y - 6.0f;
+    s->jammer_vel_mps[0] = 1.0f;
+    s->jammer_vel_mps[1] = 0.5f;
+    r->seq = (uint32_t)i;
+    r->n_nodes = N_NODES;
+    for (n = 0; n < N_NODES; ++n) {
+      float dx = g_mission.node_pos_m[n][0] - x, dy = g_mission.node_pos_m[n][1] - y;
+      r->rsrp_w[n] = uavjam_rx_power_w(0.01f, 2.0f, uavjam_sqrtf(dx * dx + dy * dy), 50.0f);
+    }
+    r->in_w = 1e-6f;
+    r->rx_node = i > 0 ? (int32_t)(i % N_NODES) : UAVJAM_NO_NODE;
+    r->rx_data = i > 0 ? 1e-4f : 0.0f; /* nodes stay active: every step does full work */
+  }
+}
+
+static void init_ctx(void) {
+  if (uavjam_init(&g_ctx, &g_mission, NULL) != UAVJAM_OK) exit(2);
+}
+
+static uint32_t run_batch(void) {
+  uavjam_cmd_t cmd;
+  uint32_t acc = 0;
+  int i;
+  for (i = 0; i < N_STEPS; ++i) {
+    if (uavjam_step(&g_ctx, &g_sensor[i], &g_radio[i], &cmd) != UAVJAM_OK) exit(3);
+    acc += cmd.action + (uint32_t)cmd.sched_node;
+  }
+  return acc;
+}
+
+static int cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv) {
+  const char *mode = argc > 1 ? argv[1] : "time";
+  uint32_t layouts[2] = {UAVJAM_LAYOUT_BASE, UAVJAM_LAYOUT_IJDEF};
+  const char *names[2] = {"base", "ijdef"};
+  int l;
+  volatile uint32_t sink = 0;
+  if (strcmp(mode, "count") == 0) {
+    l = (argc > 2 && strcmp(argv[2], "ijdef") == 0) ? 1 : 0;
+    setup(layouts[l]);
+    init_ctx();
+    sink += run_batch();
+    printf("layout %s: %d steps\n", names[l], N_STEPS);
+    return sink == 0xffffffffu;
+  }
+  for (l = 0; l < 2; ++l) {
+    setup(layouts[l]);
+    {
+      enum { REPS = 101 };
+      double ns[REPS];
+      int r;
+      for (r = 0; r < 5; ++r) {
+        init_ctx();
+        sink += run_batch(); /* warm-up */
+      }
+      for (r = 0; r < REPS; ++r) {
+        struct timespec t0, t1;
+        init_ctx();
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        sink += run_batch();
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        ns[r] = ((double)(t1.tv_sec - t0.tv_sec) * 1e9 + (double)(t1.tv_nsec - t0.tv_nsec)) / N_STEPS;
+      }
+      qsort(ns, REPS, sizeof ns[0], cmp_d);
+      printf("uavjam_step (%s layout, no policy, 10 nodes, 2 neighbours): median %.0f ns, p10 %.0f ns, p90 %.0f ns per step (%d batches of %d steps)\n",
+             names[l], ns[REPS / 2], ns[REPS / 10], ns[REPS * 9 / 10], REPS, N_STEPS);
+    }
+  }
+  return sink == 0xffffffffu;
+}
