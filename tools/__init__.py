@@ -1,0 +1,1 @@
+"""Host-side tools of libuavjam: ctypes binding, plots, benchmarks."""
