@@ -55,7 +55,7 @@ int uavjam_actions_decode(const uavjam_actions_t *set, uint32_t action, const fl
   if (!(n2 > 0.0f)) {
     hx = 1.0f;
     hy = 0.0f;
-  } else if (n2 < 0.9999f || n2 > 1.0001f) {
+  } else if (n2 != 1.0f) { /* always renormalise: keeps |v| <= vmax and the heading unit */
     float inv = 1.0f / uavjam_sqrtf(n2);
     hx *= inv;
     hy *= inv;

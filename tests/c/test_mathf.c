@@ -11,6 +11,10 @@
  */
 #include <float.h>
 
+#ifndef FLT_TRUE_MIN /* C11; the smallest subnormal */
+#define FLT_TRUE_MIN 0x1p-149f
+#endif
+
 #include "test_util.h"
 
 static float f_of_bits(uint32_t u) {
