@@ -104,7 +104,7 @@ float uavjam_powf(float x, float y) {
 void uavjam_sincosf(float x, float *s, float *c) {
   float k, r, r2, ps, pc, sv, cv;
   int32_t q;
-  if (!uavjam_isfinitef(x)) {
+  if (!uavjam_isfinitef(x) || x > 1e8f || x < -1e8f) { /* outside the domain: a defined answer */
     if (s) *s = 0.0f;
     if (c) *c = 1.0f;
     return;

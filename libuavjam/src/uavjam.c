@@ -40,6 +40,16 @@ int uavjam_mission_default(uavjam_mission_t *m) {
 
 static int fin2(const float v[2]) { return uavjam_isfinitef(v[0]) && uavjam_isfinitef(v[1]); }
 
+static float absf(float x) { return x < 0.0f ? -x : x; }
+
+/* Inside the input domain of config.h (assumes finite). */
+static int pos_ok(const float p[2]) {
+  return absf(p[0]) <= UAVJAM_MAX_ABS_POS_M && absf(p[1]) <= UAVJAM_MAX_ABS_POS_M;
+}
+static int vel_ok(const float v[2]) {
+  return absf(v[0]) <= UAVJAM_MAX_ABS_VEL_MPS && absf(v[1]) <= UAVJAM_MAX_ABS_VEL_MPS;
+}
+
 static int check_mission(const uavjam_mission_t *m) {
   uint32_t i;
   const float scal[] = {m->dest_m[0], m->dest_m[1], m->arrival_radius_m, m->deadline_s,
@@ -49,17 +59,18 @@ static int check_mission(const uavjam_mission_t *m) {
     if (!uavjam_isfinitef(scal[i])) return UAVJAM_ENONFINITE;
   }
   if (m->n_nodes > UAVJAM_MAX_NODES || m->n_nfz > UAVJAM_MAX_NFZ) return UAVJAM_ERANGE;
-  if (uavjam_features_size(m->layout) == 0u) return UAVJAM_EINVAL;
+  if (uavjam_features_size(m->layout) == 0u || !pos_ok(m->dest_m)) return UAVJAM_EINVAL;
   if (!(m->arrival_radius_m > 0.0f) || !(m->deadline_s > 0.0f) || !(m->sinr_threshold > 0.0f) ||
       !(m->dt_s > 0.0f) || !(m->sensing_radius_m > 0.0f) || m->radius_m < 0.0f) {
     return UAVJAM_EINVAL;
   }
   for (i = 0; i < m->n_nodes; ++i) {
     if (!fin2(m->node_pos_m[i]) || !uavjam_isfinitef(m->node_data[i])) return UAVJAM_ENONFINITE;
-    if (m->node_data[i] < 0.0f) return UAVJAM_EINVAL;
+    if (m->node_data[i] < 0.0f || !pos_ok(m->node_pos_m[i])) return UAVJAM_EINVAL;
   }
   for (i = 0; i < m->n_nfz; ++i) {
     if (!fin2(m->nfz[i].min_m) || !fin2(m->nfz[i].max_m)) return UAVJAM_ENONFINITE;
+    if (!pos_ok(m->nfz[i].min_m) || !pos_ok(m->nfz[i].max_m)) return UAVJAM_EINVAL;
     if (!(m->nfz[i].min_m[0] < m->nfz[i].max_m[0]) || !(m->nfz[i].min_m[1] < m->nfz[i].max_m[1])) {
       return UAVJAM_EINVAL;
     }
@@ -106,16 +117,23 @@ static int check_inputs(const uavjam_ctx_t *ctx, const uavjam_sensor_t *s, const
       !uavjam_isfinitef(s->heading_rad)) {
     return UAVJAM_ENONFINITE;
   }
+  if (!pos_ok(s->pos_m) || !vel_ok(s->vel_mps) || absf(s->heading_rad) > UAVJAM_MAX_ABS_HEADING_RAD) {
+    return UAVJAM_EINVAL;
+  }
   if (s->n_neighbours > UAVJAM_MAX_NEIGHBOURS) return UAVJAM_ERANGE;
   for (i = 0; i < s->n_neighbours; ++i) {
     const uavjam_neighbour_t *nb = &s->neighbours[i];
     if (!fin2(nb->pos_m) || !fin2(nb->vel_mps) || !uavjam_isfinitef(nb->radius_m)) {
       return UAVJAM_ENONFINITE;
     }
-    if (nb->radius_m < 0.0f) return UAVJAM_EINVAL;
+    if (nb->radius_m < 0.0f || nb->radius_m > UAVJAM_MAX_ABS_POS_M || !pos_ok(nb->pos_m) ||
+        !vel_ok(nb->vel_mps)) {
+      return UAVJAM_EINVAL;
+    }
   }
-  if (s->jammer_seen && (!fin2(s->jammer_pos_m) || !fin2(s->jammer_vel_mps))) {
-    return UAVJAM_ENONFINITE;
+  if (s->jammer_seen) {
+    if (!fin2(s->jammer_pos_m) || !fin2(s->jammer_vel_mps)) return UAVJAM_ENONFINITE;
+    if (!pos_ok(s->jammer_pos_m) || !vel_ok(s->jammer_vel_mps)) return UAVJAM_EINVAL;
   }
   if (r->n_nodes != ctx->mission.n_nodes) return UAVJAM_ERANGE;
   for (i = 0; i < r->n_nodes; ++i) {

@@ -98,6 +98,13 @@
 #error "UAVJAM_MAX_LAYERS must be in [1, 16]"
 #endif
 
+/** Input domain: positions beyond this magnitude (m) are refused with UAVJAM_EINVAL. */
+#define UAVJAM_MAX_ABS_POS_M 1e6f
+/** Input domain: velocities beyond this magnitude per axis (m/s) are refused. */
+#define UAVJAM_MAX_ABS_VEL_MPS 1e4f
+/** Input domain: headings beyond this magnitude (rad) are refused. */
+#define UAVJAM_MAX_ABS_HEADING_RAD 1e4f
+
 /** Maximum number of actions: hover plus speeds x headings. */
 #define UAVJAM_MAX_ACTIONS (1 + UAVJAM_MAX_SPEEDS * UAVJAM_MAX_HEADINGS)
 

@@ -130,8 +130,8 @@ const char *uavjam_features_descriptor(uint32_t layout);
  * @param n_out capacity of out.
  * @return the number of features written, or UAVJAM_EINVAL (NULL, unknown
  *         layout, vmax or deadline <= 0), UAVJAM_ERANGE (counts),
- *         UAVJAM_ESCRATCH (n_out too small). The input is assumed finite
- *         (uavjam_observe checks it).
+ *         UAVJAM_ESCRATCH (n_out too small). The input is assumed finite and
+ *         inside the input domain of config.h (uavjam_observe checks both).
  */
 int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *out, uint32_t n_out);
 

@@ -41,7 +41,8 @@ float uavjam_powf(float x, float y);
 /**
  * @brief sin and cos of x (radians), |x| <= 1e4.
  * Absolute error below 2e-7 for |x| <= 2*pi (range reduction costs accuracy
- * for larger |x|). Either output pointer may be NULL.
+ * for larger |x|). For |x| > 1e8 or non-finite x it returns sin 0, cos 1.
+ * Either output pointer may be NULL.
  */
 void uavjam_sincosf(float x, float *s, float *c);
 

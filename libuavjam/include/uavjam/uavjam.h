@@ -53,9 +53,9 @@ typedef struct {
 typedef struct {
   uint32_t seq;                 /**< sequence number (informative here; checked by the node) */
   float t_s;                    /**< time since mission start; never decreases */
-  float pos_m[2];               /**< own position */
-  float vel_mps[2];             /**< own velocity */
-  float heading_rad;            /**< own heading, any finite angle */
+  float pos_m[2];               /**< own position, |x|, |y| <= UAVJAM_MAX_ABS_POS_M */
+  float vel_mps[2];             /**< own velocity, per axis <= UAVJAM_MAX_ABS_VEL_MPS */
+  float heading_rad;            /**< own heading, |angle| <= UAVJAM_MAX_ABS_HEADING_RAD */
   uint32_t n_neighbours;        /**< 0..UAVJAM_MAX_NEIGHBOURS */
   uavjam_neighbour_t neighbours[UAVJAM_MAX_NEIGHBOURS];
   uint8_t jammer_seen;          /**< 1 if a UAV jammer is inside the sensing region */
@@ -152,6 +152,8 @@ int uavjam_init(uavjam_ctx_t *ctx, const uavjam_mission_t *mission, const uavjam
  * @param obs out (may be NULL): copy of the new observation (also kept in ctx).
  * @return UAVJAM_OK; UAVJAM_ESTATE (ctx not initialised); UAVJAM_EINVAL (NULL
  *         reports, in_w <= 0, negative power or data, data without a node);
+ *         positions, velocities or headings outside the input domain of
+ *         config.h, also for neighbours and the jammer, and node positions);
  *         UAVJAM_ENONFINITE (NaN/Inf in any field read); UAVJAM_ERANGE (counts,
  *         node index); UAVJAM_ETIME (t_s earlier than the last accepted report).
  *         On error nothing in ctx changes and *obs is not written.
