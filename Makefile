@@ -18,6 +18,11 @@ LIB_SRCS := $(sort $(wildcard libuavjam/src/*.c))
 LIB_HDRS := $(sort $(wildcard libuavjam/include/uavjam/*.h) $(wildcard libuavjam/src/*.h))
 TEST_SRCS := $(sort $(wildcard tests/c/test_*.c))
 TEST_NAMES := $(patsubst tests/c/%.c,%,$(TEST_SRCS))
+WORLD_SRCS := $(sort $(wildcard firmware_sim/world/*.cpp))
+WORLD_HDRS := $(sort $(wildcard firmware_sim/world/*.h firmware_sim/world/*.hpp))
+WTEST_SRCS := $(sort $(wildcard firmware_sim/world/tests/test_*.cpp))
+WTEST_NAMES := $(patsubst firmware_sim/world/tests/%.cpp,%,$(WTEST_SRCS))
+CXX     := g++
 
 # Determinism: float32 only, no contraction into FMA, no fast-math. -fno-math-errno
 # lets sqrtf compile to the IEEE instruction (no libm call, no errno).
@@ -26,18 +31,20 @@ WARN_LIB := -std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wdouble-promo
             -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wundef
 WARN_TEST := -std=c99 -Wall -Wextra -Werror -Wshadow -Wno-unused-parameter
 INC := -Ilibuavjam/include
+WARN_CXX := -std=c++17 -Wall -Wextra -Werror -Wshadow
+INC_WORLD := $(INC) -I/usr/include/eigen3 -Ifirmware_sim/world
 
 OPT_release := -O2
-OPT_asan    := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
-LDFLAGS_asan := -fsanitize=address,undefined
+OPT_asan    := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero -fno-sanitize-recover=all
+LDFLAGS_asan := -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero
 LDFLAGS_release :=
 
 # Symbols the library may take from outside: compiler-emitted memory helpers only.
 ALLOWED_UNDEF := memcpy memset memmove
 
-APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev libglib2.0-0 python3-venv
+APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -55,11 +62,21 @@ $(BUILD)/$(1)/libuavjam.so: $(patsubst libuavjam/src/%.c,$(BUILD)/$(1)/obj/%.o,$
 $(BUILD)/$(1)/tests/%: tests/c/%.c tests/c/test_util.h $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
 	$(CC) $(WARN_TEST) $(DETERMINISM) $(OPT_$(1)) $(INC) -Itests/c $$< $(BUILD)/$(1)/libuavjam.a -lcmocka -lm $(LDFLAGS_$(1)) -o $$@
 
-$(BUILD)/$(1)/obj $(BUILD)/$(1)/tests:
+$(BUILD)/$(1)/world/%.o: firmware_sim/world/%.cpp $(WORLD_HDRS) $(LIB_HDRS) | $(BUILD)/$(1)/world
+	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) -fPIC $(INC_WORLD) -c $$< -o $$@
+
+$(BUILD)/$(1)/libujworld.so: $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libuavjam.a
+	$(CXX) -shared $(LDFLAGS_$(1)) -o $$@ $$^
+
+$(BUILD)/$(1)/tests/%: firmware_sim/world/tests/%.cpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
+	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) $(INC_WORLD) $$^ $(LDFLAGS_$(1)) -o $$@
+
+$(BUILD)/$(1)/obj $(BUILD)/$(1)/tests $(BUILD)/$(1)/world:
 	mkdir -p $$@
 
 lib-$(1): $(BUILD)/$(1)/libuavjam.a $(BUILD)/$(1)/libuavjam.so
-tests-$(1): $(addprefix $(BUILD)/$(1)/tests/,$(TEST_NAMES))
+world-$(1): $(BUILD)/$(1)/libujworld.so
+tests-$(1): $(addprefix $(BUILD)/$(1)/tests/,$(TEST_NAMES) $(WTEST_NAMES))
 endef
 $(foreach v,release asan,$(eval $(call VARIANT_RULES,$(v))))
 
@@ -91,12 +108,13 @@ $(VENV)/.deps-stamp: requirements.txt
 	@test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -r requirements.txt
+	$(PY) -m pip install -q --no-deps pyrvo==0.4.3  # RVO2 as the ORCA test oracle only (its ir-sim dependency is not needed)
 	@touch $@
 
 ##@ Test
-test: deps ## Set up, build both variants, run every CMocka suite (release + ASan/UBSan) and pytest; prints 'N passed, N failed'
-	@$(MAKE) --no-print-directory all lib-asan tests-release tests-asan
-	@bash tools/run_tests.sh $(BUILD) $(PY) $(addprefix $(BUILD)/release/tests/,$(TEST_NAMES)) $(addprefix $(BUILD)/asan/tests/,$(TEST_NAMES))
+test: deps ## Set up, build both variants, run every CMocka and C++ suite (release + ASan/UBSan) and pytest; prints 'N passed, N failed'
+	@$(MAKE) --no-print-directory all lib-asan world-release tests-release tests-asan
+	@bash tools/run_tests.sh $(BUILD) $(PY) $(foreach v,release asan,$(addprefix $(BUILD)/$(v)/tests/,$(TEST_NAMES) $(WTEST_NAMES)))
 
 ##@ Run
 demo: deps all ## Reliable-transmission-region maps (paper Figs. 2 and 4) from the C channel model

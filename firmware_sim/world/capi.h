@@ -1,0 +1,101 @@
+/**
+ * @file capi.h
+ * @brief Batched C ABI of the world simulator (loaded by Python with ctypes).
+ *
+ * One world holds n_envs independent episodes. Episode k of seed s is fully
+ * determined by (s, k) and the actions taken (counter-based RNG), whatever the
+ * batch size or slot. Observations are built by libuavjam (uavjam_observe) from
+ * what the aircraft senses; actions are decoded by libuavjam (uavjam_act). All
+ * output arrays are caller-owned, sized n_envs x (per-env size).
+ * Functions return 0 or a negative error code; uj_world_last_error gives text.
+ */
+#ifndef UAVJAM_WORLD_CAPI_H
+#define UAVJAM_WORLD_CAPI_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define UJ_JAMMER_NONE 0
+#define UJ_JAMMER_CONTINUOUS 1 /* ground, fixed position, always on */
+#define UJ_JAMMER_PERIODIC 2   /* ground, fixed position, on [phase, phase + on_s) of every 60 s */
+#define UJ_JAMMER_UAV 3        /* flying at altitude_m, velocity from uj_world_step's jammer_vel */
+
+/** Episode configuration, beside the scenario file. uj_config_default fills it. */
+typedef struct {
+  int32_t jammer_kind;        /**< UJ_JAMMER_* */
+  float jammer_pos_m[2];      /**< ground jammer position (or UAV jammer start) */
+  float jammer_power_w;
+  float jammer_on_s;          /**< periodic: on-time per 60 s */
+  float jammer_altitude_m;    /**< UAV jammer altitude */
+  float sinr_threshold;       /**< threshold in force for data transfer (HST trains at 3.9) */
+  int32_t vj_enabled;         /**< virtual jammer (training only): continuous, adds interference */
+  int32_t vj_random_pos;      /**< 1: VJ position uniform in the area per episode */
+  float vj_pos_m[2];
+  float vj_power_w;
+  float deadline_s;           /**< mission deadline; horizon = horizon_factor x deadline */
+  uint32_t layout;            /**< UAVJAM_LAYOUT_BASE or UAVJAM_LAYOUT_IJDEF */
+  int32_t jammer_reward;      /**< 1: add the jammer-distance reward term (ijdef defence) */
+} uj_config_t;
+
+/** Per-episode outcome, valid in the step where the episode ends (and kept until reset). */
+typedef struct {
+  uint64_t seed;
+  uint64_t episode;
+  float ret;              /**< undiscounted return so far */
+  float t_s;              /**< elapsed time */
+  float collected;        /**< data collected */
+  float total;            /**< data at start */
+  int32_t arrived;        /**< reached the goal (any time) */
+  int32_t on_time;        /**< reached the goal by the deadline */
+  int32_t n_collisions;   /**< steps with a collision */
+  int32_t n_nfz;          /**< steps with a no-fly-zone entry */
+  int32_t steps;
+  int32_t done;           /**< 1 when the episode ended in this step */
+} uj_info_t;
+
+typedef struct uj_world uj_world_t;
+
+/** Fill *cfg with the scenario's defaults (no jammer, threshold and deadline from the file). */
+int uj_config_default(const char *scenario_path, uj_config_t *cfg);
+
+/** Create a world of n_envs episodes from a scenario JSON file; NULL on error (see last_error). */
+uj_world_t *uj_world_create(const char *scenario_path, const uj_config_t *cfg, uint32_t n_envs);
+void uj_world_destroy(uj_world_t *w);
+const char *uj_world_last_error(void);
+
+uint32_t uj_world_obs_size(const uj_world_t *w);
+uint32_t uj_world_n_actions(const uj_world_t *w);
+uint32_t uj_world_n_envs(const uj_world_t *w);
+
+/** Start episode episodes[i] of seeds[i] in slot i, for every slot with mask[i] != 0 (mask NULL: all). */
+int uj_world_reset(uj_world_t *w, const uint64_t *seeds, const uint64_t *episodes,
+                   const uint8_t *mask, float *obs);
+
+/**
+ * Step every slot with its action. jammer_vel (NULL unless UJ_JAMMER_UAV) gives the UAV
+ * jammer's velocity per slot (2 floats). Writes obs (the next observation; for a slot whose
+ * episode ended, the final observation), reward, terminated (arrival), truncated (horizon)
+ * and info. A slot whose episode ended must be reset before it is stepped again.
+ */
+int uj_world_step(uj_world_t *w, const int32_t *actions, const float *jammer_vel, float *obs,
+                  float *reward, uint8_t *terminated, uint8_t *truncated, uj_info_t *info);
+
+/** The scripted pilot's action per slot (nearest active node, collect, then the goal). */
+int uj_world_pilot_actions(uj_world_t *w, int32_t *actions);
+
+/** Ground truth for plots: typical UAV (x, y), other UAVs (n_other x 2), jammer (x, y), per slot. */
+uint32_t uj_world_n_other(const uj_world_t *w);
+int uj_world_positions(const uj_world_t *w, float *uav_xy, float *other_xy, float *jammer_xy);
+
+/** Episode layout of slot i: node positions (n x 2) and remaining data, goal; returns n_nodes. */
+int uj_world_nodes(const uj_world_t *w, uint32_t slot, float *node_xy, float *remaining,
+                   float *goal_xy);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* UAVJAM_WORLD_CAPI_H */

@@ -1,0 +1,152 @@
+#include "scenario.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace uj {
+namespace {
+
+using nlohmann::json;
+
+struct Reader {
+  const std::string& path;
+  const json& root;
+
+  const json& at(const std::string& dotted) const {
+    const json* j = &root;
+    std::stringstream ss(dotted);
+    std::string key;
+    while (std::getline(ss, key, '.')) {
+      if (!j->is_object() || !j->contains(key)) {
+        throw std::runtime_error("scenario " + path + ": missing field '" + dotted + "'");
+      }
+      j = &(*j)[key];
+    }
+    return *j;
+  }
+  float num(const std::string& f, float lo, float hi) const {
+    const json& j = at(f);
+    if (!j.is_number()) throw std::runtime_error("scenario " + path + ": field '" + f + "' is not a number");
+    double v = j.get<double>();
+    if (!(v >= lo && v <= hi)) {
+      std::ostringstream m;
+      m << "scenario " << path << ": field '" << f << "' = " << v << " outside [" << lo << ", " << hi << "]";
+      throw std::runtime_error(m.str());
+    }
+    return static_cast<float>(v);
+  }
+  int integer(const std::string& f, int lo, int hi) const {
+    const json& j = at(f);
+    if (!j.is_number_integer()) throw std::runtime_error("scenario " + path + ": field '" + f + "' is not an integer");
+    int v = j.get<int>();
+    if (v < lo || v > hi) {
+      std::ostringstream m;
+      m << "scenario " << path << ": field '" << f << "' = " << v << " outside [" << lo << ", " << hi << "]";
+      throw std::runtime_error(m.str());
+    }
+    return v;
+  }
+  std::array<float, 2> vec2(const json& j, const std::string& f) const {
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
+      throw std::runtime_error("scenario " + path + ": field '" + f + "' is not a pair of numbers");
+    }
+    return {j[0].get<float>(), j[1].get<float>()};
+  }
+  Rect rect(const json& j, const std::string& f) const {
+    if (!j.is_object() || !j.contains("min") || !j.contains("max")) {
+      throw std::runtime_error("scenario " + path + ": field '" + f + "' needs 'min' and 'max'");
+    }
+    Rect r{vec2(j["min"], f + ".min"), vec2(j["max"], f + ".max")};
+    if (!(r.min[0] < r.max[0] && r.min[1] < r.max[1])) {
+      throw std::runtime_error("scenario " + path + ": field '" + f + "' has min >= max");
+    }
+    return r;
+  }
+  Rect rect(const std::string& f) const { return rect(at(f), f); }
+};
+
+uint32_t fnv1a(const std::string& s) {
+  uint32_t h = 2166136261u;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 16777619u;
+  }
+  return h;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("scenario " + path + ": cannot open file");
+  std::stringstream buf;
+  buf << f.rdbuf();
+  const std::string text = buf.str();
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("scenario " + path + ": not valid JSON: " + e.what());
+  }
+  Reader r{path, root};
+  Scenario s;
+  s.hash = fnv1a(text);
+  const json& name = r.at("scenario");
+  if (!name.is_string()) throw std::runtime_error("scenario " + path + ": field 'scenario' is not a string");
+  s.name = name.get<std::string>();
+  s.version = r.integer("version", 1, 1000000);
+  s.area = r.rect("area_m");
+  const json& nfz = r.at("no_fly_zones_m");
+  if (!nfz.is_array()) throw std::runtime_error("scenario " + path + ": field 'no_fly_zones_m' is not a list");
+  for (size_t i = 0; i < nfz.size(); ++i) s.nfz.push_back(r.rect(nfz[i], "no_fly_zones_m[" + std::to_string(i) + "]"));
+  if (s.nfz.size() > 4) throw std::runtime_error("scenario " + path + ": at most 4 no-fly zones (UAVJAM_MAX_NFZ)");
+  s.altitude_m = r.num("channel.uav_altitude_m", 1.0f, 1e4f);
+  s.path_loss_exp = r.num("channel.path_loss_exponent", 1.0f, 6.0f);
+  s.noise_w = r.num("channel.noise_w", 1e-20f, 1.0f);
+  s.node_power_w = r.num("channel.node_power_w", 1e-9f, 100.0f);
+  s.sinr_threshold = r.num("channel.sinr_threshold", 1e-6f, 1e6f);
+  s.sinr_threshold_hst = r.num("channel.sinr_threshold_train_hst", 1e-6f, 1e6f);
+  s.nodes_min = r.integer("nodes.count_min", 0, 32);
+  s.nodes_max = r.integer("nodes.count_max", s.nodes_min, 32);
+  s.node_area = r.rect("nodes.area_m");
+  s.node_min_sep_m = r.num("nodes.min_separation_m", 0.0f, 100.0f);
+  s.data_per_node = r.num("nodes.data_per_node", 0.0f, 1e6f);
+  s.dt_s = r.num("time.dt_s", 1e-3f, 100.0f);
+  s.substeps = r.integer("time.channel_substeps", 1, 1000);
+  s.deadline_s = r.num("time.deadline_s", 1.0f, 1e5f);
+  s.horizon_factor = r.num("time.horizon_factor", 1.0f, 10.0f);
+  s.radius_m = r.num("typical_uav.radius_m", 0.0f, 100.0f);
+  s.vmax_mps = r.num("typical_uav.max_speed_mps", 1e-3f, 1000.0f);
+  s.max_turn_deg = r.num("typical_uav.max_turn_deg", 1e-3f, 180.0f);
+  s.sensing_radius_m = r.num("typical_uav.sensing_radius_m", 1e-3f, 1e5f);
+  s.n_speeds = r.integer("typical_uav.n_speeds", 1, 8);
+  s.n_headings = r.integer("typical_uav.n_headings", 1, 16);
+  s.start_area = r.rect("typical_uav.start_area_m");
+  s.goal_area = r.rect("typical_uav.goal_area_m");
+  s.arrival_radius_m = r.num("typical_uav.arrival_radius_m", 1e-3f, 1e4f);
+  s.n_other = r.integer("other_uavs.count", 0, 8);
+  s.other_radius_m = r.num("other_uavs.radius_m", 0.0f, 100.0f);
+  s.other_vmax_mps = r.num("other_uavs.max_speed_mps", 0.0f, 1000.0f);
+  s.orca_time_horizon_s = r.num("other_uavs.orca_time_horizon_s", 1e-3f, 1e4f);
+  s.orca_neighbour_dist_m = r.num("other_uavs.orca_neighbour_dist_m", 0.0f, 1e5f);
+  s.other_goal_reached_m = r.num("other_uavs.goal_reached_m", 1e-3f, 1e4f);
+  s.jam_continuous_power_w = r.num("jammers.ground_continuous_power_w", 0.0f, 100.0f);
+  s.jam_uav_altitude_m = r.num("jammers.uav_jammer_altitude_m", 0.0f, 1e4f);
+  s.jam_uav_vmax_mps = r.num("jammers.uav_jammer_max_speed_mps", 0.0f, 1000.0f);
+  s.vj_power_w = r.num("jammers.virtual_jammer.power_w", 0.0f, 100.0f);
+  s.vj_pos_m = r.vec2(r.at("jammers.virtual_jammer.pos_m"), "jammers.virtual_jammer.pos_m");
+  s.a1_data = r.num("reward.alpha1_data", 0.0f, 1e6f);
+  s.a2_collision = r.num("reward.alpha2_collision", 0.0f, 1e6f);
+  s.collision_buffer_m = r.num("reward.collision_buffer_m", 1e-3f, 1e4f);
+  s.a3_nfz = r.num("reward.alpha3_nfz", 0.0f, 1e6f);
+  s.a4_time = r.num("reward.alpha4_time", 0.0f, 1e6f);
+  s.a5_goal = r.num("reward.alpha5_goal", 0.0f, 1e6f);
+  s.a6_step = r.num("reward.alpha6_step", 0.0f, 1e6f);
+  s.a7_jammer = r.num("reward.alpha7_jammer", 0.0f, 1e6f);
+  s.jammer_buffer_m = r.num("reward.jammer_buffer_m", 1e-3f, 1e4f);
+  return s;
+}
+
+}  // namespace uj
