@@ -15,16 +15,6 @@
 
 static const double PI = 3.141592653589793;
 
-static uint32_t rng_state = 0x2545f491u;
-static uint32_t rng_u32(void) {
-  uint32_t x = rng_state;
-  x ^= x << 13;
-  x ^= x >> 17;
-  x ^= x << 5;
-  rng_state = x;
-  return x;
-}
-static double rng_unit(void) { return (double)(rng_u32() >> 8) / 16777216.0; }
 
 /* The offset of heading k from the header's formula, in double. */
 static double ref_offset(double turn, uint32_t n_headings, uint32_t k) {

@@ -34,18 +34,6 @@ static uint32_t bits_of_f(float f) {
 #define BITS_MAXF 0x7f7fffffu      /* FLT_MAX */
 #define BITS_SIGN 0x80000000u
 
-/* Deterministic xorshift32 for random-looking inputs. */
-static uint32_t rng_state = 0x12345678u;
-static uint32_t rng_u32(void) {
-  uint32_t x = rng_state;
-  x ^= x << 13;
-  x ^= x >> 17;
-  x ^= x << 5;
-  rng_state = x;
-  return x;
-}
-/* Uniform in [0, 1). */
-static double rng_unit(void) { return (double)(rng_u32() >> 8) / 16777216.0; }
 
 /* ---------------------------------------------------------------- sqrtf */
 

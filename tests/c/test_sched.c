@@ -18,16 +18,6 @@
 
 #include "test_util.h"
 
-static uint32_t rng_state = 0x9e3779b9u;
-static uint32_t rng_u32(void) {
-  uint32_t x = rng_state;
-  x ^= x << 13;
-  x ^= x >> 17;
-  x ^= x << 5;
-  rng_state = x;
-  return x;
-}
-static float rng_unit(void) { return (float)((double)(rng_u32() >> 8) / 16777216.0); }
 
 /* ---------------------------------------------------------------- schedule */
 

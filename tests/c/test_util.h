@@ -30,4 +30,20 @@
                (double)(atol));                                                              \
   } while (0)
 
+/* Deterministic xorshift32 for random-looking test inputs (one stream per test program). */
+static inline uint32_t *rng_state_ptr(void) {
+  static uint32_t state = 0x2545f491u;
+  return &state;
+}
+static inline uint32_t rng_u32(void) {
+  uint32_t x = *rng_state_ptr();
+  x ^= x << 13;
+  x ^= x >> 17;
+  x ^= x << 5;
+  *rng_state_ptr() = x;
+  return x;
+}
+/* Uniform in [0, 1) with 24 bits. */
+static inline double rng_unit(void) { return (double)(rng_u32() >> 8) / 16777216.0; }
+
 #endif
