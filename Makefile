@@ -68,8 +68,8 @@ $(BUILD)/$(1)/world/%.o: firmware_sim/world/%.cpp $(WORLD_HDRS) $(LIB_HDRS) | $(
 $(BUILD)/$(1)/libujworld.so: $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libuavjam.a
 	$(CXX) -shared $(LDFLAGS_$(1)) -o $$@ $$^
 
-$(BUILD)/$(1)/tests/%: firmware_sim/world/tests/%.cpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
-	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) $(INC_WORLD) $$^ $(LDFLAGS_$(1)) -o $$@
+$(BUILD)/$(1)/tests/%: firmware_sim/world/tests/%.cpp firmware_sim/world/tests/tap.hpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
+	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) $(INC_WORLD) $$< $$(filter %.o %.a,$$^) $(LDFLAGS_$(1)) -o $$@
 
 $(BUILD)/$(1)/obj $(BUILD)/$(1)/tests $(BUILD)/$(1)/world:
 	mkdir -p $$@

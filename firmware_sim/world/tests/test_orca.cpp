@@ -47,36 +47,7 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
-// ------------------------------------------------------------ check macro
-static int g_pass = 0;  // individual checks
-static int g_fail = 0;
-#define CHECK(cond, ...)                                              \
-  do {                                                                \
-    if (cond) {                                                       \
-      ++g_pass;                                                       \
-    } else {                                                          \
-      ++g_fail;                                                       \
-      std::printf("# FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);  \
-      std::printf(__VA_ARGS__);                                       \
-      std::printf("\n");                                              \
-    }                                                                 \
-  } while (0)
-
-// Tests (TAP points): a test passes when none of its checks failed.
-static int g_tests = 0, g_tests_failed = 0;
-template <typename F>
-static void run_test(const char* name, F&& body) {
-  const int fail0 = g_fail, pass0 = g_pass;
-  body();
-  const int nfail = g_fail - fail0, nchecks = nfail + g_pass - pass0;
-  ++g_tests;
-  if (nfail == 0 && nchecks > 0) {
-    std::printf("ok %d - %s (%d checks)\n", g_tests, name, nchecks);
-  } else {
-    ++g_tests_failed;
-    std::printf("not ok %d - %s (%d of %d checks failed)\n", g_tests, name, nfail, nchecks);
-  }
-}
+#include "tap.hpp"
 
 static const float kTol = 1e-3F;  // m/s, the acceptance bound against RVO2
 
@@ -475,7 +446,5 @@ int main(int argc, char** argv) {
   run_test("uncontrolled neighbour (typical UAV)", test_uncontrolled_neighbor);
   run_test("neighbour selection", test_neighbor_selection);
   run_test("degenerate and invalid input", test_degenerate_and_invalid);
-  std::printf("# %d checks passed, %d failed\n", g_pass, g_fail);
-  std::printf("%d passed, %d failed\n", g_tests - g_tests_failed, g_tests_failed);
-  return g_fail == 0 && g_tests_failed == 0 ? 0 : 1;
+  return tap_finish();
 }

@@ -44,47 +44,7 @@ using uj::Vec2;
 
 static const char* kScenario = "firmware_sim/world/scenario_default.json";
 
-// ------------------------------------------------------------ check macro
-static int g_pass = 0;  // individual checks
-static int g_fail = 0;
-static int g_fail_printed = 0;
-#define CHECK(cond, ...)                                                \
-  do {                                                                  \
-    if (cond) {                                                         \
-      ++g_pass;                                                         \
-    } else {                                                            \
-      ++g_fail;                                                         \
-      if (++g_fail_printed <= 40) {                                     \
-        std::printf("# FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);  \
-        std::printf(__VA_ARGS__);                                       \
-        std::printf("\n");                                              \
-      }                                                                 \
-    }                                                                   \
-  } while (0)
-
-// Tests (TAP points): a test passes when none of its checks failed.
-static int g_tests = 0, g_tests_failed = 0;
-template <typename F>
-static void run_test(const char* name, F&& body) {
-  const int fail0 = g_fail, pass0 = g_pass;
-  g_fail_printed = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    body();
-  } catch (const std::exception& e) {
-    ++g_fail;
-    std::printf("# FAIL exception: %s\n", e.what());
-  }
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const int nfail = g_fail - fail0, nchecks = nfail + g_pass - pass0;
-  ++g_tests;
-  if (nfail == 0 && nchecks > 0) {
-    std::printf("ok %d - %s (%d checks, %.2f s)\n", g_tests, name, nchecks, secs);
-  } else {
-    ++g_tests_failed;
-    std::printf("not ok %d - %s (%d of %d checks failed)\n", g_tests, name, nfail, nchecks);
-  }
-}
+#include "tap.hpp"
 
 // ------------------------------------------------------------ helpers
 static uj_config_t default_config() {
@@ -655,7 +615,6 @@ int main() {
     std::remove(p.c_str());
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("# %d checks passed, %d failed, %.2f s\n", g_pass, g_fail, secs);
-  std::printf("%d passed, %d failed\n", g_tests - g_tests_failed, g_tests_failed);
-  return g_fail == 0 && g_tests_failed == 0 ? 0 : 1;
+  std::printf("# wall %.2f s\n", secs);
+  return tap_finish();
 }
