@@ -85,6 +85,12 @@ int uj_world_step(uj_world_t* w, const int32_t* actions, const float* jammer_vel
       throw std::invalid_argument("NULL argument");
     }
     const uint32_t n = w->w->n_envs(), d = w->w->obs_size();
+    for (uint32_t i = 0; i < n; ++i) {  // all or nothing: check every slot before stepping any
+      if (!w->w->slot(i).live) throw std::runtime_error("slot " + std::to_string(i) + ": episode ended, reset it first");
+      if (actions[i] < 0 || static_cast<uint32_t>(actions[i]) >= w->w->n_actions()) {
+        throw std::out_of_range("slot " + std::to_string(i) + ": action " + std::to_string(actions[i]) + " out of range");
+      }
+    }
     for (uint32_t i = 0; i < n; ++i) {
       w->w->step(i, actions[i], jammer_vel, obs + static_cast<size_t>(i) * d, reward, terminated, truncated, info);
     }

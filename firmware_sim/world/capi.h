@@ -78,7 +78,8 @@ int uj_world_reset(uj_world_t *w, const uint64_t *seeds, const uint64_t *episode
  * Step every slot with its action. jammer_vel (NULL unless UJ_JAMMER_UAV) gives the UAV
  * jammer's velocity per slot (2 floats). Writes obs (the next observation; for a slot whose
  * episode ended, the final observation), reward, terminated (arrival), truncated (horizon)
- * and info. A slot whose episode ended must be reset before it is stepped again.
+ * and info. A slot whose episode ended must be reset before it is stepped again. The call is
+ * all or nothing: if any slot is not live or any action is out of range, no slot is stepped.
  */
 int uj_world_step(uj_world_t *w, const int32_t *actions, const float *jammer_vel, float *obs,
                   float *reward, uint8_t *terminated, uint8_t *truncated, uj_info_t *info);

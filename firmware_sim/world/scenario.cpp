@@ -98,6 +98,12 @@ Scenario load_scenario(const std::string& path) {
   s.name = name.get<std::string>();
   s.version = r.integer("version", 1, 1000000);
   s.area = r.rect("area_m");
+  {
+    const json& b = r.at("area_outside_is_no_fly");
+    if (!b.is_boolean()) throw std::runtime_error("scenario " + path + ": field 'area_outside_is_no_fly' is not true/false");
+    s.area_outside_is_no_fly = b.get<bool>();
+  }
+  s.collision_tolerance_m = r.num("collision_tolerance_m", 0.0f, 1.0f);
   const json& nfz = r.at("no_fly_zones_m");
   if (!nfz.is_array()) throw std::runtime_error("scenario " + path + ": field 'no_fly_zones_m' is not a list");
   for (size_t i = 0; i < nfz.size(); ++i) s.nfz.push_back(r.rect(nfz[i], "no_fly_zones_m[" + std::to_string(i) + "]"));

@@ -162,10 +162,10 @@ Vec2 World::new_other_goal(Slot& s, int k) const {
 bool World::jammer_on(const Slot& s, float t_s) const {
   switch (cfg_.jammer_kind) {
     case UJ_JAMMER_NONE: return false;
-    case UJ_JAMMER_PERIODIC: {
-      float u = std::fmod(t_s - s.ep.periodic_phase_s, 60.0f);
-      if (u < 0.0f) u += 60.0f;
-      return u < cfg_.jammer_on_s;
+    case UJ_JAMMER_PERIODIC: {  // in double, so the on/off edges do not move by float rounding
+      double u = std::fmod(static_cast<double>(t_s) - static_cast<double>(s.ep.periodic_phase_s), 60.0);
+      if (u < 0.0) u += 60.0;
+      return u < static_cast<double>(cfg_.jammer_on_s);
     }
     default: return true;
   }
@@ -326,7 +326,9 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
     ag[no] = OrcaAgent{s.pos, s.vel, s.vel, scn_.radius_m, scn_.vmax_mps, scn_.orca_time_horizon_s,
                        scn_.orca_neighbour_dist_m, 10};
     ctl[no] = false;
-    orca_step(ag.data(), no + 1, dt, ctl.data(), nv.data());
+    if (orca_step(ag.data(), no + 1, dt, ctl.data(), nv.data()) != ORCA_OK) {
+      throw std::runtime_error("orca_step refused the world's agents");
+    }
     for (int k = 0; k < no; ++k) onew[k] = nv[k];
   }
 
@@ -358,13 +360,15 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
   (void)uavjam_ledger_apply(&s.ledger, sched, amount);
 
   // 5. collisions (continuous minimum distance) and no-fly zones during the step
-  float dmin = INFINITY, rsum = scn_.radius_m + scn_.other_radius_m;
+  float dmin = INFINITY;
+  const float rsum = scn_.radius_m + scn_.other_radius_m, rcol = rsum - scn_.collision_tolerance_m;
   for (int k = 0; k < no; ++k) {
     dmin = std::min(dmin, min_distance(s.opos[k] - s.pos, onew[k] - v, dt));
   }
   const Vec2 p1 = s.pos + v * dt;
   bool nfz = false;
   for (const Rect& r : scn_.nfz) nfz = nfz || segment_hits(r, s.pos, p1);
+  if (scn_.area_outside_is_no_fly && !inside(scn_.area, p1)) nfz = true;
 
   // 6. advance
   s.pos = p1;
@@ -383,8 +387,10 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
 
   // 7. reward (paper eqs. 9-14, and the jammer term of Section V)
   float r = scn_.a1_data * amount;
-  if (dmin <= rsum) r -= scn_.a2_collision;
-  else if (dmin <= rsum + scn_.collision_buffer_m) r -= scn_.a2_collision * (1.0f - (dmin - rsum) / scn_.collision_buffer_m);
+  if (dmin < rcol) r -= scn_.a2_collision;
+  else if (dmin <= rsum + scn_.collision_buffer_m) {
+    r -= scn_.a2_collision * (1.0f - std::max(dmin - rsum, 0.0f) / scn_.collision_buffer_m);
+  }
   if (nfz) r -= scn_.a3_nfz;
   const float dgoal = (s.ep.goal - s.pos).norm();
   const float left_s = cfg_.deadline_s - s.t_s, tmin = dgoal / scn_.vmax_mps;
@@ -400,7 +406,7 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
   s.info.ret += r;
   s.info.t_s = s.t_s;
   s.info.collected += amount;
-  if (dmin <= rsum) s.info.n_collisions++;
+  if (dmin < rcol) s.info.n_collisions++;
   if (nfz) s.info.n_nfz++;
   const bool trunc = !arrived && s.t_s >= horizon_s_ - 1e-4f;
   if (arrived) {
