@@ -120,8 +120,10 @@ test: deps ## Set up, build both variants, run every CMocka and C++ suite (relea
 demo: deps all ## Reliable-transmission-region maps (paper Figs. 2 and 4) from the C channel model
 	$(PY) -m tools.region_map --lib $(BUILD)/release/libuavjam.so --out results/demo
 
-bench: all $(BUILD)/release/bench_step ## Instructions (callgrind) and median ns per uavjam_step, no policy, 10 nodes, 2 neighbours
+bench: deps all world-release $(BUILD)/release/bench_step ## uavjam_step instructions (callgrind) and ns; world env-steps/s vs a numpy baseline
 	@bash tools/bench.sh $(BUILD)/release/bench_step
+	@echo "== world: env-steps/s with random actions on one core, C world vs numpy baseline (tools/numpy_world.py)"
+	@$(PY) -m tools.bench_env --lib $(BUILD)/release/libujworld.so
 
 $(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) $< $(BUILD)/release/libuavjam.a -o $@
