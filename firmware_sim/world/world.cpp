@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "orca.h"
+#include "geometry.hpp"
 #include "rng.hpp"
 
 namespace uj {
@@ -32,33 +33,6 @@ Vec2 border_point(Rng& g, const Rect& a) {
   if (u < w) return Vec2(a.max[0] - u, a.max[1]);
   u -= w;
   return Vec2(a.min[0], a.max[1] - u);
-}
-
-// Does the segment p0 -> p1 touch the rectangle? (Liang-Barsky clipping.)
-bool segment_hits(const Rect& r, const Vec2& p0, const Vec2& p1) {
-  float t0 = 0.0f, t1 = 1.0f;
-  const Vec2 d = p1 - p0;
-  for (int ax = 0; ax < 2; ++ax) {
-    const float lo = r.min[ax] - p0[ax], hi = r.max[ax] - p0[ax];
-    if (d[ax] == 0.0f) {
-      if (lo > 0.0f || hi < 0.0f) return false;
-    } else {
-      float a = lo / d[ax], b = hi / d[ax];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-      if (t0 > t1) return false;
-    }
-  }
-  return true;
-}
-
-// Minimum over t in [0, dt] of |r0 + vr t| (relative linear motion).
-float min_distance(const Vec2& r0, const Vec2& vr, float dt) {
-  const float vv = vr.squaredNorm();
-  float t = 0.0f;
-  if (vv > 0.0f) t = std::clamp(-r0.dot(vr) / vv, 0.0f, dt);
-  return (r0 + vr * t).norm();
 }
 
 }  // namespace
