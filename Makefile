@@ -44,7 +44,7 @@ ALLOWED_UNDEF := memcpy memset memmove
 
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -127,6 +127,9 @@ bench: deps all world-release $(BUILD)/release/bench_step ## uavjam_step instruc
 
 $(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) $< $(BUILD)/release/libuavjam.a -o $@
+
+paper-ground: deps all world-release ## Paper Table II from the committed policy: results/ground_jamming.md, Fig. 3 a, b
+	$(PY) -m tools.paper_ground --policy training/policies/none_d100/policy.pt --episodes 5000
 
 ##@ Install
 install: all ## Install headers, libuavjam.a/.so and uavjam.pc under PREFIX (default /usr/local)

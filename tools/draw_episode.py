@@ -137,11 +137,20 @@ def draw(path: Path, traj: Trajectory, scn: Scenario, config: WorldConfig, ch: U
     plt.close(fig)
 
 
+def episode_title(seed: int, episode: int, who: str, config: WorldConfig, traj: Trajectory) -> str:
+    o = traj.outcome
+    return (f"seed {seed}, episode {episode}, {who}, jammer {config.jammer.value}:\n"
+            f"{'arrived' if o['arrived'] else 'did not arrive'} at {o['t_s']:.0f} s "
+            f"({'on time' if o['on_time'] else 'late'}), data {o['collected']:.1f}/{o['total']:.0f}, "
+            f"{o['n_collisions']} collision steps, {o['n_nfz']} NFZ steps, return {o['return']:.1f}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.draw_episode", description=__doc__.splitlines()[0])
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--episode", type=int, default=0)
     p.add_argument("--pilot", choices=["scripted"], default="scripted")
+    p.add_argument("--policy", type=Path, default=None, help="a trained policy.pt (greedy); overrides --pilot")
     p.add_argument("--channel-lib", type=Path, default=None, help="libuavjam.so (channel model)")
     p.add_argument("--out", type=Path, default=Path("results/episode.png"))
     add_world_args(p)
@@ -149,12 +158,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     config = config_from_args(args)
     scn = load_scenario(args.scenario)
     ch = load(args.channel_lib)
-    traj = run_episode(args.seed, args.episode, config, args.scenario, args.lib)
-    o = traj.outcome
-    title = (f"seed {args.seed}, episode {args.episode}, {args.pilot} pilot, jammer {config.jammer.value}:\n"
-             f"{'arrived' if o['arrived'] else 'did not arrive'} at {o['t_s']:.0f} s "
-             f"({'on time' if o['on_time'] else 'late'}), data {o['collected']:.1f}/{o['total']:.0f}, "
-             f"{o['n_collisions']} collision steps, {o['n_nfz']} NFZ steps, return {o['return']:.1f}")
+    policy: Policy = scripted_pilot
+    who = f"{args.pilot} pilot"
+    if args.policy is not None:
+        from training.evaluate import load_policy, network_policy  # torch only when needed
+        policy = network_policy(load_policy(args.policy)[0])
+        who = f"policy {args.policy.parent.name}"
+    traj = run_episode(args.seed, args.episode, config, args.scenario, args.lib, policy=policy)
+    title = episode_title(args.seed, args.episode, who, config, traj)
     draw(args.out, traj, scn, config, ch, title)
     print(title.replace("\n", " "))
     print(args.out.resolve())
