@@ -44,7 +44,7 @@ ALLOWED_UNDEF := memcpy memset memmove
 
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: policy-record train-none paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -130,6 +130,18 @@ $(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a
 
 paper-ground: deps all world-release ## Paper Table II from the committed policy: results/ground_jamming.md, Fig. 3 a, b
 	$(PY) -m tools.paper_ground --policy training/policies/none_d100/policy.pt --episodes 5000
+
+policy-record: deps all world-release ## Per-episode record of the committed policy on 200 episodes (tests/data), checked by make test
+	$(PY) -m training.evaluate --policy training/policies/none_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
+	  --per-episode tests/data/policy_none_d100_seed1000_200.csv
+	$(PY) -m training.evaluate --policy training/policies/none_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
+	  --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_none_d100_jam00_seed1000_200.csv
+
+SEED ?= 1
+train-none: deps world-release ## Train the no-defence D3QN policy (30 min, one core) into training/runs/none_d100_s$(SEED)
+	$(PY) -m training.train --defence none --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s 1800 \
+	  --eps-decay-steps 400000 --eval-every 100000 --reward-scale 0.1 --n-step 3 --target-sync 2000 \
+	  --replay-ratio 0.0625 --out training/runs/none_d100_s$(SEED)
 
 ##@ Install
 install: all ## Install headers, libuavjam.a/.so and uavjam.pc under PREFIX (default /usr/local)

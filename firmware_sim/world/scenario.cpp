@@ -104,6 +104,11 @@ Scenario load_scenario(const std::string& path) {
     s.area_outside_is_no_fly = b.get<bool>();
   }
   s.collision_tolerance_m = r.num("collision_tolerance_m", 0.0f, 1.0f);
+  {
+    const json& b = r.at("reward.goal_on_time_only");
+    if (!b.is_boolean()) throw std::runtime_error("scenario " + path + ": field 'reward.goal_on_time_only' is not true/false");
+    s.goal_reward_on_time_only = b.get<bool>();
+  }
   const json& nfz = r.at("no_fly_zones_m");
   if (!nfz.is_array()) throw std::runtime_error("scenario " + path + ": field 'no_fly_zones_m' is not a list");
   for (size_t i = 0; i < nfz.size(); ++i) s.nfz.push_back(r.rect(nfz[i], "no_fly_zones_m[" + std::to_string(i) + "]"));

@@ -18,7 +18,8 @@ struct Scenario {
   uint32_t hash = 0;  // FNV-1a 32 of the file bytes
   Rect area;
   bool area_outside_is_no_fly = true;  // leaving the area counts as a no-fly-zone entry
-  float collision_tolerance_m = 1e-3f;  // a pass closer than r_V + r_j - tolerance is a collision
+  float collision_tolerance_m = 1e-3f;
+  bool goal_reward_on_time_only = true;  // alpha5 is paid only for an arrival by the deadline  // a pass closer than r_V + r_j - tolerance is a collision
   std::vector<Rect> nfz;
   // channel
   float altitude_m, path_loss_exp, noise_w, node_power_w, sinr_threshold, sinr_threshold_hst;

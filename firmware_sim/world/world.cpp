@@ -370,7 +370,7 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
   const float left_s = cfg_.deadline_s - s.t_s, tmin = dgoal / scn_.vmax_mps;
   if (left_s < tmin) r += scn_.a4_time * (left_s - tmin);
   const bool arrived = dgoal <= scn_.arrival_radius_m;
-  if (arrived) r += scn_.a5_goal;
+  if (arrived && (!scn_.goal_reward_on_time_only || s.t_s <= cfg_.deadline_s + 1e-4f)) r += scn_.a5_goal;
   r -= scn_.a6_step;
   if (cfg_.jammer_reward && cfg_.jammer_kind == UJ_JAMMER_UAV) {
     const float dj = (s.jpos - s.pos).norm();

@@ -499,7 +499,7 @@ static void test_rewards() {
                      dgy = static_cast<double>(s.ep.goal.y()) - s.pos.y();
         const bool arrived = std::sqrt(dgx * dgx + dgy * dgy) <= base.arrival_radius_m;
         const double want = a1 * drop - a3 * nfz + time_term(base, cfg.deadline_s, s.t_s, s.pos, s.ep.goal) +
-                            (arrived ? a5 : 0.0) - a6;
+                            (arrived && (!base.goal_reward_on_time_only || s.t_s <= cfg.deadline_s + 1e-4f) ? a5 : 0.0) - a6;
         const bool ok = std::fabs(o.reward - want) <= 1e-4 * std::max(1.0, std::fabs(want)) &&
                         std::fabs(onboard_drop - drop) <= 1e-6 && (arrived == (o.term != 0));
         if (!ok) {
