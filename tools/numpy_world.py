@@ -179,6 +179,7 @@ class Scenario:
     a3_nfz: float
     a4_time: float
     a5_goal: float
+    goal_on_time_only: bool
     a6_step: float
     a7_jammer: float
     jammer_buffer_m: float
@@ -210,7 +211,8 @@ class Scenario:
             vj_pos_m=(float(jm["virtual_jammer"]["pos_m"][0]), float(jm["virtual_jammer"]["pos_m"][1])),
             vj_power_w=jm["virtual_jammer"]["power_w"],
             a1_data=rw["alpha1_data"], a2_collision=rw["alpha2_collision"], collision_buffer_m=rw["collision_buffer_m"],
-            a3_nfz=rw["alpha3_nfz"], a4_time=rw["alpha4_time"], a5_goal=rw["alpha5_goal"], a6_step=rw["alpha6_step"],
+            a3_nfz=rw["alpha3_nfz"], a4_time=rw["alpha4_time"], a5_goal=rw["alpha5_goal"], goal_on_time_only=bool(rw["goal_on_time_only"]),
+            a6_step=rw["alpha6_step"],
             a7_jammer=rw["alpha7_jammer"], jammer_buffer_m=rw["jammer_buffer_m"],
         )
 
@@ -884,7 +886,8 @@ class NumpyWorld:
             left_s, tmin = F32(self.deadline) - self.t, dgoal / vmax
             r = r + np.where(left_s < tmin, F32(sc.a4_time) * (left_s - tmin), F32(0.0))
             arrived = dgoal <= F32(sc.arrival_radius_m)
-            r = r + np.where(arrived, F32(sc.a5_goal), F32(0.0)) - F32(sc.a6_step)
+            paid = arrived & (self.t <= F32(self.deadline) + F32(1e-4)) if sc.goal_on_time_only else arrived
+            r = r + np.where(paid, F32(sc.a5_goal), F32(0.0)) - F32(sc.a6_step)
 
         info = self.info
         info["ret"] += r

@@ -127,6 +127,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     (out / "ground" / "table2.json").write_text(json.dumps(record, indent=2, default=str))
     figs = draw_figures(net, base, out, a.seed, a.fig_episode)
     md = out / "ground_jamming.md"
+    notes = out / "ground_jamming.notes.md"  # hand-written discussion, appended verbatim
     sc = record["scenario"]
     md.write_text(
         "# Ground jamming: paper Table II (no defence, deadline 100 s)\n\n"
@@ -138,7 +139,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "threshold 3.5. Figures are percentages with 95% intervals (Wilson for rates, normal for DR and "
         "reward); DR is over successful episodes; NR (no-fly-zone entries, ours) has no paper column.\n\n"
         + table(ours, pilot) + "\n"
-        + "Trajectories (paper Fig. 3 a, b): " + ", ".join(f"`{p.name}`" for p in figs) + "\n")
+        + "Trajectories (paper Fig. 3 a, b): " + ", ".join(f"`{p.name}`" for p in figs) + "\n"
+        + (("\n" + notes.read_text()) if notes.is_file() else ""))
     print(f"wrote {md}, {out / 'ground' / 'table2.json'}, " + ", ".join(str(p) for p in figs))
     return 0
 
