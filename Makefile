@@ -80,6 +80,9 @@ tests-$(1): $(addprefix $(BUILD)/$(1)/tests/,$(TEST_NAMES) $(WTEST_NAMES))
 endef
 $(foreach v,release asan,$(eval $(call VARIANT_RULES,$(v))))
 
+# The int8 test includes the generated fixture (training/export.py --name test_q8).
+$(BUILD)/release/tests/test_policy_q8 $(BUILD)/asan/tests/test_policy_q8: libuavjam/policies/test_q8.h tests/data/golden_test_q8.h
+
 check-symbols: $(BUILD)/release/libuavjam.a ## Fail if the library needs anything but memcpy/memset/memmove (no heap, no stdio, no libm)
 	@bash tools/check_symbols.sh $< $(ALLOWED_UNDEF)
 

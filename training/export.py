@@ -1,0 +1,486 @@
+"""Export a trained D3QN policy to a fixed-point C header for libuavjam (kind UAVJAM_MODEL_Q8).
+
+Usage:
+  python -m training.export --policy training/runs/x/policy_best.pt --name NAME \
+      [--calib-states 4000] [--in-bits 8|16] [--golden tests/data/golden_NAME.h] [--agreement N]
+
+Writes libuavjam/policies/<NAME>.h (and, with --golden, the golden vectors of the integer
+arithmetic). The arithmetic, identical in this file (`int_forward`, integer numpy) and in
+libuavjam/src/policy.c:
+
+  * Batch-norm folded into its linear layer with the eval statistics:
+    W' = W * g / sqrt(var + eps) (per output row), b' = (b - mean) * g / sqrt(var + eps) + beta.
+  * Input: a per-feature scale s_j = max|x_j| / QIN over the calibration states (QIN = 127 for
+    int8 inputs, 32767 for int16; a feature that is always 0 in the calibration gets the range
+    +-1 of a normalised feature, s_j = 1 / QIN). The C side stores
+    in_scale_inv[j] = float32(1 / s_j) and quantises q_j = sat(rnd(x_j * in_scale_inv[j])) in
+    float32 (the product, then a clamp to [-QIN, QIN], then round half away from zero by
+    truncation and comparison of the exact fraction; NaN -> -QIN). The per-feature scale is
+    folded into the columns of the first layer's weights (W'[:, j] * s_j), so features of small
+    range (e.g. normalised powers near 1e-3) keep their precision instead of sharing the scale of
+    the largest feature.
+  * Weights: int8, symmetric, per output channel: sw_o = max_i |W'_oi| / 127, w = rnd(W' / sw_o)
+    in [-127, 127]. Biases: int32 in the accumulator scale s_acc_o = s_in_layer * sw_o, with bias
+    correction (unless --no-bias-correction): b += mean over the calibration inputs of the layer
+    of (W - dequantised W) h, which cancels the mean error of the weight rounding.
+  * Hidden activations: int8 in [0, 127] with one scale per layer s_h = max(h) / 127 over the
+    calibration states (h = the folded float model's post-ReLU output). Requantisation of the
+    int32 accumulator: y = rnd(acc * M_o / 2^shift_o) with M_o in [2^30, 2^31) (Q31 mantissa of
+    s_acc_o / s_h) and shift_o in [1, 62], the product in int64, rounding half away from zero on
+    the magnitude (no right shift of a negative number), then ReLU as the clamp to [0, 127].
+  * Advantage head: int32 outputs in one common scale s_A = min_o s_acc_o (every multiplier >= 1,
+    so no precision is lost after the accumulator), saturating to +-(2^31 - 1); the greedy action
+    is the integer argmax (ties to the lowest index), equal to the argmax of the real advantages up
+    to quantisation. Value head: int32 in its accumulator scale, kept for reporting Q
+    (Q = V + A[a] - mean(A) in float from adv_scale and value_scale).
+  * Bound checked at export: |b_q| + n_in * 127 * QIN < 2^31, so the int32 accumulator of C
+    cannot overflow.
+
+Calibration states: observations recorded from greedy rollouts of the float policy in the world
+(training.evaluate.run_episodes), world seed CALIB_SEED (outside the training, validation and
+evaluation seeds of training.provenance), half of the episodes without a jammer and half with a
+continuous ground jammer at (0, 0); a random subset of --calib-states of them.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import shlex
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+import numpy.typing as npt
+import torch
+
+from training import provenance as prov
+from training.d3qn import QNetwork
+from training.evaluate import load_policy, run_episodes
+from training.world import DEFAULT_SCENARIO, REPO_ROOT, JammerKind, Layout, WorldConfig
+
+GENERATOR = "training/export.py"
+MAGIC = 0x4D4A5655
+FORMAT_VERSION = 1
+KIND_Q8 = 2
+CALIB_SEED = 3_000_000
+Q8 = 127
+I32_MAX = 2**31 - 1
+
+
+# ----------------------------------------------------------------------------- integer helpers
+def rnd_half_away(x: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
+    """Round half away from zero (offline: weights, biases)."""
+    return (np.sign(x) * np.floor(np.abs(x) + 0.5)).astype(np.int64)
+
+
+def quant_mult(m: float) -> tuple[int, int]:
+    """m ~= M * 2^-shift with M in [2^30, 2^31), shift in [1, 62]."""
+    if not (m > 0.0 and math.isfinite(m)):
+        raise ValueError(f"requantisation multiplier {m!r} not positive and finite")
+    f, e = math.frexp(m)  # m = f * 2^e, f in [0.5, 1)
+    mant = int(round(f * 2**31))
+    if mant == 2**31:
+        mant, e = 2**30, e + 1
+    shift = 31 - e
+    if not (1 <= shift <= 62):
+        raise ValueError(f"requantisation multiplier {m!r} needs shift {shift} outside [1, 62]")
+    return mant, shift
+
+
+def requant(acc: npt.NDArray[np.int64], mult: npt.NDArray[np.int64],
+            shift: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
+    """rnd(acc * mult / 2^shift), half away from zero, on the magnitude (as policy.c)."""
+    prod = acc.astype(np.int64) * mult.astype(np.int64)  # |acc| < 2^31, mult < 2^31: < 2^62
+    mag = np.abs(prod)
+    r = (mag + (np.int64(1) << (shift - 1))) >> shift
+    return np.where(prod < 0, -r, r)
+
+
+def quantise_input(x: npt.NDArray[Any], in_scale_inv: npt.NDArray[np.float32], qmax: int) -> npt.NDArray[np.int64]:
+    """float32 x * in_scale_inv, clamp to [-qmax, qmax] (NaN -> -qmax), round half away (as policy.c)."""
+    v = np.asarray(x, dtype=np.float32) * in_scale_inv.astype(np.float32)
+    q = np.float32(qmax)
+    v = np.where(v > q, q, v)
+    v = np.where(~(v >= -q), -q, v).astype(np.float32)
+    t = np.trunc(v).astype(np.float32)
+    frac = (v - t).astype(np.float32)  # exact: |v| < 2^23
+    out = t.astype(np.int64) + (frac >= np.float32(0.5)).astype(np.int64) - (frac <= np.float32(-0.5)).astype(np.int64)
+    return out
+
+
+# ----------------------------------------------------------------------------- model
+def fold(net: QNetwork) -> dict[str, Any]:
+    """Float64 folded model: hidden [(W, b)], adv (W, b), value (W, b)."""
+    sd = {k: v.detach().double().numpy() for k, v in net.state_dict().items()}
+    mods = list(net.body)
+    hidden = []
+    for i, m in enumerate(mods):
+        if isinstance(m, torch.nn.Linear):
+            bn = mods[i + 1]
+            assert isinstance(bn, torch.nn.BatchNorm1d)
+            w, b = sd[f"body.{i}.weight"], sd[f"body.{i}.bias"]
+            g, beta = sd[f"body.{i + 1}.weight"], sd[f"body.{i + 1}.bias"]
+            mean, var = sd[f"body.{i + 1}.running_mean"], sd[f"body.{i + 1}.running_var"]
+            s = g / np.sqrt(var + bn.eps)
+            hidden.append((w * s[:, None], (b - mean) * s + beta))
+    if not net.dueling:
+        raise ValueError("only the dueling head is exported")
+    return {"hidden": hidden, "adv": (sd["advantage.weight"], sd["advantage.bias"]),
+            "value": (sd["value.weight"], sd["value.bias"])}
+
+
+def float_forward(fm: dict[str, Any], x: npt.NDArray[Any]) -> tuple[list[npt.NDArray[np.float64]], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    h = np.asarray(x, dtype=np.float64)
+    hs = []
+    for w, b in fm["hidden"]:
+        h = np.maximum(h @ w.T + b, 0.0)
+        hs.append(h)
+    a = h @ fm["adv"][0].T + fm["adv"][1]
+    v = (h @ fm["value"][0].T + fm["value"][1])[:, 0]
+    return hs, a, v
+
+
+def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 8,
+             bias_correction: bool = True) -> dict[str, Any]:
+    """The integer model (numpy int arrays, scales) from the folded float model and the calibration states."""
+    qin = Q8 if in_bits == 8 else 32767
+    amax = np.abs(calib.astype(np.float64)).max(axis=0)
+    s_in = np.where(amax > 0, amax, 1.0) / qin  # a feature never seen non-zero: assume the range +-1
+    in_scale_inv = (1.0 / s_in).astype(np.float32)
+    s_in = 1.0 / in_scale_inv.astype(np.float64)  # the scale C applies, exactly
+    hs, _, _ = float_forward(fm, calib)
+
+    def qweights(w: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+        m = np.abs(w).max(axis=1)
+        sw = np.where(m > 0, m / Q8, 1.0)
+        return np.clip(rnd_half_away(w / sw[:, None]), -Q8, Q8), sw
+
+    def qbias(b: npt.NDArray[np.float64], s_acc: npt.NDArray[np.float64], n_in: int, qx: int) -> npt.NDArray[np.int64]:
+        bq = rnd_half_away(b / s_acc)
+        if np.any(np.abs(bq) + n_in * Q8 * qx >= 2**31):
+            raise ValueError("bias too large for the int32 accumulator")
+        return bq
+
+    layers = []
+    s_prev = None  # None: the input (its scale is folded into the first layer's weights)
+    qx = qin
+    ins = [calib.astype(np.float64)] + hs
+
+    def bias_corr(w: npt.NDArray[np.float64], b: npt.NDArray[np.float64], wq: npt.NDArray[np.int64],
+                  sw: npt.NDArray[np.float64], col: Any, h_in: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """b + E[(W - deq(Wq)) h] over the calibration (cancels the mean weight-rounding error)."""
+        if not bias_correction:
+            return b
+        return b + (h_in @ (w - wq * sw[:, None] / col).T).mean(axis=0)
+
+    for k, (w, b) in enumerate(fm["hidden"]):
+        col = s_in[None, :] if s_prev is None else s_prev
+        w_eff = w * col
+        wq, sw = qweights(w_eff)
+        s_acc = sw
+        b = bias_corr(w, b, wq, sw, col, ins[k])
+        bq = qbias(b, s_acc, w.shape[1], qx)
+        hmax = float(hs[k].max())
+        s_out = hmax / Q8 if hmax > 0 else 1.0
+        ms = [quant_mult(float(sa / s_out)) for sa in s_acc]
+        layers.append({"w": wq, "b": bq, "mult": np.array([m for m, _ in ms], np.int64),
+                       "shift": np.array([s for _, s in ms], np.int64), "s_out": s_out})
+        s_prev, qx = s_out, Q8
+
+    def head(w: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> tuple[dict[str, Any], float]:
+        wq, sw = qweights(w * s_prev)
+        s_acc = sw  # w * s_prev already carries the input scale
+        b = bias_corr(w, b, wq, sw, s_prev, hs[-1])
+        s_common = float(s_acc.min())
+        ms = [quant_mult(float(sa / s_common)) for sa in s_acc]
+        return ({"w": wq, "b": qbias(b, s_acc, w.shape[1], Q8), "mult": np.array([m for m, _ in ms], np.int64),
+                 "shift": np.array([s for _, s in ms], np.int64), "s_out": s_common}, s_common)
+
+    adv, s_a = head(*fm["adv"])
+    value, s_v = head(*fm["value"])
+    return {"in_bits": in_bits, "qin": qin, "in_scale_inv": in_scale_inv, "hidden": layers,
+            "adv": adv, "value": value, "adv_scale": np.float32(s_a), "value_scale": np.float32(s_v),
+            "n_inputs": int(calib.shape[1]), "n_actions": int(fm["adv"][0].shape[0])}
+
+
+def int_forward(qm: dict[str, Any], x: npt.NDArray[Any]) -> dict[str, Any]:
+    """Python reference of the C integer arithmetic; x (B, n_in) or (n_in,). Per-layer int outputs."""
+    x = np.atleast_2d(np.asarray(x, dtype=np.float32))
+    q = quantise_input(x, qm["in_scale_inv"], qm["qin"])
+    out: dict[str, Any] = {"q_in": q, "hidden": []}
+    h = q
+    for L in qm["hidden"]:
+        acc = h @ L["w"].T + L["b"]
+        assert np.all(np.abs(acc) < 2**31)
+        h = np.clip(requant(acc, L["mult"], L["shift"]), 0, Q8)
+        out["hidden"].append(h)
+    for name in ("adv", "value"):
+        L = qm[name]
+        acc = h @ L["w"].T + L["b"]
+        out[name] = np.clip(requant(acc, L["mult"], L["shift"]), -I32_MAX, I32_MAX)
+    out["value"] = out["value"][:, 0]
+    out["action"] = np.argmax(out["adv"], axis=1)  # first maximum: ties to the lowest index
+    a = out["adv"].astype(np.float64) * float(qm["adv_scale"])
+    v = out["value"].astype(np.float64) * float(qm["value_scale"])
+    out["q"] = v[:, None] + a - a.mean(axis=1, keepdims=True)
+    return out
+
+
+# ----------------------------------------------------------------------------- states
+def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfig,
+                   scenario: str | Path = DEFAULT_SCENARIO) -> npt.NDArray[np.float32]:
+    """Observations seen by the greedy float policy over n_episodes of world seed `seed`."""
+    rec: list[npt.NDArray[np.float32]] = []
+
+    @torch.no_grad()
+    def policy(obs: npt.NDArray[np.float32], world: Any) -> npt.NDArray[np.int64]:
+        rec.append(np.array(obs, dtype=np.float32, copy=True))
+        return net(torch.as_tensor(obs, dtype=torch.float32)).argmax(dim=1).numpy()
+
+    run_episodes(policy, n_episodes, seed, config, scenario=scenario)
+    return np.concatenate(rec, axis=0)
+
+
+def world_configs(meta: dict[str, Any], scenario: Path) -> tuple[WorldConfig, WorldConfig]:
+    over = {"deadline_s": float(meta.get("deadline", 100.0)), "layout": Layout(meta.get("layout", "base"))}
+    base = WorldConfig.from_scenario(scenario, **over)
+    jam = WorldConfig.from_scenario(scenario, **over, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))
+    return base, jam
+
+
+def sample_states(net: QNetwork, n: int, seed: int, cfgs: Sequence[WorldConfig], scenario: Path,
+                  episodes: int) -> npt.NDArray[np.float32]:
+    parts = [rollout_states(net, episodes, seed, c, scenario) for c in cfgs]
+    allx = np.concatenate(parts, axis=0)
+    rng = np.random.default_rng(seed)
+    idx = rng.choice(allx.shape[0], size=min(n, allx.shape[0]), replace=False)
+    return allx[np.sort(idx)]
+
+
+@torch.no_grad()
+def torch_q(net: QNetwork, x: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
+    net.eval()
+    return net(torch.as_tensor(x, dtype=torch.float32)).double().numpy()
+
+
+def agreement(net: QNetwork, qm: dict[str, Any], x: npt.NDArray[np.float32]) -> dict[str, float]:
+    qf = torch_q(net, x)
+    io = int_forward(qm, x)
+    fa = qf.argmax(axis=1)
+    ia = io["action"]
+    rows = np.arange(len(fa))
+    srt = np.sort(qf, axis=1)
+    gap = srt[:, -1] - srt[:, -2]
+    big = gap > 0.01 * np.abs(qf).max()
+    return {"states": int(x.shape[0]), "agree": float(np.mean(fa == ia)),
+            "regret": float(np.mean(qf[rows, fa] - qf[rows, ia])),
+            "median_gap": float(np.median(gap)),
+            "agree_clear": float(np.mean(fa[big] == ia[big])) if big.any() else float("nan"),
+            "frac_clear": float(np.mean(big)),
+            "mean_abs_q_err": float(np.mean(np.abs(io["q"] - qf))),
+            "mean_abs_q_err_greedy": float(np.mean(np.abs(io["q"][np.arange(len(fa)), fa] - qf[np.arange(len(fa)), fa]))),
+            "max_abs_q": float(np.abs(qf).max())}
+
+
+# ----------------------------------------------------------------------------- C output
+def c_array(ctype: str, name: str, values: npt.NDArray[Any], per_line: int = 24, fmt: str = "{}") -> str:
+    flat = [fmt.format(v) for v in np.asarray(values).ravel().tolist()]
+    lines = [", ".join(flat[i:i + per_line]) for i in range(0, len(flat), per_line)]
+    return f"static const {ctype} {name}[{len(flat)}] = {{\n  " + ",\n  ".join(lines) + "\n};\n"
+
+
+def c_float(v: float) -> str:
+    """Exact C99 hex literal of the float32 value."""
+    v = float(np.float32(v))
+    if v == 0:
+        return "0.0f"
+    m, e = v.hex().split("p")
+    m = m.rstrip("0").rstrip(".") if "." in m else m
+    return f"{m}p{e}f"
+
+
+def c_i32(v: int) -> str:
+    return f"{int(v)}" if int(v) > -2**31 else "(-2147483647 - 1)"
+
+
+def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]) -> None:
+    p = f"uavjam_policy_{name}"
+    guard = f"UAVJAM_POLICY_{name.upper()}_H"
+    out = [f"/* Generated by {GENERATOR}: do not edit.\n"
+           f" * source policy: {info['policy']}\n * policy sha256: {info['sha256']}\n"
+           f" * scenario: {info['scenario']['path']} (fnv1a32 {info['scenario']['fnv1a32']}, sha256 {info['scenario']['sha256']})\n"
+           f" * feature layout: {info['layout']['name']} (hash {info['layout']['hash']}, size {info['layout']['size']})\n"
+           f" * calibration: {info['calib']}\n"
+           f" * command: {info['command']}\n"
+           f" * kind Q8: int8 weights per output channel, int{qm['in_bits']} inputs (per-feature scale), int8 hidden\n"
+           f" * activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.\n */\n",
+           f"#ifndef {guard}\n#define {guard}\n\n#include \"uavjam/policy.h\"\n\n"]
+    out.append(c_array("float", f"{p}_in_scale_inv", [c_float(v) for v in qm["in_scale_inv"]], 6))
+    layers = list(qm["hidden"]) + [qm["adv"], qm["value"]]
+    names = [f"h{k}" for k in range(len(qm["hidden"]))] + ["adv", "value"]
+    for nm, L in zip(names, layers):
+        out.append(c_array("int8_t", f"{p}_{nm}_w", L["w"], 32))
+        out.append(c_array("int32_t", f"{p}_{nm}_b", [c_i32(v) for v in L["b"]], 12))
+        out.append(c_array("int32_t", f"{p}_{nm}_mult", L["mult"], 8))
+        out.append(c_array("int8_t", f"{p}_{nm}_shift", L["shift"], 32))
+
+    def layer_init(nm: str, L: dict[str, Any]) -> str:
+        n_out, n_in = L["w"].shape
+        return (f"{{{n_in}u, {n_out}u, NULL, NULL, {p}_{nm}_w, {p}_{nm}_b, {p}_{nm}_mult, {p}_{nm}_shift}}")
+
+    hid = ",\n  ".join(layer_init(nm, L) for nm, L in zip(names, qm["hidden"]))
+    out.append(f"static const uavjam_layer_t {p}_hidden[{len(qm['hidden'])}] = {{\n  {hid}\n}};\n")
+    out.append(f"/* hidden activation scales (informative): "
+               + ", ".join(f"{L['s_out']:.9g}" for L in qm["hidden"]) + " */\n")
+    out.append(f"static const uavjam_model_t {p} = {{\n"
+               f"  .magic = UAVJAM_MODEL_MAGIC,\n  .format_version = UAVJAM_MODEL_FORMAT_VERSION,\n"
+               f"  .kind = UAVJAM_MODEL_Q8,\n"
+               f"  .layout_hash = {info['layout']['hash']}u, /* uavjam_features_hash({info['layout']['name']}) */\n"
+               f"  .scenario_hash = {info['scenario']['fnv1a32']}u, /* fnv1a32 of {info['scenario']['path']} */\n"
+               f"  .n_inputs = {qm['n_inputs']}u,\n  .n_actions = {qm['n_actions']}u,\n"
+               f"  .n_hidden = {len(qm['hidden'])}u,\n  .hidden = {p}_hidden,\n"
+               f"  .adv = {layer_init('adv', qm['adv'])},\n  .value = {layer_init('value', qm['value'])},\n"
+               f"  .name = \"{name}\",\n  .in_scale_inv = {p}_in_scale_inv,\n  .in_bits = {qm['in_bits']}u,\n"
+               f"  .adv_scale = {c_float(float(qm['adv_scale']))}, /* {float(qm['adv_scale']):.9g} */\n"
+               f"  .value_scale = {c_float(float(qm['value_scale']))} /* {float(qm['value_scale']):.9g} */\n}};\n")
+    out.append(f"\n#endif /* {guard} */\n")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("".join(out))
+
+
+def write_golden(path: Path, qm: dict[str, Any], x: npt.NDArray[np.float32], float_q: npt.NDArray[np.float64],
+                 check_action: npt.NDArray[np.bool_], tol: float, name: str, info: dict[str, Any]) -> None:
+    io = int_forward(qm, x)
+    float_action = float_q.argmax(axis=1)
+    n = x.shape[0]
+    out = [f"/* Golden vectors of the integer arithmetic of policy '{name}', generated by {GENERATOR}\n"
+           f" * (int_forward, the Python reference of libuavjam/src/policy.c) from {info['policy']}\n"
+           f" * (sha256 {info['sha256']}). Inputs: {info['golden']}.\n"
+           f" * golden_float_q, golden_float_action: Q and argmax Q of the PyTorch float model;\n"
+           f" * golden_check_action: 1 where the float top-2 gap exceeds GOLDEN_Q_TOL (1% of max|Q| over the\n"
+           f" * calibration states), so the int path must pick the float action; on every rollout state\n"
+           f" * (the first GOLDEN_N_REAL) the int action must be within GOLDEN_Q_TOL of the float best Q. */\n"
+           f"#ifndef GOLDEN_{name.upper()}_H\n#define GOLDEN_{name.upper()}_H\n\n#include <stdint.h>\n\n"
+           f"#define GOLDEN_N {n}\n#define GOLDEN_N_IN {qm['n_inputs']}\n#define GOLDEN_N_ACT {qm['n_actions']}\n"
+           f"#define GOLDEN_N_HIDDEN {len(qm['hidden'])}\n#define GOLDEN_N_REAL {info['n_real']}\n"
+           f"#define GOLDEN_Q_TOL {tol:.9g}\n"]
+    out.append(c_array("float", "golden_x", [c_float(v) for v in x.ravel()], 6))  # [GOLDEN_N * GOLDEN_N_IN]
+    out.append(c_array("int8_t" if qm["in_bits"] == 8 else "int16_t", "golden_q_in", io["q_in"], 24))
+    for k, h in enumerate(io["hidden"]):
+        out.append(f"#define GOLDEN_H{k} {h.shape[1]}\n")
+        out.append(c_array("int8_t", f"golden_h{k}", h, 32))
+    out.append(c_array("int32_t", "golden_adv", [c_i32(v) for v in io["adv"].ravel()], 10))
+    out.append(c_array("int32_t", "golden_value", [c_i32(v) for v in io["value"]], 10))
+    out.append(c_array("uint32_t", "golden_int_action", [f"{int(v)}u" for v in io["action"]], 16))
+    out.append(c_array("uint32_t", "golden_float_action", [f"{int(v)}u" for v in float_action], 16))
+    out.append(c_array("float", "golden_float_q", [c_float(v) for v in float_q.ravel()], 6))
+    out.append(c_array("uint8_t", "golden_check_action", [f"{int(v)}" for v in check_action], 32))
+    out.append(f"\n#endif\n")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("".join(out))
+
+
+def report(tag: str, ag: dict[str, float]) -> None:
+    print(f"{tag}: n={ag['states']}, same greedy action {100 * ag['agree']:.2f}%, mean |Q err| "
+          f"{ag['mean_abs_q_err']:.4g} (at the float action {ag['mean_abs_q_err_greedy']:.4g}; max |Q| "
+          f"{ag['max_abs_q']:.4g}); mean regret Q_f(a_f) - Q_f(a_int) {ag['regret']:.3g}; median top-2 gap "
+          f"{ag['median_gap']:.3g}; on the {100 * ag['frac_clear']:.1f}% of states with gap > 1% of max|Q|: "
+          f"{100 * ag['agree_clear']:.2f}%")
+
+
+def load_meta(policy: Path) -> dict[str, Any]:
+    """Training args (deadline, layout, scenario) from provenance.json or checkpoint.pt beside the policy."""
+    _, meta = load_policy(policy)
+    if meta and isinstance(meta.get("feature_layout"), dict):
+        wc = meta.get("world_config")
+        dl = 100.0
+        if isinstance(wc, dict):
+            dl = float(wc.get("deadline_s", dl))
+        return {"layout": meta["feature_layout"]["name"], "deadline": dl,
+                "scenario": str(REPO_ROOT / meta["scenario"]["path"])}
+    ck = policy.parent / "checkpoint.pt"
+    if ck.is_file():
+        a = torch.load(ck, map_location="cpu", weights_only=False).get("args", {})
+        return {"layout": a.get("layout", "base"), "deadline": float(a.get("deadline", 100.0)),
+                "scenario": a.get("scenario", str(DEFAULT_SCENARIO))}
+    return {"layout": "base", "deadline": 100.0, "scenario": str(DEFAULT_SCENARIO)}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--policy", required=True, type=Path)
+    ap.add_argument("--name", required=True)
+    ap.add_argument("--calib-states", type=int, default=4000)
+    ap.add_argument("--calib-episodes", type=int, default=32, help="per jammer case")
+    ap.add_argument("--in-bits", type=int, choices=(8, 16), default=8)
+    ap.add_argument("--no-bias-correction", action="store_true")
+    ap.add_argument("--out", type=Path, default=None, help="default libuavjam/policies/<name>.h")
+    ap.add_argument("--golden", type=Path, default=None, help="write golden vectors here (C header)")
+    ap.add_argument("--golden-n", type=int, default=40)
+    ap.add_argument("--agreement", type=int, default=0,
+                    help="also report int vs float agreement on this many rollout states of world seed 1000")
+    args = ap.parse_args(argv)
+    torch.set_num_threads(1)
+
+    with tempfile.TemporaryDirectory() as td:  # one snapshot: the file may be rewritten by a training run
+        snap = Path(td) / "policy.pt"
+        shutil.copyfile(args.policy, snap)
+        sha = prov.sha256_file(snap)
+        net, _ = load_policy(snap)
+    meta = load_meta(args.policy)
+    scenario = Path(meta["scenario"])
+    layout = prov.layout_record(meta["layout"])
+    if layout["size"] != net.obs_size:
+        raise SystemExit(f"policy has {net.obs_size} inputs, layout {layout['name']} has {layout['size']}")
+    cfgs = world_configs(meta, scenario)
+    calib = sample_states(net, args.calib_states, CALIB_SEED, cfgs, scenario, args.calib_episodes)
+    fm = fold(net)
+    qm = quantise(fm, calib, args.in_bits, not args.no_bias_correction)
+    try:
+        shown = str(args.policy.resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        shown = str(args.policy)
+    cmd = "python -m training.export " + " ".join(shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
+    info = {"policy": shown, "sha256": sha, "scenario": prov.scenario_record(scenario), "layout": layout,
+            "command": cmd, "calib": f"{calib.shape[0]} states of greedy rollouts, world seed {CALIB_SEED}, "
+            f"{args.calib_episodes} episodes without jammer + {args.calib_episodes} with a continuous jammer at (0,0), "
+            f"deadline {meta['deadline']} s"}
+    out = args.out or (REPO_ROOT / "libuavjam" / "policies" / f"{args.name}.h")
+    write_header(out, qm, args.name, info)
+    print(f"wrote {out}")
+    report("calibration states", agreement(net, qm, calib))
+    if args.golden:
+        # 20 random calibration states and the 20 of clearest decision (largest top-2 gap of the
+        # float Q), then 4 synthetic vectors (saturation, zeros).
+        rng = np.random.default_rng(7)
+        qc = torch_q(net, calib)
+        srt = np.sort(qc, axis=1)
+        gap = srt[:, -1] - srt[:, -2]
+        tol = 0.01 * float(np.abs(qc).max())
+        half = args.golden_n // 2
+        rand = rng.choice(calib.shape[0], size=min(half, calib.shape[0]), replace=False)
+        clear = np.argsort(-gap)[~np.isin(np.argsort(-gap), rand)][:args.golden_n - half]
+        pick = calib[np.concatenate([np.sort(rand), clear])]
+        extra = np.stack([np.zeros(net.obs_size, np.float32), pick[0] * np.float32(3.0), -pick[1],
+                          np.full(net.obs_size, 1e6, np.float32)])
+        gx = np.concatenate([pick, extra]).astype(np.float32)
+        qg = torch_q(net, gx)
+        sg = np.sort(qg, axis=1)
+        check = np.concatenate([(sg[:len(pick), -1] - sg[:len(pick), -2]) > tol, np.zeros(len(extra), bool)])
+        info["golden"] = (f"{len(rand)} random calibration states, the {len(clear)} of largest top-2 gap of the "
+                          f"float Q, then 4 synthetic: zeros, 3 x state 0, -state 1, all 1e6")
+        info["n_real"] = len(pick)
+        write_golden(args.golden, qm, gx, qg, check, tol, args.name, info)
+        print(f"wrote {args.golden} ({int(check.sum())} of {len(gx)} vectors with a top-2 gap > {tol:.4g})")
+    if args.agreement:
+        n_ep = max(8, args.agreement // 150)
+        xs = sample_states(net, args.agreement, prov.EVAL_SEED_DEFAULT, cfgs, scenario, n_ep)
+        report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", agreement(net, qm, xs))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
