@@ -44,7 +44,7 @@ ALLOWED_UNDEF := memcpy memset memmove
 
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: policy-record train-none paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: export policy-record train-none paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -145,6 +145,11 @@ train-none: deps world-release ## Train the no-defence D3QN policy (30 min, one 
 	$(PY) -m training.train --defence none --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s 1800 \
 	  --eps-decay-steps 400000 --eval-every 100000 --reward-scale 0.1 --n-step 3 --target-sync 2000 \
 	  --replay-ratio 0.0625 --out training/runs/none_d100_s$(SEED)
+
+POLICY ?= training/policies/none_d100/policy.pt
+NAME ?= test_q8
+export: deps all world-release ## Int8 C header libuavjam/policies/$(NAME).h (+ golden vectors) from POLICY; default: the test fixture
+	$(PY) -m training.export --policy $(POLICY) --name $(NAME) --golden tests/data/golden_$(NAME).h --agreement 100000
 
 ##@ Install
 install: all ## Install headers, libuavjam.a/.so and uavjam.pc under PREFIX (default /usr/local)

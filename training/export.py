@@ -153,9 +153,15 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
     s_in = 1.0 / in_scale_inv.astype(np.float64)  # the scale C applies, exactly
     hs, _, _ = float_forward(fm, calib)
 
-    def qweights(w: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+    def qweights(w: npt.NDArray[np.float64], b: npt.NDArray[np.float64],
+                 s_out: float) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+        # Per-channel scale: max|w| / 127, but never so small that the bias would need more than
+        # 2^29 accumulator units (a channel whose folded weights are ~0 but whose bias is not, e.g.
+        # a near-constant unit after batch-norm folding); 2^29 leaves room for the 149 x 127 x 127 sum.
         m = np.abs(w).max(axis=1)
-        sw = np.where(m > 0, m / Q8, 1.0)
+        # Also at least s_out * 2^-29, so the requantisation multiplier stays representable (shift <= 62)
+        # for a channel whose weights decayed to ~0 (its weights then quantise to 0: a constant unit).
+        sw = np.maximum(np.where(m > 0, m / Q8, 1.0), np.maximum(np.abs(b) / 2.0**29, s_out * 2.0**-29))
         return np.clip(rnd_half_away(w / sw[:, None]), -Q8, Q8), sw
 
     def qbias(b: npt.NDArray[np.float64], s_acc: npt.NDArray[np.float64], n_in: int, qx: int) -> npt.NDArray[np.int64]:
@@ -179,19 +185,20 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
     for k, (w, b) in enumerate(fm["hidden"]):
         col = s_in[None, :] if s_prev is None else s_prev
         w_eff = w * col
-        wq, sw = qweights(w_eff)
+        hmax = float(hs[k].max())
+        s_out = hmax / Q8 if hmax > 0 else 1.0
+        wq, sw = qweights(w_eff, b, s_out)
         s_acc = sw
         b = bias_corr(w, b, wq, sw, col, ins[k])
         bq = qbias(b, s_acc, w.shape[1], qx)
-        hmax = float(hs[k].max())
-        s_out = hmax / Q8 if hmax > 0 else 1.0
         ms = [quant_mult(float(sa / s_out)) for sa in s_acc]
         layers.append({"w": wq, "b": bq, "mult": np.array([m for m, _ in ms], np.int64),
                        "shift": np.array([s for _, s in ms], np.int64), "s_out": s_out})
         s_prev, qx = s_out, Q8
 
     def head(w: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> tuple[dict[str, Any], float]:
-        wq, sw = qweights(w * s_prev)
+        m = np.abs(w * s_prev).max(axis=1)
+        wq, sw = qweights(w * s_prev, b, float(np.where(m > 0, m / Q8, 1.0).min()) * 2.0**-8)
         s_acc = sw  # w * s_prev already carries the input scale
         b = bias_corr(w, b, wq, sw, s_prev, hs[-1])
         s_common = float(s_acc.min())
