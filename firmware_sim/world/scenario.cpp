@@ -48,6 +48,11 @@ struct Reader {
     }
     return v;
   }
+  bool boolean(const std::string& f) const {
+    const json& j = at(f);
+    if (!j.is_boolean()) throw std::runtime_error("scenario " + path + ": field '" + f + "' is not true/false");
+    return j.get<bool>();
+  }
   std::array<float, 2> vec2(const json& j, const std::string& f) const {
     if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
       throw std::runtime_error("scenario " + path + ": field '" + f + "' is not a pair of numbers");
@@ -98,17 +103,9 @@ Scenario load_scenario(const std::string& path) {
   s.name = name.get<std::string>();
   s.version = r.integer("version", 1, 1000000);
   s.area = r.rect("area_m");
-  {
-    const json& b = r.at("area_outside_is_no_fly");
-    if (!b.is_boolean()) throw std::runtime_error("scenario " + path + ": field 'area_outside_is_no_fly' is not true/false");
-    s.area_outside_is_no_fly = b.get<bool>();
-  }
+  s.area_outside_is_no_fly = r.boolean("area_outside_is_no_fly");
   s.collision_tolerance_m = r.num("collision_tolerance_m", 0.0f, 1.0f);
-  {
-    const json& b = r.at("reward.goal_on_time_only");
-    if (!b.is_boolean()) throw std::runtime_error("scenario " + path + ": field 'reward.goal_on_time_only' is not true/false");
-    s.goal_reward_on_time_only = b.get<bool>();
-  }
+  s.goal_reward_on_time_only = r.boolean("reward.goal_on_time_only");
   const json& nfz = r.at("no_fly_zones_m");
   if (!nfz.is_array()) throw std::runtime_error("scenario " + path + ": field 'no_fly_zones_m' is not a list");
   for (size_t i = 0; i < nfz.size(); ++i) s.nfz.push_back(r.rect(nfz[i], "no_fly_zones_m[" + std::to_string(i) + "]"));
