@@ -42,9 +42,12 @@ LDFLAGS_release :=
 # Symbols the library may take from outside: compiler-emitted memory helpers only.
 ALLOWED_UNDEF := memcpy memset memmove
 
+# Parts of the build kept in mk/*.mk (included at the end) add to these:
+TEST_EXTRA_BUILD :=  # targets that make test builds first
+TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ suites
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: export policy-record train-none paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -116,8 +119,8 @@ $(VENV)/.deps-stamp: requirements.txt
 
 ##@ Test
 test: deps ## Set up, build both variants, run every CMocka and C++ suite (release + ASan/UBSan) and pytest; prints 'N passed, N failed'
-	@$(MAKE) --no-print-directory all lib-asan world-release tests-release tests-asan
-	@bash tools/run_tests.sh $(BUILD) $(PY) $(foreach v,release asan,$(addprefix $(BUILD)/$(v)/tests/,$(TEST_NAMES) $(WTEST_NAMES)))
+	@$(MAKE) --no-print-directory all lib-asan world-release tests-release tests-asan $(TEST_EXTRA_BUILD)
+	@bash tools/run_tests.sh $(BUILD) $(PY) $(foreach v,release asan,$(addprefix $(BUILD)/$(v)/tests/,$(TEST_NAMES) $(WTEST_NAMES))) $(TEST_EXTRA_BINS)
 
 ##@ Run
 demo: deps all ## Reliable-transmission-region maps (paper Figs. 2 and 4) from the C channel model
@@ -141,10 +144,17 @@ policy-record: deps all world-release ## Per-episode record of the committed pol
 	  --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_none_d100_jam00_seed1000_200.csv
 
 SEED ?= 1
+TRAIN_COMMON = --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s $(TRAIN_WALL_S) \
+  --eps-decay-steps 400000 --eval-every 100000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625
+TRAIN_WALL_S ?= 1800
 train-none: deps world-release ## Train the no-defence D3QN policy (30 min, one core) into training/runs/none_d100_s$(SEED)
-	$(PY) -m training.train --defence none --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s 1800 \
-	  --eps-decay-steps 400000 --eval-every 100000 --reward-scale 0.1 --n-step 3 --target-sync 2000 \
-	  --replay-ratio 0.0625 --out training/runs/none_d100_s$(SEED)
+	$(PY) -m training.train --defence none $(TRAIN_COMMON) --out training/runs/none_d100_s$(SEED)
+
+train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W jammer at (0,0) in training; 30 min) into training/runs/vj_d100_s$(SEED)
+	$(PY) -m training.train --defence vj $(TRAIN_COMMON) --out training/runs/vj_d100_s$(SEED)
+
+train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; 30 min) into training/runs/hst_d100_s$(SEED)
+	$(PY) -m training.train --defence hst $(TRAIN_COMMON) --out training/runs/hst_d100_s$(SEED)
 
 POLICY ?= training/policies/none_d100/policy.pt
 NAME ?= test_q8
@@ -165,3 +175,6 @@ clean: ## Remove build/ (keeps the venv)
 
 help: ## Show this help
 	@awk 'BEGIN {FS = ":.*##"} /^##@/ {printf "\n%s\n", substr($$0, 5)} /^[a-zA-Z_-]+:.*##/ {printf "  %-14s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
+
+# Sub-makefiles (LCM, policies, ...): each adds its targets and appends to the variables above.
+include $(sort $(wildcard mk/*.mk))
