@@ -1,0 +1,80 @@
+"""training.onnx_export: the committed policy exported to ONNX decides like PyTorch under
+onnxruntime (issue 7 tolerances), carries its provenance, and a tampered file is caught."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+import onnx
+import pytest
+from onnx import numpy_helper
+
+from training import provenance as prov
+from training.onnx_export import OUTPUTS, check_onnx, check_states, export_policy, metadata, ort_session
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+POLICY = REPO_ROOT / "training" / "policies" / "none_d100" / "policy.pt"
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("onnx") / "none_d100.onnx"
+    export_policy(POLICY, out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def states() -> npt.NDArray[np.float32]:
+    """About 600 rollout states, half without a jammer and half with one at (0, 0)."""
+    parts = check_states(POLICY, 600, episodes=4, seed=prov.EVAL_SEED_DEFAULT)
+    assert all(len(x) >= 200 for x in parts.values())
+    return np.concatenate(list(parts.values()))
+
+
+def test_onnx_matches_pytorch(exported: Path, states: npt.NDArray[np.float32]) -> None:
+    r = check_onnx(POLICY, exported, states)
+    assert r["within_tol"], r
+    assert r["action_agreement"] == 1.0, r
+    assert r["sha256_match"] and r["ok"], r
+
+
+def test_dynamic_batch_and_outputs(exported: Path, states: npt.NDArray[np.float32]) -> None:
+    sess = ort_session(exported)
+    assert [i.name for i in sess.get_inputs()] == ["obs"]
+    assert [o.name for o in sess.get_outputs()] == list(OUTPUTS)
+    for b in (1, 7):
+        q, v = sess.run(list(OUTPUTS), {"obs": states[:b]})
+        assert q.shape == (b, 37) and v.shape == (b,)
+
+
+def test_provenance_metadata(exported: Path) -> None:
+    md = metadata(exported)
+    assert md["generator"] == "training/onnx_export.py"
+    assert md["source_policy"] == "training/policies/none_d100/policy.pt"
+    assert md["source_policy_sha256"] == prov.sha256_file(POLICY)
+    assert md["layout_name"] == "base" and md["layout_hash"] == prov.layout_record("base")["hash"]
+    assert md["scenario_fnv1a32"].startswith("0x") and len(md["scenario_sha256"]) == 64
+
+
+def test_tampered_weight_is_detected(exported: Path, states: npt.NDArray[np.float32], tmp_path: Path) -> None:
+    model = onnx.load(str(exported))
+    init = next(t for t in model.graph.initializer if t.name.endswith("advantage.weight"))
+    w = numpy_helper.to_array(init).copy()
+    w[3, 5] += 0.05 * float(np.abs(w).max())  # one weight of one action, 5% of the largest
+    init.CopyFrom(numpy_helper.from_array(w, init.name))
+    bad = tmp_path / "tampered.onnx"
+    onnx.save(model, str(bad))
+    r = check_onnx(POLICY, bad, states)
+    assert not r["within_tol"] and not r["ok"], r
+
+
+def test_tampered_provenance_is_detected(exported: Path, states: npt.NDArray[np.float32], tmp_path: Path) -> None:
+    model = onnx.load(str(exported))
+    for p in model.metadata_props:
+        if p.key == "source_policy_sha256":
+            p.value = "0" * 64
+    bad = tmp_path / "wrong_sha.onnx"
+    onnx.save(model, str(bad))
+    r = check_onnx(POLICY, bad, states[:50])
+    assert r["within_tol"] and not r["sha256_match"] and not r["ok"], r
