@@ -21,8 +21,8 @@ a warm-up, with the garbage collector off:
         node, so this is an upper bound of the unprofiled kernel time at 1 us resolution;
       - identity subtraction: an identity-like model with the same input and output names,
         shapes and dtypes (q = obs[:, :n_actions], value = obs[:, 0]: a Slice and a Gather)
-        timed in the same loop, interleaved call by call with the full model so load drifts hit
-        both alike; compute = median(full) - median(identity).
+        timed in the same loop, interleaved call by call with the full models so load drifts hit
+        all alike; compute = median(full) - median(identity) (p10/p90: differences of the quantiles).
 
 `--c-json FILE` ({"int": {"instructions": N, "ns_median": X}, "float": {...}}, from
 tools/bench_step.c) adds the C paths to one table with every row's ratio to the int C path.
@@ -167,9 +167,13 @@ def load_record() -> dict[str, Any]:
             "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 
 
-def run_bench(policy: Path, onnx_path: Path, states: npt.NDArray[np.float32], calls: int, warmup: int,
+def run_bench(policy: Path, models: dict[str, Path], states: npt.NDArray[np.float32], calls: int, warmup: int,
               prof_runs: int) -> dict[str, Any]:
-    """All Python-side figures on `states` (ns per decision at batch 1)."""
+    """All Python-side figures on `states` (ns per decision at batch 1).
+
+    models: variant name ("bn", "folded") -> ONNX file; each is timed interleaved with the
+    identity-like model, and profiled.
+    """
     torch.set_num_threads(1)
     net, _ = load_policy(policy)
     net.eval()
@@ -178,30 +182,38 @@ def run_bench(policy: Path, onnx_path: Path, states: npt.NDArray[np.float32], ca
     feeds = [{INPUT: x} for x in xs]
     with torch.no_grad():
         (pt,) = time_interleaved([net], [ts], calls, warmup)
+    res: dict[str, Any] = {"pytorch": stats_ns(pt)}
     with tempfile.TemporaryDirectory() as td:
         tmp = Path(td)
         ident = tmp / "identity.onnx"
         onnx.save(identity_model(net.obs_size, net.n_actions), str(ident))
-        full_s, id_s = ort_session(onnx_path), ort_session(ident)
-        full, idt = time_interleaved([lambda f: full_s.run(None, f), lambda f: id_s.run(None, f)],
-                                     [feeds, feeds], calls, warmup)
-        prof = profile_runs(onnx_path, feeds, prof_runs, warmup, tmp)
-        prof_id = profile_runs(ident, feeds, prof_runs, warmup, tmp)
-    f, i = stats_ns(full), stats_ns(idt)
-    sub = {"median": f["median"] - i["median"], "p10": f["p10"] - i["p10"], "p90": f["p90"] - i["p90"],
-           "mean": f["mean"] - i["mean"], "n": f["n"]}
-    return {"pytorch": stats_ns(pt), "ort_full": f, "ort_identity": i, "ort_compute_identity_sub": sub,
-            "ort_profile_node_sum": prof["node_sum"], "ort_profile_model_run": prof["model_run"],
-            "ort_identity_profile_node_sum": prof_id["node_sum"], "timer_overhead_ns": timer_overhead_ns()}
+        sessions = [ort_session(p) for p in (*models.values(), ident)]
+        fns = [(lambda f, s=s: s.run(None, f)) for s in sessions]
+        times = time_interleaved(fns, [feeds] * len(fns), calls, warmup)
+        idt = stats_ns(times[-1])
+        res["ort_identity"] = idt
+        for (name, path), t in zip(models.items(), times):
+            f = stats_ns(t)
+            res[f"ort_full_{name}"] = f
+            res[f"ort_compute_identity_sub_{name}"] = {k: f[k] - idt[k] for k in ("median", "p10", "p90", "mean")}
+            prof = profile_runs(path, feeds, prof_runs, warmup, tmp)
+            res[f"ort_profile_node_sum_{name}"] = prof["node_sum"]
+            res[f"ort_profile_model_run_{name}"] = prof["model_run"]
+        res["ort_identity_profile_node_sum"] = profile_runs(ident, feeds, prof_runs, warmup, tmp)["node_sum"]
+    res["timer_overhead_ns"] = timer_overhead_ns()
+    return res
 
 
-ROWS = (  # key, label
+ROWS = (  # key, label; "bn": BatchNormalization nodes as exported, "folded": batch-norm folded into Gemm
     ("pytorch", "PyTorch forward (no_grad, 1 thread, batch 1)"),
-    ("ort_full", "onnxruntime session.run (1 thread, batch 1)"),
+    ("ort_full_bn", "onnxruntime session.run (1 thread, batch 1)"),
+    ("ort_full_folded", "onnxruntime session.run, BN folded"),
     ("ort_identity", "onnxruntime identity-like model session.run (call overhead)"),
-    ("ort_compute_identity_sub", "onnxruntime compute = full - identity"),
-    ("ort_profile_node_sum", "onnxruntime compute, profiler: sum of node times"),
-    ("ort_profile_model_run", "onnxruntime, profiler: model_run"),
+    ("ort_compute_identity_sub_bn", "onnxruntime compute = full - identity"),
+    ("ort_compute_identity_sub_folded", "onnxruntime compute = full - identity, BN folded"),
+    ("ort_profile_node_sum_bn", "onnxruntime compute, profiler: sum of node times"),
+    ("ort_profile_node_sum_folded", "onnxruntime compute, profiler: sum of node times, BN folded"),
+    ("ort_profile_model_run_bn", "onnxruntime, profiler: model_run"),
 )
 
 
@@ -209,10 +221,11 @@ def table(res: dict[str, Any], c: dict[str, Any] | None) -> tuple[str, list[dict
     """Markdown table and its rows; with C figures, a ratio column against the int C path."""
     rows: list[dict[str, Any]] = []
     if c is not None:
-        for k, label in (("int", "C int8 path, uavjam_step (bench_step.c)"),
-                         ("float", "C float32 path, uavjam_step (bench_step.c)")):
+        for k, label in (("int", "C int8 path, one decision (bench_step.c)"),
+                         ("float", "C float32 path, one decision (bench_step.c)")):
             rows.append({"key": f"c_{k}", "what": label, "median_ns": float(c[k]["ns_median"]),
-                         "p10_ns": None, "p90_ns": None, "instructions": int(c[k]["instructions"])})
+                         "p10_ns": c[k].get("ns_p10"), "p90_ns": c[k].get("ns_p90"),
+                         "instructions": int(c[k]["instructions"])})
     for k, label in ROWS:
         s = res[k]
         rows.append({"key": k, "what": label, "median_ns": s["median"], "p10_ns": s["p10"], "p90_ns": s["p90"],
@@ -252,15 +265,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.sched_setaffinity(0, {args.cpu})
     load0 = load_record()
     with tempfile.TemporaryDirectory() as td:
-        onnx_path = args.onnx or Path(td) / "policy.onnx"
+        models = {"bn": args.onnx or Path(td) / "policy.onnx", "folded": Path(td) / "policy_folded.onnx"}
         if args.onnx is None:
-            export_policy(args.policy, onnx_path)
+            export_policy(args.policy, models["bn"])
+        export_policy(args.policy, models["folded"], fold_bn=True)
         states = load_states(args.policy, args.states, args.seed)
-        chk = check_onnx(args.policy, onnx_path, states)
-        if not chk["ok"]:
+        chk = {name: check_onnx(args.policy, path, states) for name, path in models.items()}
+        if not all(c["ok"] for c in chk.values()):
             print(f"ONNX export does not match PyTorch: {chk}", file=sys.stderr)
             return 1
-        res = run_bench(args.policy, onnx_path, states, args.calls, args.warmup, args.profile_runs)
+        res = run_bench(args.policy, models, states, args.calls, args.warmup, args.profile_runs)
     c = json.loads(args.c_json.read_text()) if args.c_json else None
     md, rows = table(res, c)
     load1 = load_record()

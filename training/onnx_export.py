@@ -2,11 +2,12 @@
 
 Usage:
   python -m training.onnx_export --policy training/policies/none_d100/policy.pt \
-      --out build/onnx/none_d100.onnx [--check-states 4000] [--check-episodes 24] [--seed 1000]
+      --out build/onnx/none_d100.onnx [--fold-bn] [--check-states 4000] [--check-episodes 24] [--seed 1000]
 
 The exported graph is the eval-mode QNetwork (batch-norm with its running statistics, as
-when acting): input `obs` float32 (B, obs_size), outputs `q` float32 (B, n_actions) =
-V + A - mean(A) and `value` float32 (B,) = V; the batch axis is dynamic. Opset 17.
+when acting; with --fold-bn, folded into the Linear layers instead): input `obs` float32
+(B, obs_size), outputs `q` float32 (B, n_actions) = V + A - mean(A) and `value` float32 (B,)
+= V; the batch axis is dynamic. Opset 17.
 
 Exporter: torch's TorchScript-based exporter (`dynamo=False`). torch 2.15's default
 (dynamo) exporter needs onnxscript, which is not in requirements.txt; the legacy exporter
@@ -68,6 +69,36 @@ class _OnnxHead(nn.Module):
         return v + a - a.mean(dim=1, keepdim=True), v.squeeze(1)
 
 
+class _FoldedHead(nn.Module):
+    """The same function with each batch-norm folded into its Linear (eval statistics).
+
+    W' = W g / sqrt(var + eps) per output row, b' = (b - mean) g / sqrt(var + eps) + beta,
+    computed in float64 and stored in float32 (the deployment form; onnxruntime 1.32 does not
+    fuse a BatchNormalization that follows a Gemm by itself).
+    """
+
+    def __init__(self, net: QNetwork) -> None:
+        super().__init__()
+        if not net.dueling:
+            raise ValueError("ONNX export is defined for the dueling (d3qn) head")
+        mods, layers = list(net.body), []
+        for lin, bn in zip(mods[0::3], mods[1::3]):
+            assert isinstance(lin, nn.Linear) and isinstance(bn, nn.BatchNorm1d)
+            s = bn.weight.double() / torch.sqrt(bn.running_var.double() + bn.eps)
+            f = nn.Linear(lin.in_features, lin.out_features)
+            with torch.no_grad():
+                f.weight.copy_((lin.weight.double() * s[:, None]).float())
+                f.bias.copy_(((lin.bias.double() - bn.running_mean.double()) * s + bn.bias.double()).float())
+            layers += [f, nn.ReLU()]
+        self.body = nn.Sequential(*layers)
+        self.value, self.advantage = net.value, net.advantage
+
+    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        h = self.body(obs)
+        v, a = self.value(h), self.advantage(h)
+        return v + a - a.mean(dim=1, keepdim=True), v.squeeze(1)
+
+
 def _shown(path: Path) -> str:
     """Path relative to the repository root when inside it."""
     try:
@@ -88,19 +119,25 @@ def provenance_props(policy: Path, sha256: str) -> dict[str, str]:
             "opset": str(OPSET), "outputs": "q (B, n_actions) = V + A - mean(A); value (B,) = V"}
 
 
-def export_onnx(net: QNetwork, out: Path, props: dict[str, str]) -> onnx.ModelProto:
-    """Write the eval-mode network to `out` (dynamic batch), with `props` as metadata; checked."""
+def export_onnx(net: QNetwork, out: Path, props: dict[str, str], fold_bn: bool = False) -> onnx.ModelProto:
+    """Write the eval-mode network to `out` (dynamic batch), with `props` as metadata; checked.
+
+    fold_bn: batch-norm folded into the Linear layers (no BatchNormalization nodes).
+    """
     net.eval()
     out.parent.mkdir(parents=True, exist_ok=True)
     dummy = torch.zeros(1, net.obs_size, dtype=torch.float32)
     axes = {INPUT: {0: "batch"}, **{o: {0: "batch"} for o in OUTPUTS}}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the legacy exporter's deprecation notices
-        torch.onnx.export(_OnnxHead(net).eval(), (dummy,), str(out), input_names=[INPUT],
+        module = _FoldedHead(net) if fold_bn else _OnnxHead(net)
+        torch.onnx.export(module.eval(), (dummy,), str(out), input_names=[INPUT],
                           output_names=list(OUTPUTS), dynamic_axes=axes, opset_version=OPSET,
                           dynamo=False, do_constant_folding=True)
     model = onnx.load(str(out))
     del model.metadata_props[:]
+    props = {**props, "batchnorm": "folded into Gemm (float64 fold, float32 weights)" if fold_bn
+             else "BatchNormalization nodes, inference mode (running statistics)"}
     for k, v in props.items():
         model.metadata_props.add(key=k, value=v)
     model.producer_name, model.doc_string = GENERATOR, f"D3QN policy {props.get('source_policy', '')}"
@@ -114,14 +151,14 @@ def export_onnx(net: QNetwork, out: Path, props: dict[str, str]) -> onnx.ModelPr
     return model
 
 
-def export_policy(policy: Path, out: Path) -> onnx.ModelProto:
+def export_policy(policy: Path, out: Path, fold_bn: bool = False) -> onnx.ModelProto:
     """Export policy.pt (snapshotted first: a training run may rewrite it) to `out`."""
     with tempfile.TemporaryDirectory() as td:
         snap = Path(td) / "policy.pt"
         shutil.copyfile(policy, snap)
         sha = prov.sha256_file(snap)
         net, _ = load_policy(snap)
-    return export_onnx(net, out, provenance_props(policy, sha))
+    return export_onnx(net, out, provenance_props(policy, sha), fold_bn)
 
 
 def metadata(onnx_path: Path) -> dict[str, str]:
@@ -129,13 +166,14 @@ def metadata(onnx_path: Path) -> dict[str, str]:
     return {p.key: p.value for p in onnx.load(str(onnx_path), load_external_data=False).metadata_props}
 
 
-def ort_session(onnx_path: Path | str, profile: bool = False) -> ort.InferenceSession:
-    """onnxruntime CPU session, one intra-op and one inter-op thread, sequential execution."""
+def ort_session(onnx_path: Path | str | bytes, profile: bool = False) -> ort.InferenceSession:
+    """onnxruntime CPU session (file or serialised model), one intra-op and one inter-op thread, sequential."""
     so = ort.SessionOptions()
     so.intra_op_num_threads, so.inter_op_num_threads = 1, 1
     so.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
     so.enable_profiling = profile
-    return ort.InferenceSession(str(onnx_path), sess_options=so, providers=["CPUExecutionProvider"])
+    model = onnx_path if isinstance(onnx_path, bytes) else str(onnx_path)
+    return ort.InferenceSession(model, sess_options=so, providers=["CPUExecutionProvider"])
 
 
 @torch.no_grad()
@@ -209,13 +247,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m training.onnx_export", description=__doc__.split("\n")[0])
     ap.add_argument("--policy", required=True, type=Path)
     ap.add_argument("--out", required=True, type=Path)
+    ap.add_argument("--fold-bn", action="store_true", help="fold batch-norm into the Linear layers")
     ap.add_argument("--check-states", type=int, default=4000, help="rollout states to check (0: no check)")
     ap.add_argument("--check-episodes", type=int, default=24, help="episodes per jammer case")
     ap.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT, help="world seed of the rollouts")
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    model = export_policy(args.policy, args.out)
+    model = export_policy(args.policy, args.out, args.fold_bn)
     print(f"wrote {args.out} (opset {OPSET}, {len(model.graph.node)} nodes, "
           f"{args.out.stat().st_size / 1024:.1f} KiB)")
     if args.check_states <= 0:

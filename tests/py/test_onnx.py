@@ -78,3 +78,30 @@ def test_tampered_provenance_is_detected(exported: Path, states: npt.NDArray[np.
     onnx.save(model, str(bad))
     r = check_onnx(POLICY, bad, states[:50])
     assert r["within_tol"] and not r["sha256_match"] and not r["ok"], r
+
+
+def test_folded_export_matches_and_has_no_batchnorm(states: npt.NDArray[np.float32], tmp_path: Path) -> None:
+    out = tmp_path / "folded.onnx"
+    model = export_policy(POLICY, out, fold_bn=True)
+    assert not any(n.op_type == "BatchNormalization" for n in model.graph.node)
+    assert "folded" in metadata(out)["batchnorm"]
+    r = check_onnx(POLICY, out, states)
+    assert r["ok"] and r["action_agreement"] == 1.0, r
+
+
+def test_bench_helpers_identity_model_and_c_table(states: npt.NDArray[np.float32]) -> None:
+    from tools.bench_policy import ROWS, identity_model, parse_profile, table
+    sess = ort_session(identity_model(149, 37).SerializeToString())
+    q, v = sess.run(None, {"obs": states[:3]})
+    assert np.array_equal(q, states[:3, :37]) and np.array_equal(v, states[:3, 0])
+    ev = [{"cat": "Session", "name": "model_run", "ts": 0, "dur": 10},
+          {"cat": "Node", "name": "a_kernel_time", "ts": 1, "dur": 3}, {"cat": "Node", "name": "b", "ts": 5, "dur": 4},
+          {"cat": "Session", "name": "model_run", "ts": 20, "dur": 10},
+          {"cat": "Node", "name": "a_kernel_time", "ts": 21, "dur": 2}]
+    p = parse_profile(ev)
+    assert p["node_sum"]["n"] == 2 and p["node_sum"]["median"] == 4500.0  # ns
+    s = {"median": 2000.0, "p10": 1000.0, "p90": 3000.0, "mean": 2000.0, "n": 1}
+    c = {"int": {"instructions": 50000, "ns_median": 1000.0}, "float": {"instructions": 90000, "ns_median": 4000.0}}
+    md, rows = table({k: s for k, _ in ROWS}, c)
+    assert rows[0]["ratio_to_int_c"] == 1.0 and rows[1]["ratio_to_int_c"] == 4.0
+    assert all(r["ratio_to_int_c"] == 2.0 for r in rows[2:]) and "/ int C" in md
