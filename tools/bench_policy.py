@@ -17,8 +17,10 @@ a warm-up, with the garbage collector off:
   * onnxruntime compute time apart from the Python call overhead, two ways:
       - profiler: a second session with enable_profiling; per run, the sum of the "dur" of its
         Node events (microseconds as onnxruntime writes them, truncated per node), median over
-        runs; the enclosing model_run event is reported too. Profiling itself adds time per
-        node, so this is an upper bound of the unprofiled kernel time at 1 us resolution;
+        runs; the enclosing model_run event is reported too. Profiling itself adds time inside
+        each node's "dur" (it builds type/shape strings and sizes there), so this is an upper
+        bound of the unprofiled kernel time, at 1 us resolution per node; an estimate corrected
+        for it subtracts (nodes per run) x (the identity-like model's profiled time per node);
       - identity subtraction: an identity-like model with the same input and output names,
         shapes and dtypes (q = obs[:, :n_actions], value = obs[:, 0]: a Slice and a Gather)
         timed in the same loop, interleaved call by call with the full models so load drifts hit
@@ -139,13 +141,15 @@ def parse_profile(events: Sequence[dict[str, Any]], skip: int = 0) -> dict[str, 
                   key=lambda e: e["ts"])
     nodes = sorted((e for e in events if e.get("cat") == "Node"), key=lambda e: e["ts"])
     starts = np.array([r["ts"] for r in runs])
-    node_sum = np.zeros(len(runs))
+    node_sum, node_n = np.zeros(len(runs)), np.zeros(len(runs))
     for e in nodes:
         k = int(np.searchsorted(starts, e["ts"], side="right")) - 1
         if k >= 0 and e["ts"] <= runs[k]["ts"] + runs[k]["dur"]:
             node_sum[k] += e["dur"]
+            node_n[k] += 1
     run_dur = np.array([r["dur"] for r in runs], dtype=np.float64)
-    return {"node_sum": stats_ns(node_sum[skip:] * 1e3), "model_run": stats_ns(run_dur[skip:] * 1e3)}
+    return {"node_sum": stats_ns(node_sum[skip:] * 1e3), "model_run": stats_ns(run_dur[skip:] * 1e3),
+            "nodes_per_run": float(np.median(node_n[skip:])) if len(runs) > skip else 0.0}
 
 
 # ----------------------------------------------------------------------------- benchmark
@@ -199,7 +203,17 @@ def run_bench(policy: Path, models: dict[str, Path], states: npt.NDArray[np.floa
             prof = profile_runs(path, feeds, prof_runs, warmup, tmp)
             res[f"ort_profile_node_sum_{name}"] = prof["node_sum"]
             res[f"ort_profile_model_run_{name}"] = prof["model_run"]
-        res["ort_identity_profile_node_sum"] = profile_runs(ident, feeds, prof_runs, warmup, tmp)["node_sum"]
+            res[f"ort_profile_nodes_{name}"] = prof["nodes_per_run"]
+        pid = profile_runs(ident, feeds, prof_runs, warmup, tmp)
+        res["ort_identity_profile_node_sum"] = pid["node_sum"]
+        # The profiler's per-node bookkeeping (type/shape strings, sizes) falls inside each node's
+        # "dur": estimated as the identity-like model's profiled time per (near-empty) node.
+        per_node = pid["node_sum"]["median"] / max(pid["nodes_per_run"], 1.0)
+        res["ort_profile_per_node_overhead_ns"] = per_node
+        for name in models:
+            ns = res[f"ort_profile_node_sum_{name}"]
+            corr = per_node * res[f"ort_profile_nodes_{name}"]
+            res[f"ort_profile_corrected_{name}"] = {k: ns[k] - corr for k in ("median", "p10", "p90", "mean")}
     res["timer_overhead_ns"] = timer_overhead_ns()
     return res
 
@@ -213,6 +227,8 @@ ROWS = (  # key, label; "bn": BatchNormalization nodes as exported, "folded": ba
     ("ort_compute_identity_sub_folded", "onnxruntime compute = full - identity, BN folded"),
     ("ort_profile_node_sum_bn", "onnxruntime compute, profiler: sum of node times"),
     ("ort_profile_node_sum_folded", "onnxruntime compute, profiler: sum of node times, BN folded"),
+    ("ort_profile_corrected_bn", "onnxruntime compute, profiler less its per-node overhead (estimate)"),
+    ("ort_profile_corrected_folded", "onnxruntime compute, profiler less its per-node overhead, BN folded (estimate)"),
     ("ort_profile_model_run_bn", "onnxruntime, profiler: model_run"),
 )
 
@@ -282,7 +298,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"{args.warmup} warm-up, {args.profile_runs} profiled runs; load average {load0['loadavg'][0]:.2f} "
             f"before, {load1['loadavg'][0]:.2f} after ({load0['cpus']} CPUs, {load0['cpu_model']}); "
             f"timer overhead {res['timer_overhead_ns']:.0f} ns (not subtracted); identity-like model's own "
-            f"profiled node time {res['ort_identity_profile_node_sum']['median']:.0f} ns")
+            f"profiled node time {res['ort_identity_profile_node_sum']['median']:.0f} ns "
+            f"({res['ort_profile_per_node_overhead_ns']:.0f} ns per node; profiled nodes per run: "
+            f"{res['ort_profile_nodes_bn']:.0f} as exported, {res['ort_profile_nodes_folded']:.0f} folded); "
+            f"p10/p90 of the derived rows (full - identity, corrected profiler) are differences of quantiles; "
+            f"C rows: a whole decision (features, scheduling, forward pass), Python rows: the forward pass alone")
     print(md + "\n" + note)
     if args.json:
         rec = {"table_md": md, "rows": rows, "note": note, "python": res, "c": c, "onnx_check": chk,
