@@ -1,0 +1,67 @@
+# LCM: message types, onboard node, host simulator, replay, spy, demo, bench and tests
+# (firmware_sim/README.md). LCM 1.5.3 comes from PyPI into the venv (requirements.txt):
+# lcm-gen, liblcm, headers, lcm-logger, lcm-logplayer, lcm-spy and its jars.
+APT_PACKAGES += default-jdk-headless iproute2
+
+# Where pip put LCM (recursive: evaluated after `make deps` created the venv).
+LCM_SITE = $(firstword $(wildcard $(VENV)/lib/python3*/site-packages))
+LCM_BIN = $(LCM_SITE)/bin
+LCM_INC = -I$(LCM_SITE)/include
+LCM_LIBS = $(LCM_SITE)/lib/liblcm.so -Wl,-rpath,$(abspath $(LCM_SITE)/lib) -lpthread
+LCM_TYPES := $(sort $(wildcard firmware_sim/lcmtypes/*.lcm))
+LCM_GEN_DIR := $(BUILD)/lcm
+LCM_C_NAMES := $(patsubst firmware_sim/lcmtypes/%.lcm,ujlcm_%,$(LCM_TYPES))
+LCM_C_SRCS := $(addprefix $(LCM_GEN_DIR)/c/,$(addsuffix .c,$(LCM_C_NAMES)))
+LCM_STAMP := $(LCM_GEN_DIR)/.gen-stamp
+# C99 for the code that uses the C API of LCM; generated code gets no -Werror (not ours).
+WARN_LCM_C := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -Wshadow
+INC_LCM := $(INC) -Ilibuavjam/policies -I$(LCM_GEN_DIR)/c -Ifirmware_sim/node
+NODE_CORE_SRCS := firmware_sim/node/node_core.c firmware_sim/node/wire.c
+NODE_HDRS := $(wildcard firmware_sim/node/*.h)
+LCM_URL_TEST ?= udpm://239.255.76.67:7667?ttl=0
+LCM_POLICY ?= test_q8
+
+.PHONY: lcm-gen lcm-release lcm-asan spy spy-jar demo-lcm bench-lcm lcm-record lcm-test
+
+$(LCM_STAMP): $(LCM_TYPES) | $(VENV)/.deps-stamp
+	rm -rf $(LCM_GEN_DIR)/c $(LCM_GEN_DIR)/python $(LCM_GEN_DIR)/java && mkdir -p $(LCM_GEN_DIR)/c $(LCM_GEN_DIR)/python $(LCM_GEN_DIR)/java
+	$(LCM_BIN)/lcm-gen -c --c-cpath $(LCM_GEN_DIR)/c --c-hpath $(LCM_GEN_DIR)/c $(LCM_TYPES)
+	$(LCM_BIN)/lcm-gen -p --ppath $(LCM_GEN_DIR)/python $(LCM_TYPES)
+	$(LCM_BIN)/lcm-gen -j --jpath $(LCM_GEN_DIR)/java $(LCM_TYPES)
+	@touch $@
+$(LCM_C_SRCS): $(LCM_STAMP)
+lcm-gen: $(LCM_STAMP) ## Generate the C, Python and Java LCM types into build/lcm/
+
+define LCM_VARIANT_RULES
+$(BUILD)/$(1)/lcm/ujlcm_%.o: $(LCM_GEN_DIR)/c/ujlcm_%.c $(LCM_STAMP) | $(BUILD)/$(1)/lcm
+	$(CC) -std=c99 -D_POSIX_C_SOURCE=200809L -w $(OPT_$(1)) $(LCM_INC) -I$(LCM_GEN_DIR)/c -c $$< -o $$@
+
+$(BUILD)/$(1)/lcm/node_%.o: firmware_sim/node/node_%.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
+	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) -c $$< -o $$@
+
+$(BUILD)/$(1)/lcm/wire.o: firmware_sim/node/wire.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
+	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) -c $$< -o $$@
+
+$(BUILD)/$(1)/lcm/libujlcm.a: $(addprefix $(BUILD)/$(1)/lcm/,$(addsuffix .o,$(LCM_C_NAMES))) $(BUILD)/$(1)/lcm/node_core.o $(BUILD)/$(1)/lcm/wire.o
+	rm -f $$@ && $(AR) rcs $$@ $$^
+
+$(BUILD)/$(1)/uj_node: $(BUILD)/$(1)/lcm/node_main.o $(BUILD)/$(1)/lcm/libujlcm.a $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a
+	$(CC) $$(filter %.o %.a,$$^) $(LCM_LIBS) $(LDFLAGS_$(1)) -o $$@
+
+$(BUILD)/$(1)/lcm:
+	mkdir -p $$@
+endef
+$(foreach v,release asan,$(eval $(call LCM_VARIANT_RULES,$(v))))
+
+lcm-release: $(BUILD)/release/uj_node
+lcm-asan: $(BUILD)/asan/uj_node
+
+WORLD_OBJS_release = $(patsubst firmware_sim/world/%.cpp,$(BUILD)/release/world/%.o,$(WORLD_SRCS))
+$(BUILD)/release/uj_host: firmware_sim/host/host.cpp $(NODE_HDRS) $(WORLD_OBJS_release) $(BUILD)/release/lcm/libujlcm.a $(BUILD)/release/libujpolicies.a $(BUILD)/release/libuavjam.a
+	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_release) $(INC_WORLD) $(LCM_INC) -I$(LCM_GEN_DIR)/c -Ifirmware_sim/node $< \
+	  $(filter %.o %.a,$^) $(LCM_LIBS) -o $@
+lcm-release: $(BUILD)/release/uj_host
+
+$(BUILD)/release/lcm_replay: tools/lcm_replay.c $(NODE_HDRS) $(BUILD)/release/lcm/libujlcm.a $(BUILD)/release/libujpolicies.a $(BUILD)/release/libuavjam.a
+	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_release) $(LCM_INC) $(INC_LCM) $< $(filter %.a,$^) $(LCM_LIBS) -o $@
+lcm-release: $(BUILD)/release/lcm_replay
