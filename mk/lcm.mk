@@ -65,3 +65,24 @@ lcm-release: $(BUILD)/release/uj_host
 $(BUILD)/release/lcm_replay: tools/lcm_replay.c $(NODE_HDRS) $(BUILD)/release/lcm/libujlcm.a $(BUILD)/release/libujpolicies.a $(BUILD)/release/libuavjam.a
 	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_release) $(LCM_INC) $(INC_LCM) $< $(filter %.a,$^) $(LCM_LIBS) -o $@
 lcm-release: $(BUILD)/release/lcm_replay
+
+# Node logic without a network (release and ASan/UBSan).
+define LCM_TEST_RULES
+$(BUILD)/$(1)/tests/test_lcm_node_core: tests/lcm/test_node_core.c $(NODE_HDRS) $(BUILD)/$(1)/lcm/libujlcm.a $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
+	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) $$< $$(filter %.a,$$^) $(LCM_LIBS) $(LDFLAGS_$(1)) -o $$@
+endef
+$(foreach v,release asan,$(eval $(call LCM_TEST_RULES,$(v))))
+
+# make test: the node logic (release + ASan) and the network suite (tests/lcm/run_net.sh).
+lcm-test-build: $(BUILD)/release/uj_node $(BUILD)/release/uj_host $(BUILD)/release/lcm_replay $(BUILD)/asan/uj_node \
+  $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core
+.PHONY: lcm-test-build
+TEST_EXTRA_BUILD += lcm-test-build
+TEST_EXTRA_BINS += $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core tests/lcm/run_net.sh
+
+lcm-test: deps lcm-test-build ## LCM suites only: node logic (release, ASan) and the end-to-end network suite
+	@for t in $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core; do $$t | grep -v '^ok' ; done
+	bash tests/lcm/run_net.sh $(BUILD) $(PY)
+
+lcm-record: deps lcm-release ## Re-record the committed log tests/data/lcm_run.lcmlog (after a policy or library change)
+	bash tools/lcm_record.sh $(BUILD) tests/data/lcm_run.lcmlog --episodes 1 --first-episode 3 --jammer continuous --run-id 1

@@ -4,6 +4,8 @@
  * utime, which is the node's wall clock), or the first difference is reported.
  * Reads the log with the lcm_eventlog API: no network, no wall clock (the node's
  * reception time is taken from each event's log timestamp).
+ * The policy is the one the log's missions name (mission_t.policy), else test_q8, unless
+ * --policy is given.
  * Usage: lcm_replay LOG [--policy NAME|none] [--max-age-ms MS] [--pair-timeout-ms MS]
  *                       [--quiet]
  * Exit status: 0 identical, 1 a difference, 2 usage or log error. */
@@ -89,7 +91,25 @@ int main(int argc, char **argv) {
     fprintf(stderr, "lcm_replay: no log given\n");
     return 2;
   }
-  if (!policy_set) policy = "test_q8";
+  static char from_log[257];
+  if (!policy_set) { /* the policy the host asked for in the log's first mission that names one */
+    log = lcm_eventlog_create(path, "r");
+    if (!log) {
+      fprintf(stderr, "lcm_replay: cannot open %s\n", path);
+      return 2;
+    }
+    while (!from_log[0] && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
+      ujlcm_mission_t m;
+      if (!strcmp(ev->channel, "UJ_MISSION") && ujw_check_mission(ev->data, (size_t)ev->datalen) == UJW_OK &&
+          ujlcm_mission_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+        strncpy(from_log, m.policy, sizeof from_log - 1);
+        ujlcm_mission_t_decode_cleanup(&m);
+      }
+      lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    policy = from_log[0] ? from_log : "test_q8";
+  }
   memset(&opt, 0, sizeof opt);
   if (strcmp(policy, "none") != 0) {
     opt.model = uavjam_policy_find(policy);
@@ -174,9 +194,9 @@ int main(int argc, char **argv) {
     rc = 1;
   }
   if (!quiet || rc == 0) {
-    printf("lcm_replay: %s: %lld events, %lld missions, %lld reports, %lld commands compared%s, %lld skipped "
+    printf("lcm_replay: %s (policy %s): %lld events, %lld missions, %lld reports, %lld commands compared%s, %lld skipped "
            "(mission before the log); node: %lld steps, %lld malformed, %lld duplicate, %lld out of order\n",
-           path, events, missions, reports, compared, rc == 0 ? " bit-identical" : "", skipped,
+           path, policy, events, missions, reports, compared, rc == 0 ? " bit-identical" : "", skipped,
            (long long)core.n.steps, (long long)core.n.malformed, (long long)core.n.duplicate,
            (long long)core.n.out_of_order);
   }

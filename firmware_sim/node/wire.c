@@ -52,13 +52,15 @@ static cur_t start(const void *buf, size_t len, int64_t hash) {
  * it is outside [0, max]. */
 static int dim(cur_t *c, int64_t n, int64_t max, size_t elem_bytes, int *invalid) {
   if (c->bad) return 0;
-  if (n < 0 || n > max) {
-    *invalid = 1;
-    /* still malformed if it could not even be there */
-    if (n < 0 || (uint64_t)n * elem_bytes > c->len - c->pos) c->bad = 1;
+  if (n < 0 || (uint64_t)n * elem_bytes > c->len - c->pos) { /* cannot even be there */
+    c->bad = 1;
     return 0;
   }
   skip(c, (size_t)n * elem_bytes);
+  if (n > max) {
+    *invalid = 1;
+    return 0;
+  }
   return 1;
 }
 

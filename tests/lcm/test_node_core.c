@@ -1,0 +1,293 @@
+/* The onboard node's logic without a network: every faulty-message rule of
+ * firmware_sim/README.md, fed encoded LCM bytes directly. TAP output. Built in the
+ * release and the ASan/UBSan variants (every truncation of every message type is fed). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "node_core.h"
+#include "registry.h"
+#include "ujlcm_mission_t.h"
+#include "wire.h"
+
+static int g_n = 0, g_fail = 0;
+static void ok(int cond, const char *name) {
+  ++g_n;
+  if (!cond) ++g_fail;
+  printf("%sok %d - %s\n", cond ? "" : "not ", g_n, name);
+}
+
+typedef struct {
+  int count;
+  ujlcm_command_t last;
+} sink_t;
+static void emit(void *user, const ujlcm_command_t *c) {
+  sink_t *s = (sink_t *)user;
+  s->count++;
+  s->last = *c;
+}
+
+static uint8_t buf[1 << 16];
+
+static size_t enc_mission(int64_t eid, const char *policy, int32_t n_nodes) {
+  static float pos[UAVJAM_MAX_NODES + 8][2], data[UAVJAM_MAX_NODES + 8];
+  static float *rows[UAVJAM_MAX_NODES + 8];
+  float nmin[1][2] = {{-5.0f, -5.0f}}, nmax[1][2] = {{5.0f, 5.0f}};
+  float *pmin[1] = {nmin[0]}, *pmax[1] = {nmax[0]};
+  ujlcm_mission_t m;
+  int k;
+  memset(&m, 0, sizeof m);
+  for (k = 0; k < UAVJAM_MAX_NODES + 8; ++k) {
+    pos[k][0] = -30.0f + 6.0f * (float)k;
+    pos[k][1] = 20.0f;
+    data[k] = 10.0f;
+    rows[k] = pos[k];
+  }
+  m.utime = 1000;
+  m.seq = 1;
+  m.episode_id = eid;
+  m.policy = (char *)(uintptr_t)policy;
+  m.n_nodes = n_nodes;
+  m.node_pos_m = rows;
+  m.node_data = data;
+  m.dest_m[0] = 40.0f;
+  m.dest_m[1] = 40.0f;
+  m.arrival_radius_m = 2.5f;
+  m.deadline_s = 100.0f;
+  m.sinr_threshold = 3.5f;
+  m.dt_s = 1.0f;
+  m.vmax_mps = 3.0f;
+  m.max_turn_rad = 1.0471976f;
+  m.n_speeds = 4;
+  m.n_headings = 9;
+  m.radius_m = 1.5f;
+  m.sensing_radius_m = 25.0f;
+  m.n_nfz = 1;
+  m.nfz_min_m = pmin;
+  m.nfz_max_m = pmax;
+  m.layout = 0;
+  return (size_t)ujlcm_mission_t_encode(buf, 0, sizeof buf, &m);
+}
+
+static size_t enc_sensor(int64_t eid, int64_t seq, int64_t utime, float t_s) {
+  ujlcm_sensor_t s;
+  ujlcm_neighbour_t nb[1];
+  memset(&s, 0, sizeof s);
+  memset(nb, 0, sizeof nb);
+  nb[0].pos_m[0] = -35.0f;
+  nb[0].pos_m[1] = -30.0f;
+  nb[0].radius_m = 1.5f;
+  s.utime = utime;
+  s.seq = seq;
+  s.episode_id = eid;
+  s.t_s = t_s;
+  s.pos_m[0] = -40.0f + t_s;
+  s.pos_m[1] = -40.0f;
+  s.heading_rad = 0.7f;
+  s.n_neighbours = 1;
+  s.neighbours = nb;
+  return (size_t)ujlcm_sensor_t_encode(buf, 0, sizeof buf, &s);
+}
+
+static size_t enc_radio(int64_t eid, int64_t seq, int64_t utime, int32_t n_nodes, float in_w) {
+  static float rsrp[UAVJAM_MAX_NODES + 8];
+  ujlcm_radio_t r;
+  int k;
+  for (k = 0; k < UAVJAM_MAX_NODES + 8; ++k) rsrp[k] = 1e-6f * (float)(k + 1);
+  memset(&r, 0, sizeof r);
+  r.utime = utime;
+  r.seq = seq;
+  r.episode_id = eid;
+  r.n_nodes = n_nodes;
+  r.rsrp_w = rsrp;
+  r.in_w = in_w;
+  r.rx_node = -1;
+  return (size_t)ujlcm_radio_t_encode(buf, 0, sizeof buf, &r);
+}
+
+static ujn_core_t core;
+static sink_t sink;
+
+static void fresh(int64_t max_age_us, int64_t pair_timeout_us) {
+  ujn_options_t o;
+  memset(&o, 0, sizeof o);
+  o.model = uavjam_policy_find("test_q8");
+  o.policy_name = "test_q8";
+  o.max_age_us = max_age_us;
+  o.pair_timeout_us = pair_timeout_us;
+  memset(&sink, 0, sizeof sink);
+  ujn_init(&core, &o, emit, &sink);
+}
+
+#define EID 77
+#define NN 6
+static void mission(void) { size_t n = enc_mission(EID, "test_q8", NN); ujn_handle(&core, UJN_MISSION, buf, n, 0); }
+static void sensor(int64_t seq, int64_t ut) { size_t n = enc_sensor(EID, seq, ut, (float)seq); ujn_handle(&core, UJN_SENSOR, buf, n, ut); }
+static void radio(int64_t seq, int64_t ut) { size_t n = enc_radio(EID, seq, ut, NN, 1e-6f); ujn_handle(&core, UJN_RADIO, buf, n, ut); }
+static void pair(int64_t seq, int64_t ut) { sensor(seq, ut); radio(seq, ut); }
+
+int main(void) {
+  size_t n, cut;
+  int64_t before;
+
+  ok(uavjam_policy_find("test_q8") != NULL, "policy test_q8 is in the registry");
+
+  fresh(0, 0);
+  pair(0, 10);
+  ok(sink.count == 0 && core.n.no_mission == 2, "reports before any mission: dropped, counted no_mission");
+  mission();
+  ok(core.flying && core.n.missions == 1 && core.status_dirty, "mission accepted (uavjam_init), status due");
+  mission();
+  ok(core.n.mission_dup == 1 && core.n.missions == 1, "repeated mission: ignored, mission_dup");
+  pair(0, 20);
+  ok(sink.count == 1 && sink.last.seq == 0 && (sink.last.node_flags & UJLCM_COMMAND_T_NODE_STEPPED) &&
+         !(sink.last.flags & UAVJAM_CMD_SAFE) && core.n.steps == 1,
+     "matched pair: one uavjam_step, one command");
+  radio(1, 30);
+  ok(sink.count == 0 + 1 && core.pr.has, "radio first: held until its sensor comes");
+  sensor(1, 31);
+  ok(sink.count == 2 && sink.last.seq == 1 && core.n.steps == 2, "then its sensor: stepped");
+  sensor(1, 32);
+  ok(sink.count == 2 && core.n.duplicate == 1, "one half of the last pair again: duplicate, no step, no command");
+  radio(1, 33);
+  ok(sink.count == 3 && sink.last.seq == 1 && (sink.last.node_flags & UJLCM_COMMAND_T_NODE_RESENT) &&
+         core.n.resent == 1 && core.n.steps == 2,
+     "both halves again (host retransmission): the last command re-published, no step");
+  pair(0, 40);
+  ok(sink.count == 3 && core.n.out_of_order == 2, "an older pair: out_of_order for each half, no step");
+  sensor(2, 50);
+  sensor(2, 51);
+  ok(core.n.duplicate == 3 && core.ps.has, "the same pending half twice: the second is a duplicate");
+  sensor(3, 52);
+  ok(core.n.unpaired == 1 && core.ps.seq == 3, "a newer sensor supersedes the unpaired one: unpaired");
+  radio(2, 53);
+  ok(core.n.out_of_order == 3 && sink.count == 3, "radio for the superseded seq: out_of_order");
+  radio(3, 54);
+  ok(sink.count == 4 && sink.last.seq == 3 && core.n.seq_gap == 1, "pair 3 after 1: stepped, seq_gap");
+  pair(4, 45);
+  ok(sink.count == 4 && core.n.utime_backwards == 1, "pair whose utime went back: dropped, utime_backwards");
+  {
+    size_t k = enc_sensor(EID + 1, 5, 60, 5.0f);
+    ujn_handle(&core, UJN_SENSOR, buf, k, 60);
+    ok(core.n.no_mission == 3, "report of another episode: no_mission");
+  }
+
+  /* refused by libuavjam: in_w = 0 -> safe hover, counted, context unchanged */
+  before = core.n.steps;
+  sensor(5, 70);
+  n = enc_radio(EID, 5, 70, NN, 0.0f);
+  ujn_handle(&core, UJN_RADIO, buf, n, 70);
+  ok(sink.count == 5 && (sink.last.flags & UAVJAM_CMD_SAFE) && sink.last.action == 0 &&
+         (sink.last.node_flags & UJLCM_COMMAND_T_NODE_SAFE_REFUSED) && core.n.refused == 1 && core.n.steps == before,
+     "pair refused by libuavjam: its safe hover published, refused counted");
+  sensor(6, 80);
+  n = enc_radio(EID, 6, 80, NN + 1, 1e-6f);
+  ujn_handle(&core, UJN_RADIO, buf, n, 80);
+  ok(sink.count == 6 && (sink.last.flags & UAVJAM_CMD_SAFE) && core.n.refused == 2,
+     "radio with the wrong node count: refused by libuavjam, safe hover");
+  pair(7, 90);
+  ok(sink.count == 7 && !(sink.last.flags & UAVJAM_CMD_SAFE) && core.n.steps == before + 1,
+     "the next good pair steps normally");
+
+  /* invalid counts and malformed bytes */
+  n = enc_radio(EID, 8, 100, UAVJAM_MAX_NODES + 1, 1e-6f);
+  ujn_handle(&core, UJN_RADIO, buf, n, 100);
+  ok(core.n.invalid == 1 && !core.pr.has, "radio with n_nodes > UAVJAM_MAX_NODES: invalid");
+  n = enc_radio(EID, 8, 100, NN, 1e-6f);
+  buf[32] = 0xff; buf[33] = 0xff; buf[34] = 0xff; buf[35] = 0xfe; /* n_nodes = -2 */
+  ujn_handle(&core, UJN_RADIO, buf, n, 100);
+  ok(core.n.malformed == 1, "radio with a negative n_nodes: malformed (never decoded)");
+  n = enc_radio(EID, 8, 100, NN, 1e-6f);
+  buf[32] = 0x40; /* n_nodes = 2^30: would overflow the generated decoder's size arithmetic */
+  ujn_handle(&core, UJN_RADIO, buf, n, 100);
+  ok(core.n.malformed == 2, "radio with n_nodes = 2^30: malformed");
+  n = enc_sensor(EID, 8, 100, 8.0f);
+  buf[0] ^= 0x01;
+  ujn_handle(&core, UJN_SENSOR, buf, n, 100);
+  ok(core.n.malformed == 3, "sensor with a wrong fingerprint: malformed");
+  n = enc_sensor(EID, 8, 100, 8.0f);
+  ujn_handle(&core, UJN_SENSOR, buf, n + 3, 100);
+  ok(core.n.malformed == 4, "sensor with trailing bytes: malformed");
+  {
+    int64_t m0 = core.n.malformed, inv0 = core.n.invalid, total = 0;
+    int kind;
+    for (kind = 0; kind < 3; ++kind) {
+      n = kind == 0 ? enc_mission(EID, "test_q8", NN) : kind == 1 ? enc_sensor(EID, 9, 110, 9.0f)
+                                                                 : enc_radio(EID, 9, 110, NN, 1e-6f);
+      for (cut = 0; cut < n; ++cut) {
+        uint8_t *copy = (uint8_t *)malloc(cut ? cut : 1);
+        memcpy(copy, buf, cut);
+        ujn_handle(&core, (ujn_kind_t)kind, copy, cut, 110);
+        free(copy);
+        total++;
+      }
+    }
+    ok(core.n.malformed - m0 == total && core.n.invalid == inv0 && core.flying && core.episode_id == EID,
+       "every truncation of mission, sensor and radio: malformed, nothing else changes");
+  }
+  {
+    int64_t m0 = core.n.malformed;
+    unsigned seed = 12345u;
+    int k, j;
+    for (k = 0; k < 2000; ++k) {
+      size_t len = (size_t)(rand_r(&seed) % 300);
+      for (j = 0; j < (int)len; ++j) buf[j] = (uint8_t)rand_r(&seed);
+      ujn_handle(&core, (ujn_kind_t)(k % 3), buf, len, 120);
+    }
+    ok(core.n.malformed - m0 == 2000, "2000 random byte strings: all malformed");
+  }
+  pair(9, 130);
+  ok(sink.count == 8 && sink.last.seq == 9 && !(sink.last.flags & UAVJAM_CMD_SAFE),
+     "after all that the node steps the next pair");
+
+  /* bad mission: refused, no flying; policy name mismatch refused */
+  n = enc_mission(EID + 5, "some_other_policy", NN);
+  ujn_handle(&core, UJN_MISSION, buf, n, 140);
+  ok(core.n.mission_refused == 1 && !core.flying, "mission for another policy: refused, node waits for a mission");
+  pair(10, 150);
+  ok(sink.count == 8 && core.n.no_mission > 3, "reports after a refused mission: no_mission");
+  n = enc_mission(EID + 6, "", 0);
+  ujn_handle(&core, UJN_MISSION, buf, n, 160);
+  ok(core.flying && core.n.missions == 2, "mission with no policy name and no nodes: accepted");
+  {
+    ujlcm_mission_t m;
+    n = enc_mission(EID + 7, "", NN);
+    (void)ujlcm_mission_t_decode(buf, 0, (int)n, &m);
+    m.deadline_s = -1.0f;
+    n = (size_t)ujlcm_mission_t_encode(buf, 0, sizeof buf, &m);
+    ujlcm_mission_t_decode_cleanup(&m);
+    ujn_handle(&core, UJN_MISSION, buf, n, 170);
+    ok(core.n.mission_refused == 2 && !core.flying, "mission libuavjam refuses (deadline < 0): mission_refused");
+  }
+  n = enc_mission(EID, "test_q8", UAVJAM_MAX_NODES + 1);
+  ujn_handle(&core, UJN_MISSION, buf, n, 180);
+  ok(core.n.invalid == 2, "mission with too many nodes: invalid");
+
+  /* late and pair timeout */
+  fresh(1000, 500);
+  mission();
+  sensor(0, 0);
+  n = enc_radio(EID, 0, 0, NN, 1e-6f);
+  ujn_handle(&core, UJN_RADIO, buf, n, 5000);
+  ok(core.n.late == 1 && sink.count == 0, "radio received 5 ms after its utime (max age 1 ms): late, dropped");
+  ok(ujn_next_deadline(&core) == 500, "pending sensor: deadline at reception + pair timeout");
+  ujn_tick(&core, 400);
+  ok(sink.count == 0, "tick before the pair timeout: nothing");
+  ujn_tick(&core, 501);
+  ok(sink.count == 1 && sink.last.seq == 0 && (sink.last.flags & UAVJAM_CMD_SAFE) &&
+         (sink.last.node_flags & UJLCM_COMMAND_T_NODE_SAFE_MISSING) && core.n.pair_timeout == 1 && core.n.steps == 0,
+     "half pair expired: safe hover for its seq, pair_timeout, no step");
+  ok(ujn_next_deadline(&core) == INT64_MAX, "nothing pending: no deadline");
+  pair(1, 600);
+  ok(sink.count == 2 && sink.last.seq == 1 && core.n.steps == 1, "next pair steps");
+
+  {
+    ujlcm_node_status_t st;
+    ujn_status(&core, 1, 2, &st);
+    ok(st.steps == 1 && st.pair_timeout == 1 && st.late == 1 && st.state == UJLCM_NODE_STATUS_T_STATE_FLYING &&
+           st.episode_id == EID && strcmp(st.policy, "test_q8") == 0,
+       "status message carries the counters");
+  }
+  printf("1..%d\n", g_n);
+  return g_fail ? 1 : 0;
+}
