@@ -18,8 +18,9 @@ LIB_SRCS := $(sort $(wildcard libuavjam/src/*.c))
 LIB_HDRS := $(sort $(wildcard libuavjam/include/uavjam/*.h) $(wildcard libuavjam/src/*.h))
 TEST_SRCS := $(sort $(wildcard tests/c/test_*.c))
 TEST_NAMES := $(patsubst tests/c/%.c,%,$(TEST_SRCS))
+POLICY_HDRS := $(filter-out libuavjam/policies/registry.h,$(sort $(wildcard libuavjam/policies/*.h)))
 WORLD_SRCS := $(sort $(wildcard firmware_sim/world/*.cpp))
-WORLD_HDRS := $(sort $(wildcard firmware_sim/world/*.h firmware_sim/world/*.hpp))
+WORLD_HDRS := $(sort $(wildcard firmware_sim/world/*.h firmware_sim/world/*.hpp)) libuavjam/policies/registry.h
 WTEST_SRCS := $(sort $(wildcard firmware_sim/world/tests/test_*.cpp))
 WTEST_NAMES := $(patsubst firmware_sim/world/tests/%.cpp,%,$(WTEST_SRCS))
 CXX     := g++
@@ -32,7 +33,7 @@ WARN_LIB := -std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wdouble-promo
 WARN_TEST := -std=c99 -Wall -Wextra -Werror -Wshadow -Wno-unused-parameter
 INC := -Ilibuavjam/include
 WARN_CXX := -std=c++17 -Wall -Wextra -Werror -Wshadow
-INC_WORLD := $(INC) -I/usr/include/eigen3 -Ifirmware_sim/world
+INC_WORLD := $(INC) -Ilibuavjam/policies -I/usr/include/eigen3 -Ifirmware_sim/world
 
 OPT_release := -O2
 OPT_asan    := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero -fno-sanitize-recover=all
@@ -47,7 +48,7 @@ TEST_EXTRA_BUILD :=  # targets that make test builds first
 TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ suites
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -68,23 +69,34 @@ $(BUILD)/$(1)/tests/%: tests/c/%.c tests/c/test_util.h $(BUILD)/$(1)/libuavjam.a
 $(BUILD)/$(1)/world/%.o: firmware_sim/world/%.cpp $(WORLD_HDRS) $(LIB_HDRS) | $(BUILD)/$(1)/world
 	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) -fPIC $(INC_WORLD) -c $$< -o $$@
 
-$(BUILD)/$(1)/libujworld.so: $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libuavjam.a
+$(BUILD)/$(1)/policies/registry.c: $(POLICY_HDRS) tools/gen_registry.sh | $(BUILD)/$(1)/policies
+	bash tools/gen_registry.sh $(POLICY_HDRS) > $$@
+
+$(BUILD)/$(1)/policies/registry.o: $(BUILD)/$(1)/policies/registry.c libuavjam/policies/registry.h $(LIB_HDRS)
+	$(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_$(1)) -fPIC $(INC) -Ilibuavjam/policies -c $$< -o $$@
+
+$(BUILD)/$(1)/libujpolicies.a: $(BUILD)/$(1)/policies/registry.o
+	rm -f $$@ && $(AR) rcs $$@ $$^
+
+$(BUILD)/$(1)/libujworld.so: $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a
 	$(CXX) -shared $(LDFLAGS_$(1)) -o $$@ $$^
 
-$(BUILD)/$(1)/tests/%: firmware_sim/world/tests/%.cpp firmware_sim/world/tests/tap.hpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
+$(BUILD)/$(1)/tests/%: firmware_sim/world/tests/%.cpp firmware_sim/world/tests/tap.hpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
 	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) $(INC_WORLD) $$< $$(filter %.o %.a,$$^) $(LDFLAGS_$(1)) -o $$@
 
-$(BUILD)/$(1)/obj $(BUILD)/$(1)/tests $(BUILD)/$(1)/world:
+$(BUILD)/$(1)/obj $(BUILD)/$(1)/tests $(BUILD)/$(1)/world $(BUILD)/$(1)/policies:
 	mkdir -p $$@
 
 lib-$(1): $(BUILD)/$(1)/libuavjam.a $(BUILD)/$(1)/libuavjam.so
 world-$(1): $(BUILD)/$(1)/libujworld.so
+policies-$(1): $(BUILD)/$(1)/libujpolicies.a
 tests-$(1): $(addprefix $(BUILD)/$(1)/tests/,$(TEST_NAMES) $(WTEST_NAMES))
 endef
 $(foreach v,release asan,$(eval $(call VARIANT_RULES,$(v))))
 
-# The int8 test includes the generated fixture (training/export.py --name test_q8).
-$(BUILD)/release/tests/test_policy_q8 $(BUILD)/asan/tests/test_policy_q8: libuavjam/policies/test_q8.h tests/data/golden_test_q8.h
+# The integer-path tests include generated models and their golden vectors (make export).
+$(BUILD)/release/tests/test_policy_q8 $(BUILD)/asan/tests/test_policy_q8: libuavjam/policies/test_q8.h tests/data/golden_test_q8.h tests/c/policy_golden.inc
+$(BUILD)/release/tests/test_policy_q16 $(BUILD)/asan/tests/test_policy_q16: libuavjam/policies/none_d100.h tests/data/golden_none_d100.h tests/c/policy_golden.inc
 
 check-symbols: $(BUILD)/release/libuavjam.a ## Fail if the library needs anything but memcpy/memset/memmove (no heap, no stdio, no libm)
 	@bash tools/check_symbols.sh $< $(ALLOWED_UNDEF)
@@ -134,14 +146,17 @@ bench: deps all world-release $(BUILD)/release/bench_step ## uavjam_step instruc
 $(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) $< $(BUILD)/release/libuavjam.a -o $@
 
-paper-ground: deps all world-release ## Paper Table II from the committed policy: results/ground_jamming.md, Fig. 3 a, b
-	$(PY) -m tools.paper_ground --policy training/policies/none_d100/policy.pt --episodes 5000
+paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, quality bar, generalisation, Figs. 3 a-d and 4 from the committed policies (TABLES=2,3,4,6,gen EPISODES=5000)
+	$(PY) -m tools.paper_ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES))
 
-policy-record: deps all world-release ## Per-episode record of the committed policy on 200 episodes (tests/data), checked by make test
-	$(PY) -m training.evaluate --policy training/policies/none_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
-	  --per-episode tests/data/policy_none_d100_seed1000_200.csv
-	$(PY) -m training.evaluate --policy training/policies/none_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
-	  --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_none_d100_jam00_seed1000_200.csv
+policy-record: deps all world-release ## Per-episode records of each committed policy (none, vj, hst) on 200 episodes (tests/data), checked by make test
+	@set -e; for p in none vj hst; do \
+	  echo "policy-record: $$p"; \
+	  $(PY) -m training.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
+	    --per-episode tests/data/policy_$${p}_d100_seed1000_200.csv; \
+	  $(PY) -m training.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
+	    --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_$${p}_d100_jam00_seed1000_200.csv; \
+	done
 
 SEED ?= 1
 TRAIN_COMMON = --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s $(TRAIN_WALL_S) \

@@ -1,4 +1,4 @@
-"""Export a trained D3QN policy to a fixed-point C header for libuavjam (kind UAVJAM_MODEL_Q8).
+"""Export a trained D3QN policy to a fixed-point C header for libuavjam (kind UAVJAM_MODEL_Q16 or Q8).
 
 Usage:
   python -m training.export --policy training/runs/x/policy_best.pt --name NAME \
@@ -63,11 +63,18 @@ from training.world import DEFAULT_SCENARIO, REPO_ROOT, JammerKind, Layout, Worl
 
 GENERATOR = "training/export.py"
 MAGIC = 0x4D4A5655
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 KIND_Q8 = 2
+KIND_Q16 = 3
 CALIB_SEED = 3_000_000
 Q8 = 127
+Q16 = 32767
 I32_MAX = 2**31 - 1
+
+
+def act_max(in_bits: int) -> int:
+    """Largest activation magnitude: 127 for int8 activations (kind Q8), 32767 for int16 (Q16)."""
+    return Q8 if in_bits == 8 else Q16
 
 
 # ----------------------------------------------------------------------------- integer helpers
@@ -146,7 +153,7 @@ def float_forward(fm: dict[str, Any], x: npt.NDArray[Any]) -> tuple[list[npt.NDA
 def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 8,
              bias_correction: bool = True) -> dict[str, Any]:
     """The integer model (numpy int arrays, scales) from the folded float model and the calibration states."""
-    qin = Q8 if in_bits == 8 else 32767
+    qin = act_max(in_bits)
     amax = np.abs(calib.astype(np.float64)).max(axis=0)
     s_in = np.where(amax > 0, amax, 1.0) / qin  # a feature never seen non-zero: assume the range +-1
     in_scale_inv = (1.0 / s_in).astype(np.float32)
@@ -164,10 +171,12 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
         sw = np.maximum(np.where(m > 0, m / Q8, 1.0), np.maximum(np.abs(b) / 2.0**29, s_out * 2.0**-29))
         return np.clip(rnd_half_away(w / sw[:, None]), -Q8, Q8), sw
 
-    def qbias(b: npt.NDArray[np.float64], s_acc: npt.NDArray[np.float64], n_in: int, qx: int) -> npt.NDArray[np.int64]:
+    def qbias(b: npt.NDArray[np.float64], s_acc: npt.NDArray[np.float64], wq: npt.NDArray[np.int64],
+              qx: int) -> npt.NDArray[np.int64]:
         bq = rnd_half_away(b / s_acc)
-        if np.any(np.abs(bq) + n_in * Q8 * qx >= 2**31):
-            raise ValueError("bias too large for the int32 accumulator")
+        bound = np.abs(bq) + np.abs(wq).sum(axis=1) * qx  # the check uavjam_model_check makes
+        if np.any(bound > I32_MAX):
+            raise ValueError(f"a row of |bias| + sum|w| * {qx} exceeds the int32 accumulator")
         return bq
 
     layers = []
@@ -186,15 +195,15 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
         col = s_in[None, :] if s_prev is None else s_prev
         w_eff = w * col
         hmax = float(hs[k].max())
-        s_out = hmax / Q8 if hmax > 0 else 1.0
+        s_out = hmax / qin if hmax > 0 else 1.0
         wq, sw = qweights(w_eff, b, s_out)
         s_acc = sw
         b = bias_corr(w, b, wq, sw, col, ins[k])
-        bq = qbias(b, s_acc, w.shape[1], qx)
+        bq = qbias(b, s_acc, wq, qx)
         ms = [quant_mult(float(sa / s_out)) for sa in s_acc]
         layers.append({"w": wq, "b": bq, "mult": np.array([m for m, _ in ms], np.int64),
                        "shift": np.array([s for _, s in ms], np.int64), "s_out": s_out})
-        s_prev, qx = s_out, Q8
+        s_prev, qx = s_out, qin
 
     def head(w: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> tuple[dict[str, Any], float]:
         m = np.abs(w * s_prev).max(axis=1)
@@ -203,7 +212,7 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
         b = bias_corr(w, b, wq, sw, s_prev, hs[-1])
         s_common = float(s_acc.min())
         ms = [quant_mult(float(sa / s_common)) for sa in s_acc]
-        return ({"w": wq, "b": qbias(b, s_acc, w.shape[1], Q8), "mult": np.array([m for m, _ in ms], np.int64),
+        return ({"w": wq, "b": qbias(b, s_acc, wq, qin), "mult": np.array([m for m, _ in ms], np.int64),
                  "shift": np.array([s for _, s in ms], np.int64), "s_out": s_common}, s_common)
 
     adv, s_a = head(*fm["adv"])
@@ -222,7 +231,7 @@ def int_forward(qm: dict[str, Any], x: npt.NDArray[Any]) -> dict[str, Any]:
     for L in qm["hidden"]:
         acc = h @ L["w"].T + L["b"]
         assert np.all(np.abs(acc) < 2**31)
-        h = np.clip(requant(acc, L["mult"], L["shift"]), 0, Q8)
+        h = np.clip(requant(acc, L["mult"], L["shift"]), 0, qm["qin"])
         out["hidden"].append(h)
     for name in ("adv", "value"):
         L = qm[name]
@@ -313,6 +322,10 @@ def c_i32(v: int) -> str:
     return f"{int(v)}" if int(v) > -2**31 else "(-2147483647 - 1)"
 
 
+def kind_name(qm: dict[str, Any]) -> str:
+    return "Q8" if qm["in_bits"] == 8 else "Q16"
+
+
 def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]) -> None:
     p = f"uavjam_policy_{name}"
     guard = f"UAVJAM_POLICY_{name.upper()}_H"
@@ -322,8 +335,8 @@ def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]
            f" * feature layout: {info['layout']['name']} (hash {info['layout']['hash']}, size {info['layout']['size']})\n"
            f" * calibration: {info['calib']}\n"
            f" * command: {info['command']}\n"
-           f" * kind Q8: int8 weights per output channel, int{qm['in_bits']} inputs (per-feature scale), int8 hidden\n"
-           f" * activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.\n */\n",
+           f" * kind {kind_name(qm)}: int8 weights per output channel, int{qm['in_bits']} inputs (per-feature scale) and\n"
+           f" * hidden activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.\n */\n",
            f"#ifndef {guard}\n#define {guard}\n\n#include \"uavjam/policy.h\"\n\n"]
     out.append(c_array("float", f"{p}_in_scale_inv", [c_float(v) for v in qm["in_scale_inv"]], 6))
     layers = list(qm["hidden"]) + [qm["adv"], qm["value"]]
@@ -344,13 +357,13 @@ def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]
                + ", ".join(f"{L['s_out']:.9g}" for L in qm["hidden"]) + " */\n")
     out.append(f"static const uavjam_model_t {p} = {{\n"
                f"  .magic = UAVJAM_MODEL_MAGIC,\n  .format_version = UAVJAM_MODEL_FORMAT_VERSION,\n"
-               f"  .kind = UAVJAM_MODEL_Q8,\n"
+               f"  .kind = UAVJAM_MODEL_{kind_name(qm)},\n"
                f"  .layout_hash = {info['layout']['hash']}u, /* uavjam_features_hash({info['layout']['name']}) */\n"
                f"  .scenario_hash = {info['scenario']['fnv1a32']}u, /* fnv1a32 of {info['scenario']['path']} */\n"
                f"  .n_inputs = {qm['n_inputs']}u,\n  .n_actions = {qm['n_actions']}u,\n"
                f"  .n_hidden = {len(qm['hidden'])}u,\n  .hidden = {p}_hidden,\n"
                f"  .adv = {layer_init('adv', qm['adv'])},\n  .value = {layer_init('value', qm['value'])},\n"
-               f"  .name = \"{name}\",\n  .in_scale_inv = {p}_in_scale_inv,\n  .in_bits = {qm['in_bits']}u,\n"
+               f"  .name = \"{name}\",\n  .source_sha256 = \"{info['sha256']}\",\n  .in_scale_inv = {p}_in_scale_inv,\n  .in_bits = {qm['in_bits']}u,\n"
                f"  .adv_scale = {c_float(float(qm['adv_scale']))}, /* {float(qm['adv_scale']):.9g} */\n"
                f"  .value_scale = {c_float(float(qm['value_scale']))} /* {float(qm['value_scale']):.9g} */\n}};\n")
     out.append(f"\n#endif /* {guard} */\n")
@@ -375,10 +388,10 @@ def write_golden(path: Path, qm: dict[str, Any], x: npt.NDArray[np.float32], flo
            f"#define GOLDEN_N_HIDDEN {len(qm['hidden'])}\n#define GOLDEN_N_REAL {info['n_real']}\n"
            f"#define GOLDEN_Q_TOL {tol:.9g}\n"]
     out.append(c_array("float", "golden_x", [c_float(v) for v in x.ravel()], 6))  # [GOLDEN_N * GOLDEN_N_IN]
-    out.append(c_array("int8_t" if qm["in_bits"] == 8 else "int16_t", "golden_q_in", io["q_in"], 24))
+    out.append(c_array("int16_t", "golden_q_in", io["q_in"], 24))
     for k, h in enumerate(io["hidden"]):
         out.append(f"#define GOLDEN_H{k} {h.shape[1]}\n")
-        out.append(c_array("int8_t", f"golden_h{k}", h, 32))
+        out.append(c_array("int16_t", f"golden_h{k}", h, 24))
     out.append(c_array("int32_t", "golden_adv", [c_i32(v) for v in io["adv"].ravel()], 10))
     out.append(c_array("int32_t", "golden_value", [c_i32(v) for v in io["value"]], 10))
     out.append(c_array("uint32_t", "golden_int_action", [f"{int(v)}u" for v in io["action"]], 16))

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "registry.h"
 #include "world.hpp"
 
 struct uj_world {
@@ -103,6 +104,52 @@ int uj_world_pilot_actions(uj_world_t* w, int32_t* actions) {
     for (uint32_t i = 0; i < w->w->n_envs(); ++i) actions[i] = w->w->pilot_action(i);
   });
 }
+
+int uj_world_set_policy(uj_world_t* w, const char* name) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    if (!name || !*name) {
+      w->w->set_model(nullptr);
+      return;
+    }
+    const uavjam_model_t* m = uavjam_policy_find(name);
+    if (!m) throw std::invalid_argument(std::string("no policy named '") + name + "' in the registry");
+    const uint32_t layout = w->w->config().layout;
+    const int err = uavjam_model_check(m, uavjam_features_hash(layout), uavjam_features_size(layout),
+                                       w->w->n_actions());
+    if (err != UAVJAM_OK) {
+      throw std::invalid_argument(std::string("policy '") + name + "' does not fit this world: " +
+                                  uavjam_strerror(err));
+    }
+    w->w->set_model(m);
+  });
+}
+
+int uj_world_onboard_actions(const uj_world_t* w, int32_t* actions) {
+  return guard([&] {
+    if (!w || !actions) throw std::invalid_argument("NULL argument");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      const uj::Slot& s = w->w->slot(i);
+      if (s.onboard_action < 0) throw std::runtime_error("no onboard decision: set a policy, then reset");
+      actions[i] = s.onboard_action;
+    }
+  });
+}
+
+int uj_world_onboard_q(const uj_world_t* w, float* q, float* value) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      const uj::Slot& s = w->w->slot(i);
+      if (s.onboard_action < 0) throw std::runtime_error("no onboard decision: set a policy, then reset");
+      if (q) q[i] = s.cmd.q;
+      if (value) value[i] = s.cmd.value;
+    }
+  });
+}
+
+uint32_t uj_policy_count(void) { return uavjam_policy_count(); }
+const char* uj_policy_name_at(uint32_t i) { return uavjam_policy_name_at(i); }
 
 int uj_world_positions(const uj_world_t* w, float* uav_xy, float* other_xy, float* jammer_xy) {
   return guard([&] {

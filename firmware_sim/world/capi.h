@@ -87,6 +87,25 @@ int uj_world_step(uj_world_t *w, const int32_t *actions, const float *jammer_vel
 /** The scripted pilot's action per slot (nearest active node, collect, then the goal). */
 int uj_world_pilot_actions(uj_world_t *w, int32_t *actions);
 
+/**
+ * Decisions onboard (the flight path): from the next reset on, every slot's libuavjam context
+ * runs uavjam_step with the committed policy `name` (libuavjam/policies/<name>.h, through the
+ * policy registry), fixed point or float as the model says. NULL or "" goes back to
+ * observations only. Fails (and changes nothing) for an unknown name or a model whose
+ * layout or sizes do not match the world's (uavjam_model_check).
+ */
+int uj_world_set_policy(uj_world_t *w, const char *name);
+
+/** The onboard decision per slot from the last observation (uj_world_set_policy must be set). */
+int uj_world_onboard_actions(const uj_world_t *w, int32_t *actions);
+
+/** The onboard Q (of the chosen action) and V per slot from the last observation; either may be NULL. */
+int uj_world_onboard_q(const uj_world_t *w, float *q, float *value);
+
+/** Policies in the registry: their count, and the name of policy i (NULL past the end). */
+uint32_t uj_policy_count(void);
+const char *uj_policy_name_at(uint32_t i);
+
 /** Ground truth for plots: typical UAV (x, y), other UAVs (n_other x 2), jammer (x, y), per slot. */
 uint32_t uj_world_n_other(const uj_world_t *w);
 int uj_world_positions(const uj_world_t *w, float *uav_xy, float *other_xy, float *jammer_xy);

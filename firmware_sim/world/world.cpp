@@ -197,15 +197,23 @@ void World::sense(Slot& s, uavjam_sensor_t& sensor, uavjam_radio_t& radio) const
 }
 
 void World::observe(Slot& s, float* obs) {
-  uavjam_sensor_t sensor;
-  uavjam_radio_t radio;
-  sense(s, sensor, radio);
-  uavjam_obs_t o;
-  const int err = uavjam_observe(&s.ctx, &sensor, &radio, &o);
-  if (err != UAVJAM_OK) {
-    throw std::runtime_error(std::string("uavjam_observe refused the world's report: ") + uavjam_strerror(err));
+  sense(s, s.sensor, s.radio);
+  if (s.ctx.model) {  // flight path: observe + forward pass + act, in libuavjam
+    const int err = uavjam_step(&s.ctx, &s.sensor, &s.radio, &s.cmd);
+    if (err != UAVJAM_OK) {
+      throw std::runtime_error(std::string("uavjam_step refused the world's report: ") + uavjam_strerror(err));
+    }
+    s.onboard_action = static_cast<int32_t>(s.cmd.action);
+    std::memcpy(obs, s.ctx.obs.x, sizeof(float) * obs_size_);
+  } else {
+    uavjam_obs_t o;
+    const int err = uavjam_observe(&s.ctx, &s.sensor, &s.radio, &o);
+    if (err != UAVJAM_OK) {
+      throw std::runtime_error(std::string("uavjam_observe refused the world's report: ") + uavjam_strerror(err));
+    }
+    s.onboard_action = -1;
+    std::memcpy(obs, o.x, sizeof(float) * obs_size_);
   }
-  std::memcpy(obs, o.x, sizeof(float) * obs_size_);
   s.seq++;
 }
 
@@ -221,7 +229,7 @@ void World::reset(uint32_t i, uint64_t seed, uint64_t episode, float* obs) {
   }
   m.dest_m[0] = s.ep.goal.x();
   m.dest_m[1] = s.ep.goal.y();
-  int err = uavjam_init(&s.ctx, &m, nullptr);
+  int err = uavjam_init(&s.ctx, &m, model_);
   if (err != UAVJAM_OK) throw std::runtime_error(std::string("uavjam_init: ") + uavjam_strerror(err));
   (void)uavjam_ledger_init(&s.ledger, m.node_data, m.n_nodes);
   s.pos = s.ep.start;

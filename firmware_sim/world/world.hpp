@@ -47,6 +47,13 @@ struct Slot {
   float rx_data = 0.0f;
   uint32_t seq = 0;
   uj_info_t info;
+  // What the aircraft sensed at the last observation (what an LCM host publishes).
+  uavjam_sensor_t sensor;
+  uavjam_radio_t radio;
+  // With a model set (World::set_model): the onboard decision of the last observation,
+  // from uavjam_step on the slot's own context; -1 otherwise.
+  int32_t onboard_action = -1;
+  uavjam_cmd_t cmd;
 };
 
 class World {
@@ -60,6 +67,13 @@ class World {
   void step(uint32_t i, int32_t action, const float* jammer_vel, float* obs, float* reward,
             uint8_t* terminated, uint8_t* truncated, uj_info_t* info);
   int32_t pilot_action(uint32_t i) const;
+  // Decisions onboard: from the next reset on, each slot's context runs uavjam_step with this
+  // model (checked against the layout by uavjam_init) and Slot::onboard_action holds its action.
+  // nullptr: observations only (training decides outside).
+  void set_model(const uavjam_model_t* model) { model_ = model; }
+  const uavjam_model_t* model() const { return model_; }
+  // The mission the onboard context of slot i was initialised with (what an LCM host uploads).
+  const uavjam_mission_t& mission(uint32_t i) const { return slots_[i].ctx.mission; }
   const Slot& slot(uint32_t i) const { return slots_[i]; }
   const Scenario& scenario() const { return scn_; }
   const uj_config_t& config() const { return cfg_; }
@@ -80,6 +94,7 @@ class World {
   uint32_t obs_size_, n_actions_;
   float horizon_s_;
   std::vector<Slot> slots_;
+  const uavjam_model_t* model_ = nullptr;
 };
 
 }  // namespace uj

@@ -4,9 +4,9 @@
  * scenario: firmware_sim/world/scenario_default.json (fnv1a32 0xb6df1d57, sha256 7b263bf9a337622813e260563febf00748e20e4a04066e8e75cf20275910291c)
  * feature layout: base (hash 0x8f1439e7, size 149)
  * calibration: 4000 states of greedy rollouts, world seed 3000000, 32 episodes without jammer + 32 with a continuous jammer at (0,0), deadline 100.0 s
- * command: python -m training.export --policy training/policies/none_d100/policy.pt --name test_q8 --golden tests/data/golden_test_q8.h --agreement 100000
- * kind Q8: int8 weights per output channel, int8 inputs (per-feature scale), int8 hidden
- * activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.
+ * command: python -m training.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 --golden tests/data/golden_test_q8.h
+ * kind Q8: int8 weights per output channel, int8 inputs (per-feature scale) and
+ * hidden activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.
  */
 #ifndef UAVJAM_POLICY_TEST_Q8_H
 #define UAVJAM_POLICY_TEST_Q8_H
@@ -4684,6 +4684,7 @@ static const uavjam_model_t uavjam_policy_test_q8 = {
   .adv = {128u, 37u, NULL, NULL, uavjam_policy_test_q8_adv_w, uavjam_policy_test_q8_adv_b, uavjam_policy_test_q8_adv_mult, uavjam_policy_test_q8_adv_shift},
   .value = {128u, 1u, NULL, NULL, uavjam_policy_test_q8_value_w, uavjam_policy_test_q8_value_b, uavjam_policy_test_q8_value_mult, uavjam_policy_test_q8_value_shift},
   .name = "test_q8",
+  .source_sha256 = "bb78ff15e742db84b8e062f6180d3b8819f010285a98f257762115c0249fe78f",
   .in_scale_inv = uavjam_policy_test_q8_in_scale_inv,
   .in_bits = 8u,
   .adv_scale = 0x1.c78bp-16f, /* 2.71524768e-05 */

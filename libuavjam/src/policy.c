@@ -1,4 +1,4 @@
-/* Dueling Q-network forward pass: float32 reference and int8 fixed point (see policy.h). */
+/* Dueling Q-network forward pass: float32 reference and integer fixed point (see policy.h). */
 #include "uavjam/policy.h"
 
 #include <stddef.h>
@@ -7,21 +7,26 @@ static int layer_ok_f32(const uavjam_layer_t *l) {
   return l->w_f32 != NULL && l->b_f32 != NULL && l->n_in > 0u && l->n_out > 0u;
 }
 
-/* Largest |accumulator| from the products alone: n_in * 127 * 127. */
-#define Q8_PROD_MAX 16129
+static int is_int_kind(uint32_t kind) { return kind == UAVJAM_MODEL_Q8 || kind == UAVJAM_MODEL_Q16; }
 
-/* Arrays present, multipliers in [2^30, 2^31), shifts in [1, 62], and
- * |bias| + n_in * 127 * 127 < 2^31 so the int32 accumulator cannot overflow. */
-static int layer_ok_q8(const uavjam_layer_t *l) {
-  uint32_t o;
-  int64_t room;
+/* Largest activation magnitude of an integer kind. */
+static int32_t act_max(uint32_t kind) { return kind == UAVJAM_MODEL_Q16 ? 32767 : 127; }
+
+/* Arrays present, multipliers in [2^30, 2^31), shifts in [1, 62], and for every row
+ * |bias| + sum_i |w_i| * QA <= 2^31 - 1, so no partial sum of the int32 accumulator can
+ * overflow whatever the (clamped) inputs. */
+static int layer_ok_q(const uavjam_layer_t *l, int32_t qa) {
+  uint32_t o, i;
   if (l->w_q8 == NULL || l->b_q32 == NULL || l->mult == NULL || l->shift == NULL) return 0;
   if (l->n_in == 0u || l->n_out == 0u) return 0;
-  room = (int64_t)INT32_MAX - (int64_t)l->n_in * Q8_PROD_MAX;
   for (o = 0; o < l->n_out; ++o) {
+    const int8_t *w = l->w_q8 + (size_t)o * l->n_in;
+    int64_t b = l->b_q32[o];
+    int64_t bound = b < 0 ? -b : b;
     if (l->mult[o] < (INT32_C(1) << 30)) return 0; /* also refuses negatives */
     if (l->shift[o] < 1 || l->shift[o] > 62) return 0;
-    if ((int64_t)l->b_q32[o] > room || (int64_t)l->b_q32[o] < -room) return 0;
+    for (i = 0; i < l->n_in; ++i) bound += (int64_t)(w[i] < 0 ? -w[i] : w[i]) * qa;
+    if (bound > (int64_t)INT32_MAX) return 0;
   }
   return 1;
 }
@@ -29,11 +34,11 @@ static int layer_ok_q8(const uavjam_layer_t *l) {
 static int scale_ok(float s) { return s > 0.0f && s <= 3.4e38f; /* NaN fails both */ }
 
 static int layer_ok(uint32_t kind, const uavjam_layer_t *l) {
-  return kind == UAVJAM_MODEL_Q8 ? layer_ok_q8(l) : layer_ok_f32(l);
+  return is_int_kind(kind) ? layer_ok_q(l, act_max(kind)) : layer_ok_f32(l);
 }
 
 static int has_value(const uavjam_model_t *m) {
-  return m->kind == UAVJAM_MODEL_Q8 ? m->value.w_q8 != NULL : m->value.w_f32 != NULL;
+  return is_int_kind(m->kind) ? m->value.w_q8 != NULL : m->value.w_f32 != NULL;
 }
 
 int uavjam_model_check(const uavjam_model_t *model, uint32_t layout_hash, uint32_t n_inputs,
@@ -44,13 +49,15 @@ int uavjam_model_check(const uavjam_model_t *model, uint32_t layout_hash, uint32
     return UAVJAM_EMODEL;
   }
   kind = model->kind;
-  if (kind != UAVJAM_MODEL_F32 && kind != UAVJAM_MODEL_Q8) return UAVJAM_EMODEL;
+  if (kind != UAVJAM_MODEL_F32 && !is_int_kind(kind)) return UAVJAM_EMODEL;
   if (model->layout_hash != layout_hash) return UAVJAM_ELAYOUT;
   if (model->n_hidden < 1u || model->n_hidden > UAVJAM_MAX_LAYERS) return UAVJAM_ESHAPE;
   if (!model->hidden) return UAVJAM_EMODEL;
   if (model->n_inputs != n_inputs || model->n_actions != n_actions) return UAVJAM_ESHAPE;
-  if (kind == UAVJAM_MODEL_Q8) {
-    if (model->in_scale_inv == NULL || model->in_bits != 8u) return UAVJAM_EMODEL;
+  if (is_int_kind(kind)) {
+    if (model->in_scale_inv == NULL || model->in_bits != (kind == UAVJAM_MODEL_Q16 ? 16u : 8u)) {
+      return UAVJAM_EMODEL;
+    }
     if (!scale_ok(model->adv_scale) || !scale_ok(model->value_scale)) return UAVJAM_EMODEL;
     if (n_inputs > UAVJAM_MAX_WIDTH || n_actions > UAVJAM_MAX_ACTIONS) return UAVJAM_ESHAPE;
   }
@@ -72,7 +79,7 @@ int uavjam_model_check(const uavjam_model_t *model, uint32_t layout_hash, uint32
   return UAVJAM_OK;
 }
 
-uint32_t uavjam_policy_scratch_len(void) { return 2u * UAVJAM_MAX_WIDTH; }
+uint32_t uavjam_policy_scratch_bytes(void) { return (uint32_t)sizeof(uavjam_policy_scratch_t); }
 
 /* y = W x + b, optionally ReLU. Row-major W; plain loops the compiler may vectorise. */
 static void dense_f32(const uavjam_layer_t *l, const float *x, float *y, int relu) {
@@ -85,7 +92,7 @@ static void dense_f32(const uavjam_layer_t *l, const float *x, float *y, int rel
   }
 }
 
-/* ---------------------------------------------------------------- int8 path */
+/* ---------------------------------------------------------------- integer paths */
 
 /* rnd(prod / 2^shift), half away from zero, computed on the magnitude so no
  * negative number is shifted. |prod| < 2^62 (int32 x [2^30, 2^31)), shift in [1, 62]. */
@@ -99,16 +106,17 @@ static int64_t requant(int32_t acc, int32_t mult, int8_t shift) {
   return shift_round((int64_t)acc * (int64_t)mult, (int)shift);
 }
 
-/* q_j = rnd(x_j * inv_j) clamped to [-127, 127] (NaN -> -127): the float32 product,
- * then truncation and the exact fraction (|v| <= 127), no libm. */
-static void quantise_input_q8(const float *x, const float *inv, uint32_t n, int8_t *q) {
+/* q_j = rnd(x_j * inv_j) clamped to [-qa, qa] (NaN -> -qa): the float32 product,
+ * then truncation and the exact fraction (|v| <= 32767 < 2^23), no libm. */
+static void quantise_input(const float *x, const float *inv, uint32_t n, int32_t qa, int16_t *q) {
+  const float hi = (float)qa;
   uint32_t i;
   for (i = 0; i < n; ++i) {
     float v = x[i] * inv[i];
     float frac;
     int32_t t;
-    if (v > 127.0f) v = 127.0f;
-    if (!(v >= -127.0f)) v = -127.0f;
+    if (v > hi) v = hi;
+    if (!(v >= -hi)) v = -hi;
     t = (int32_t)v;
     frac = v - (float)t;
     if (frac >= 0.5f) {
@@ -116,33 +124,34 @@ static void quantise_input_q8(const float *x, const float *inv, uint32_t n, int8
     } else if (frac <= -0.5f) {
       --t;
     }
-    q[i] = (int8_t)t;
+    q[i] = (int16_t)t;
   }
 }
 
-/* int32 dot product of int8 vectors: a plain loop the compiler may vectorise. */
-static int32_t dot_q8(const int8_t *w, const int8_t *x, uint32_t n) {
+/* int32 dot product of int8 weights and int16 activations: a plain loop the compiler
+ * can vectorise (widen, multiply-add pairs). uavjam_model_check bounds every partial sum. */
+static int32_t dot_q(const int8_t *w, const int16_t *x, uint32_t n) {
   int32_t acc = 0;
   uint32_t i;
   for (i = 0; i < n; ++i) acc += (int32_t)w[i] * (int32_t)x[i];
   return acc;
 }
 
-/* Hidden layer: int8 in, int8 out in [0, 127] (ReLU as the clamp). */
-static void dense_q8_relu(const uavjam_layer_t *l, const int8_t *x, int8_t *y) {
+/* Hidden layer: activations in, activations out in [0, qa] (ReLU as the clamp). */
+static void dense_q_relu(const uavjam_layer_t *l, const int16_t *x, int32_t qa, int16_t *y) {
   uint32_t o;
   for (o = 0; o < l->n_out; ++o) {
-    int32_t acc = l->b_q32[o] + dot_q8(l->w_q8 + (size_t)o * l->n_in, x, l->n_in);
+    int32_t acc = l->b_q32[o] + dot_q(l->w_q8 + (size_t)o * l->n_in, x, l->n_in);
     int64_t r = requant(acc, l->mult[o], l->shift[o]);
-    y[o] = (int8_t)(r < 0 ? 0 : (r > 127 ? 127 : r));
+    y[o] = (int16_t)(r < 0 ? 0 : (r > qa ? qa : r));
   }
 }
 
-/* Head: int8 in, int32 out in one common scale, saturating to +-(2^31 - 1). */
-static void dense_q8_head(const uavjam_layer_t *l, const int8_t *x, int32_t *y) {
+/* Head: int32 out in one common scale, saturating to +-(2^31 - 1). */
+static void dense_q_head(const uavjam_layer_t *l, const int16_t *x, int32_t *y) {
   uint32_t o;
   for (o = 0; o < l->n_out; ++o) {
-    int32_t acc = l->b_q32[o] + dot_q8(l->w_q8 + (size_t)o * l->n_in, x, l->n_in);
+    int32_t acc = l->b_q32[o] + dot_q(l->w_q8 + (size_t)o * l->n_in, x, l->n_in);
     int64_t r = requant(acc, l->mult[o], l->shift[o]);
     if (r > (int64_t)INT32_MAX) r = INT32_MAX;
     if (r < -(int64_t)INT32_MAX) r = -(int64_t)INT32_MAX;
@@ -150,15 +159,15 @@ static void dense_q8_head(const uavjam_layer_t *l, const int8_t *x, int32_t *y) 
   }
 }
 
-/* The scratch (floats) is used as bytes: int8 input, then two int8 ping-pong buffers. */
-static int forward_q8(const uavjam_model_t *m, const float *x, float *scratch,
-                      uavjam_policy_out_t *out, float *adv_out, int8_t *t_in, int8_t *t_hidden,
-                      int32_t *t_adv, int32_t *t_value) {
-  int8_t *qin = (int8_t *)(void *)scratch;
-  int8_t *a = qin + UAVJAM_MAX_WIDTH;
-  int8_t *b = a + UAVJAM_MAX_WIDTH;
-  int8_t *t;
-  const int8_t *in;
+static int forward_q(const uavjam_model_t *m, const float *x, uavjam_policy_scratch_t *scratch,
+                     uavjam_policy_out_t *out, float *adv_out, int16_t *t_in, int16_t *t_hidden,
+                     int32_t *t_adv, int32_t *t_value) {
+  const int32_t qa = act_max(m->kind);
+  int16_t *qin = scratch->q;
+  int16_t *a = qin + UAVJAM_MAX_WIDTH;
+  int16_t *b = a + UAVJAM_MAX_WIDTH;
+  int16_t *t;
+  const int16_t *in;
   int32_t adv[UAVJAM_MAX_ACTIONS];
   int32_t v = 0;
   int64_t sum = 0;
@@ -166,14 +175,14 @@ static int forward_q8(const uavjam_model_t *m, const float *x, float *scratch,
   if (!m->in_scale_inv || m->n_actions > UAVJAM_MAX_ACTIONS || m->n_inputs > UAVJAM_MAX_WIDTH) {
     return UAVJAM_EMODEL;
   }
-  quantise_input_q8(x, m->in_scale_inv, m->n_inputs, qin);
+  quantise_input(x, m->in_scale_inv, m->n_inputs, qa, qin);
   if (t_in) {
     for (i = 0; i < m->n_inputs; ++i) t_in[i] = qin[i];
   }
   in = qin;
   for (k = 0; k < m->n_hidden; ++k) {
     const uavjam_layer_t *l = &m->hidden[k];
-    dense_q8_relu(l, in, a);
+    dense_q_relu(l, in, qa, a);
     if (t_hidden) {
       for (i = 0; i < l->n_out; ++i) t_hidden[off + i] = a[i];
       off += l->n_out;
@@ -183,12 +192,12 @@ static int forward_q8(const uavjam_model_t *m, const float *x, float *scratch,
     a = b;
     b = t;
   }
-  dense_q8_head(&m->adv, in, adv);
+  dense_q_head(&m->adv, in, adv);
   for (i = 0; i < m->n_actions; ++i) {
     sum += adv[i];
     if (adv[i] > adv[best]) best = i;
   }
-  if (m->value.w_q8 != NULL) dense_q8_head(&m->value, in, &v);
+  if (m->value.w_q8 != NULL) dense_q_head(&m->value, in, &v);
   out->action = best;
   out->value = (float)v * m->value_scale;
   out->adv_mean = (float)sum * m->adv_scale / (float)m->n_actions;
@@ -203,29 +212,25 @@ static int forward_q8(const uavjam_model_t *m, const float *x, float *scratch,
   return UAVJAM_OK;
 }
 
-int uavjam_policy_trace_q8(const uavjam_model_t *model, const float *x, float *scratch,
-                           uint32_t scratch_len, uavjam_policy_out_t *out, int8_t *q_in,
-                           int8_t *q_hidden, int32_t *q_adv, int32_t *q_value) {
+int uavjam_policy_trace_q(const uavjam_model_t *model, const float *x, uavjam_policy_scratch_t *scratch,
+                          uavjam_policy_out_t *out, int16_t *q_in, int16_t *q_hidden, int32_t *q_adv,
+                          int32_t *q_value) {
   if (!model || !x || !scratch || !out || !model->hidden) return UAVJAM_EINVAL;
-  if (model->kind != UAVJAM_MODEL_Q8) return UAVJAM_EMODEL;
-  if (scratch_len < uavjam_policy_scratch_len()) return UAVJAM_ESCRATCH;
-  return forward_q8(model, x, scratch, out, NULL, q_in, q_hidden, q_adv, q_value);
+  if (!is_int_kind(model->kind)) return UAVJAM_EMODEL;
+  return forward_q(model, x, scratch, out, NULL, q_in, q_hidden, q_adv, q_value);
 }
 
-int uavjam_policy_forward(const uavjam_model_t *model, const float *x, float *scratch,
-                          uint32_t scratch_len, uavjam_policy_out_t *out, float *adv_out) {
+int uavjam_policy_forward(const uavjam_model_t *model, const float *x, uavjam_policy_scratch_t *scratch,
+                          uavjam_policy_out_t *out, float *adv_out) {
   float *a, *b, *t;
   const float *in;
   uint32_t i, best;
   float sum, v;
   if (!model || !x || !scratch || !out || !model->hidden) return UAVJAM_EINVAL;
-  if (model->kind != UAVJAM_MODEL_F32 && model->kind != UAVJAM_MODEL_Q8) return UAVJAM_EMODEL;
-  if (scratch_len < uavjam_policy_scratch_len()) return UAVJAM_ESCRATCH;
-  if (model->kind == UAVJAM_MODEL_Q8) {
-    return forward_q8(model, x, scratch, out, adv_out, NULL, NULL, NULL, NULL);
-  }
-  a = scratch;
-  b = scratch + UAVJAM_MAX_WIDTH;
+  if (is_int_kind(model->kind)) return forward_q(model, x, scratch, out, adv_out, NULL, NULL, NULL, NULL);
+  if (model->kind != UAVJAM_MODEL_F32) return UAVJAM_EMODEL;
+  a = scratch->f32;
+  b = scratch->f32 + UAVJAM_MAX_WIDTH;
   in = x;
   for (i = 0; i < model->n_hidden; ++i) {
     dense_f32(&model->hidden[i], in, a, 1);

@@ -288,8 +288,7 @@ int uavjam_step(uavjam_ctx_t *ctx, const uavjam_sensor_t *sensor, const uavjam_r
     cmd->flags |= UAVJAM_CMD_NO_POLICY;
     return UAVJAM_OK;
   }
-  err = uavjam_policy_forward(ctx->model, ctx->obs.x, ctx->scratch,
-                              (uint32_t)(sizeof ctx->scratch / sizeof ctx->scratch[0]), &po, NULL);
+  err = uavjam_policy_forward(ctx->model, ctx->obs.x, &ctx->scratch, &po, NULL);
   if (err != UAVJAM_OK) { /* cannot happen for a model accepted by init */
     safe_cmd(ctx, cmd, err);
     return err;

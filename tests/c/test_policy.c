@@ -26,7 +26,7 @@ static const float BV[1] = {0.3f};
 
 static uavjam_layer_t g_hidden[UAVJAM_MAX_LAYERS + 2];
 static uavjam_model_t g_model;
-static float g_scratch[2 * UAVJAM_MAX_WIDTH + 16];
+static uavjam_policy_scratch_t g_scratch;
 
 static uavjam_layer_t layer(uint32_t n_in, uint32_t n_out, const float *w, const float *b) {
   uavjam_layer_t l;
@@ -100,14 +100,15 @@ static void ref_forward(const uavjam_model_t *m, const float *x, ref_out_t *r) {
 }
 
 static int forward(const uavjam_model_t *m, const float *x, uavjam_policy_out_t *out, float *adv) {
-  return uavjam_policy_forward(m, x, g_scratch, uavjam_policy_scratch_len(), out, adv);
+  return uavjam_policy_forward(m, x, &g_scratch, out, adv);
 }
 
 /* ------------------------------------------------------------------ tests */
 
 static void test_scratch_len(void **state) {
   (void)state;
-  assert_int_equal(uavjam_policy_scratch_len(), 2 * UAVJAM_MAX_WIDTH);
+  assert_int_equal(uavjam_policy_scratch_bytes(), sizeof(uavjam_policy_scratch_t));
+  assert_true(sizeof(uavjam_policy_scratch_t) >= 2 * UAVJAM_MAX_WIDTH * sizeof(float));
 }
 
 static void test_forward_matches_reference(void **state) {
@@ -193,7 +194,7 @@ static void test_argmax_ties(void **state) {
   assert_int_equal(out.action, 4);
 }
 
-/* The widest legal model (UAVJAM_MAX_WIDTH) runs in exactly uavjam_policy_scratch_len(). */
+/* The widest legal model (UAVJAM_MAX_WIDTH) runs in one uavjam_policy_scratch_t. */
 #define WMAX UAVJAM_MAX_WIDTH
 static float g_wide_w0[WMAX * N_IN], g_wide_b0[WMAX], g_wide_w1[WMAX * WMAX], g_wide_b1[WMAX];
 static float g_wide_wa[N_ACT * WMAX], g_wide_wv[WMAX];
@@ -220,10 +221,10 @@ static void test_forward_max_width(void **state) {
   static const float x[N_IN] = {0.7f, -1.3f, 2.1f};
   ref_out_t r;
   ref_forward(&g_model, x, &r);
-  static float scratch_exact[2 * UAVJAM_MAX_WIDTH]; /* ASan catches any overrun */
+  static uavjam_policy_scratch_t scratch_exact; /* ASan catches any overrun */
   uavjam_policy_out_t out;
   float adv[N_ACT];
-  assert_int_equal(uavjam_policy_forward(&g_model, x, scratch_exact, 2 * UAVJAM_MAX_WIDTH, &out, adv),
+  assert_int_equal(uavjam_policy_forward(&g_model, x, &scratch_exact, &out, adv),
                    UAVJAM_OK);
   for (uint32_t a = 0; a < N_ACT; ++a) assert_rclose(adv[a], r.a[a], 1e-4, 2e-4);
   assert_rclose(out.value, r.v, 1e-4, 2e-4);
@@ -368,24 +369,20 @@ static void test_forward_errors(void **state) {
   (void)state;
   static const float x[N_IN] = {1.0f, 2.0f, -1.0f};
   uavjam_policy_out_t out;
-  const uint32_t len = uavjam_policy_scratch_len();
   make_model(&g_model);
-  assert_int_equal(uavjam_policy_forward(NULL, x, g_scratch, len, &out, NULL), UAVJAM_EINVAL);
-  assert_int_equal(uavjam_policy_forward(&g_model, NULL, g_scratch, len, &out, NULL), UAVJAM_EINVAL);
-  assert_int_equal(uavjam_policy_forward(&g_model, x, NULL, len, &out, NULL), UAVJAM_EINVAL);
-  assert_int_equal(uavjam_policy_forward(&g_model, x, g_scratch, len, NULL, NULL), UAVJAM_EINVAL);
-  /* scratch too small */
-  assert_int_equal(uavjam_policy_forward(&g_model, x, g_scratch, 0, &out, NULL), UAVJAM_ESCRATCH);
-  assert_int_equal(uavjam_policy_forward(&g_model, x, g_scratch, 2, &out, NULL), UAVJAM_ESCRATCH);
+  assert_int_equal(uavjam_policy_forward(NULL, x, &g_scratch, &out, NULL), UAVJAM_EINVAL);
+  assert_int_equal(uavjam_policy_forward(&g_model, NULL, &g_scratch, &out, NULL), UAVJAM_EINVAL);
+  assert_int_equal(uavjam_policy_forward(&g_model, x, NULL, &out, NULL), UAVJAM_EINVAL);
+  assert_int_equal(uavjam_policy_forward(&g_model, x, &g_scratch, NULL, NULL), UAVJAM_EINVAL);
   /* a NULL layer list is refused, not dereferenced (a model with NULL weights inside a
    * layer violates the "must have passed uavjam_model_check" precondition: not tested) */
   make_model(&g_model);
   g_model.hidden = NULL;
-  int rc = uavjam_policy_forward(&g_model, x, g_scratch, len, &out, NULL);
+  int rc = uavjam_policy_forward(&g_model, x, &g_scratch, &out, NULL);
   assert_true(rc == UAVJAM_EINVAL || rc == UAVJAM_EMODEL);
-  /* the good model still runs with exactly the documented scratch */
+  /* the good model still runs */
   make_model(&g_model);
-  assert_int_equal(uavjam_policy_forward(&g_model, x, g_scratch, len, &out, NULL), UAVJAM_OK);
+  assert_int_equal(uavjam_policy_forward(&g_model, x, &g_scratch, &out, NULL), UAVJAM_OK);
   assert_int_equal(out.action, 2);
 }
 

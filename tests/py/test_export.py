@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import torch
 
 from training.d3qn import QNetwork
@@ -31,7 +32,8 @@ def test_quantise_input_exact_halves_and_saturation() -> None:
     assert quantise_input(x, inv, 127).tolist() == [1, -1, 0, 0, 3, 127, 127, -127, -127]
 
 
-def test_int_forward_tracks_float_on_a_random_net() -> None:
+@pytest.mark.parametrize("in_bits", [8, 16])
+def test_int_forward_tracks_float_on_a_random_net(in_bits: int) -> None:
     torch.manual_seed(0)
     net = QNetwork(12, 5, (32, 16))
     for m in net.body:
@@ -46,8 +48,17 @@ def test_int_forward_tracks_float_on_a_random_net() -> None:
     with torch.no_grad():
         q = net(torch.as_tensor(x)).double().numpy()
     assert np.allclose(v[:, None] + a - a.mean(1, keepdims=True), q, atol=1e-5)
-    qm = quantise(fm, x)
+    qm = quantise(fm, x, in_bits)
     io = int_forward(qm, x)
-    assert all(h.min() >= 0 and h.max() <= 127 for h in io["hidden"])
-    assert np.abs(io["q"] - q).mean() < 0.02 * np.abs(q).max()
+    qa = 127 if in_bits == 8 else 32767
+    assert all(h.min() >= 0 and h.max() <= qa for h in io["hidden"])
+    assert max(int(h.max()) for h in io["hidden"]) > qa // 2  # the range is used
+    err = np.abs(io["q"] - q).mean()
+    assert err < 0.02 * np.abs(q).max()
     assert np.mean(io["action"] == q.argmax(1)) > 0.9
+    # every row's worst case fits the int32 accumulator, as uavjam_model_check demands
+    for L in qm["hidden"] + [qm["adv"], qm["value"]]:
+        assert np.all(np.abs(L["b"]) + np.abs(L["w"]).sum(axis=1) * qa <= 2**31 - 1)
+    if in_bits == 16:  # int16 activations remove most of the int8-activation error
+        err8 = np.abs(int_forward(quantise(fm, x, 8), x)["q"] - q).mean()
+        assert err < 0.7 * err8

@@ -123,7 +123,7 @@ typedef struct {
   float last_t_s;
   float heading_unit[2];     /**< heading at the last observation */
   uavjam_obs_t obs;          /**< the last observation */
-  float scratch[2 * UAVJAM_MAX_WIDTH];
+  uavjam_policy_scratch_t scratch; /**< forward-pass working memory */
 } uavjam_ctx_t;
 
 /**
