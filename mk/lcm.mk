@@ -19,7 +19,6 @@ INC_LCM := $(INC) -Ilibuavjam/policies -I$(LCM_GEN_DIR)/c -Ifirmware_sim/node
 NODE_CORE_SRCS := firmware_sim/node/node_core.c firmware_sim/node/wire.c
 NODE_HDRS := $(wildcard firmware_sim/node/*.h)
 LCM_URL_TEST ?= udpm://239.255.76.67:7667?ttl=0
-LCM_POLICY ?= test_q8
 
 .PHONY: lcm-gen lcm-release lcm-asan spy spy-jar demo-lcm bench-lcm lcm-record lcm-test
 
@@ -91,3 +90,25 @@ lcm-test: deps lcm-test-build ## LCM suites only: node logic (release, ASan) and
 
 lcm-record: deps lcm-release ## Re-record the committed log tests/data/lcm_run.lcmlog (after a policy or library change)
 	bash tools/lcm_record.sh $(BUILD) tests/data/lcm_run.lcmlog --episodes 1 --first-episode 3 --jammer continuous --run-id 1
+
+LCM_EPISODES ?= 20
+LCM_SEED ?= 1000
+LCM_JAMMER ?= none
+LCM_HOST_ARGS ?= --episodes $(LCM_EPISODES) --seed $(LCM_SEED) --jammer $(LCM_JAMMER)
+demo-lcm: deps lcm-release ## Node and host as two processes over LCM (loopback): SR/DR/TR/CR beside the in-process C path (LCM_EPISODES, LCM_SEED, LCM_JAMMER)
+	@bash tools/lcm_run.sh demo $(BUILD) $(LCM_HOST_ARGS)
+
+bench-lcm: deps lcm-release ## Round trip host->node->host per step over udpm loopback (median, p99) and steps/s, beside the in-process C path
+	@bash tools/lcm_run.sh bench $(BUILD) --episodes 50 --seed $(LCM_SEED)
+
+spy-jar: lcm-gen ## Java LCM types for lcm-spy: build/lcm/ujlcm_types.jar
+	@bash tools/lcm_spy.sh jar $(BUILD)
+
+spy: deps spy-jar ## Start lcm-spy with the project's types (LCM_URL=udpm://...; start node and host with the same URL)
+	@bash tools/lcm_spy.sh spy $(BUILD) $(LCM_URL)
+
+spy-screenshot: deps spy-jar lcm-release ## Headless lcm-spy screenshots (Xvfb) into firmware_sim/host/doc/
+	@command -v xvfb-run >/dev/null || { [ "$$(id -u)" = 0 ] && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb; }
+	@mkdir -p firmware_sim/host/doc
+	UJ_SPY_CLICK_X=700 UJ_SPY_CLICK_Y=500 bash tools/lcm_spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_channels.png
+	bash tools/lcm_spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_radio.png
