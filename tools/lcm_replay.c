@@ -4,7 +4,7 @@
  * utime, which is the node's wall clock), or the first difference is reported.
  * Reads the log with the lcm_eventlog API: no network, no wall clock (the node's
  * reception time is taken from each event's log timestamp).
- * The policy is the one the log's missions name (mission_t.policy), else test_q8, unless
+ * The policy is the one the log's missions name (mission_t.policy), else none_d100, unless
  * --policy is given.
  * Usage: lcm_replay LOG [--policy NAME|none] [--max-age-ms MS] [--pair-timeout-ms MS]
  *                       [--quiet]
@@ -108,7 +108,7 @@ int main(int argc, char **argv) {
       lcm_eventlog_free_event(ev);
     }
     lcm_eventlog_destroy(log);
-    policy = from_log[0] ? from_log : "test_q8";
+    policy = from_log[0] ? from_log : "none_d100";
   }
   memset(&opt, 0, sizeof opt);
   if (strcmp(policy, "none") != 0) {

@@ -4,6 +4,7 @@
 #   tools/lcm_run.sh demo  BUILD_DIR [uj_host args...]   SR/DR/TR/CR over LCM and in-process, same seeds
 #   tools/lcm_run.sh bench BUILD_DIR [uj_host args...]   round trip per step (median, p99), steps/s
 set -euo pipefail
+policy=${UJ_LCM_POLICY:-none_d100}  # the onboard policy (libuavjam/policies/<name>.h)
 mode=$1; build=$2; shift 2
 url='udpm://239.255.76.67:7667?ttl=0'
 if [ "${UJ_LCM_NETNS:-}" != 1 ] && [ "$(id -u)" = 0 ] && unshare -n true 2>/dev/null; then
@@ -12,24 +13,24 @@ fi
 if [ "${UJ_LCM_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; where="a private network namespace";
 else where="the host's loopback (ttl=0)"; fi
 tmp=$(mktemp -d)
-"$build/release/uj_node" --lcm-url "$url" > "$tmp/node.log" 2>&1 & np=$!
+"$build/release/uj_node" --lcm-url "$url" --policy "$policy" > "$tmp/node.log" 2>&1 & np=$!
 trap 'kill $np 2>/dev/null || true; rm -rf "$tmp"' EXIT
 sleep 0.4
 case "$mode" in
 demo)
   echo "== uj_node (pid $np) and uj_host over udpm in $where"
-  "$build/release/uj_host" --lcm-url "$url" --speed 0 --policy test_q8 --check test_q8 --quiet --csv "$tmp/lcm.csv" "$@"
+  "$build/release/uj_host" --lcm-url "$url" --speed 0 --policy "$policy" --check "$policy" --quiet --csv "$tmp/lcm.csv" "$@"
   echo
-  "$build/release/uj_host" --inproc test_q8 --quiet --csv "$tmp/c.csv" "$@"
+  "$build/release/uj_host" --inproc "$policy" --quiet --csv "$tmp/c.csv" "$@"
   echo
   if cmp -s "$tmp/lcm.csv" "$tmp/c.csv"; then echo "per-episode outcomes: LCM and in-process C path are bit-identical"
   else echo "per-episode outcomes DIFFER between LCM and the in-process C path"; diff "$tmp/lcm.csv" "$tmp/c.csv" | head; exit 1; fi
   ;;
 bench)
   echo "== round trip host -> node -> host per step over udpm in $where (host publishes ground truth too)"
-  "$build/release/uj_host" --lcm-url "$url" --speed 0 --policy test_q8 --quiet --stats "$@" | grep -E '^steps'
+  "$build/release/uj_host" --lcm-url "$url" --speed 0 --policy "$policy" --quiet --stats "$@" | grep -E '^steps'
   echo "== in-process C path (World with the policy onboard), same episodes"
-  "$build/release/uj_host" --inproc test_q8 --quiet --stats "$@" | grep -E '^steps'
+  "$build/release/uj_host" --inproc "$policy" --quiet --stats "$@" | grep -E '^steps'
   ;;
 *) echo "usage: tools/lcm_run.sh demo|bench BUILD_DIR [uj_host args]"; exit 2 ;;
 esac

@@ -6,6 +6,7 @@
 #                                               node + host running, lcm-spy, one message viewer
 #                                               opened, the screen saved as PNG (java.awt.Robot)
 set -euo pipefail
+policy=${UJ_LCM_POLICY:-none_d100}  # the onboard policy (libuavjam/policies/<name>.h)
 cmd=$1; build=$2
 site=$(.venv/bin/python -c 'import lcm, os; print(os.path.dirname(os.path.dirname(lcm.__file__)))')
 lcmjar="$site/share/java/lcm.jar"
@@ -54,11 +55,11 @@ public class Shot {
 }
 JAVA
   javac -d "$shot" "$shot/Shot.java"
-  "$build/release/uj_node" --lcm-url "$url" >/dev/null 2>&1 & np=$!
+  "$build/release/uj_node" --lcm-url "$url" --policy "$policy" >/dev/null 2>&1 & np=$!
   xvfb-run -a -s "-screen 0 1280x800x24" bash -c "
     CLASSPATH='$jar' '$site/bin/lcm-spy' --lcm-url '$url' >/dev/null 2>&1 & sp=\$!
     sleep 4
-    '$build/release/uj_host' --lcm-url '$url' --speed 4 --episodes 3 --policy test_q8 --jammer continuous --quiet >/dev/null 2>&1 & hp=\$!
+    '$build/release/uj_host' --lcm-url '$url' --speed 4 --episodes 3 --policy '$policy' --jammer continuous --quiet >/dev/null 2>&1 & hp=\$!
     java -cp '$shot' Shot '$png' 6000 \${UJ_SPY_CLICK_X:-80} \${UJ_SPY_CLICK_Y:-91}
     kill \$sp \$hp"
   kill "$np" 2>/dev/null || true

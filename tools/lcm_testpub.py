@@ -92,10 +92,10 @@ class Pub:
         self.send("UJ_RADIO", self.radio(eid, seq, kw.get("utime")))
 
 
-def fault_sequence(p: Pub, eid: int = 4242) -> dict:
+def fault_sequence(p: Pub, eid: int = 4242, policy: str = "none_d100") -> dict:
     """The fault sequence; returns the expected counter increments (what the README table says)."""
     rnd = random.Random(7)
-    p.send("UJ_MISSION", p.mission(eid, "test_q8"))
+    p.send("UJ_MISSION", p.mission(eid, policy))
     p.pump(0.1)
     p.pair(eid, 0)                                  # valid: stepped
     p.pump(0.2)
@@ -109,7 +109,7 @@ def fault_sequence(p: Pub, eid: int = 4242) -> dict:
     bad[32:36] = (1 << 30).to_bytes(4, "big")       # n_nodes = 2^30: malformed (cannot be there)
     p.send("UJ_RADIO", bytes(bad))
     p.send("UJ_RADIO", p.radio(eid, 1, n_nodes=1000))   # n_nodes > UAVJAM_MAX_NODES: invalid
-    p.send("UJ_MISSION", p.mission(eid, "test_q8"))     # same mission again: mission_dup
+    p.send("UJ_MISSION", p.mission(eid, policy))     # same mission again: mission_dup
     p.pump(0.2)
     p.pair(eid, 0)                                  # pair 0 again: duplicate x 2, resent
     p.pump(0.2)
@@ -133,9 +133,10 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--lcm-url", default="udpm://239.255.76.67:7667?ttl=0")
     ap.add_argument("--build", default="build")
+    ap.add_argument("--policy", default="none_d100", help="the node's policy (the mission names it)")
     a = ap.parse_args()
     p = Pub(a.lcm_url, a.build)
-    expect = fault_sequence(p)
+    expect = fault_sequence(p, policy=a.policy)
     for c in p.commands:
         print(f"command episode {c.episode_id} seq {c.seq} action {c.action} flags {c.flags:#x} node_flags {c.node_flags:#x}")
     if p.status is None:

@@ -59,12 +59,12 @@ static void usage(void) {
   fprintf(stderr,
           "usage: uj_node [--lcm-url URL] [--policy NAME|none] [--max-age-ms MS] [--pair-timeout-ms MS]\n"
           "               [--status-period-ms MS] [--list-policies]\n"
-          "  defaults: LCM default URL ($LCM_DEFAULT_URL), policy test_q8, max age 1000 ms (0: off),\n"
+          "  defaults: LCM default URL ($LCM_DEFAULT_URL), policy none_d100, max age 1000 ms (0: off),\n"
           "  pair timeout 500 ms (0: off), status every 1000 ms\n");
 }
 
 int main(int argc, char **argv) {
-  const char *url = NULL, *policy = "test_q8";
+  const char *url = NULL, *policy = "none_d100";
   long max_age_ms = 1000, pair_ms = 500, status_ms = 1000;
   int i;
   static node_t n;

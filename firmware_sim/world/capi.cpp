@@ -150,6 +150,14 @@ int uj_world_onboard_q(const uj_world_t* w, float* q, float* value) {
 
 uint32_t uj_policy_count(void) { return uavjam_policy_count(); }
 const char* uj_policy_name_at(uint32_t i) { return uavjam_policy_name_at(i); }
+const char* uj_policy_source_sha256(const char* name) {
+  const uavjam_model_t* m = uavjam_policy_find(name);
+  return m ? m->source_sha256 : nullptr;
+}
+uint32_t uj_policy_kind(const char* name) {
+  const uavjam_model_t* m = uavjam_policy_find(name);
+  return m ? m->kind : 0u;
+}
 
 int uj_world_positions(const uj_world_t* w, float* uav_xy, float* other_xy, float* jammer_xy) {
   return guard([&] {

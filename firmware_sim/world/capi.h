@@ -105,6 +105,10 @@ int uj_world_onboard_q(const uj_world_t *w, float *q, float *value);
 /** Policies in the registry: their count, and the name of policy i (NULL past the end). */
 uint32_t uj_policy_count(void);
 const char *uj_policy_name_at(uint32_t i);
+/** The sha256 (hex) of the trained policy file a registry policy was exported from; NULL if unknown. */
+const char *uj_policy_source_sha256(const char *name);
+/** Its kind (UAVJAM_MODEL_F32 / Q8 / Q16), or 0 if unknown. */
+uint32_t uj_policy_kind(const char *name);
 
 /** Ground truth for plots: typical UAV (x, y), other UAVs (n_other x 2), jammer (x, y), per slot. */
 uint32_t uj_world_n_other(const uj_world_t *w);

@@ -26,6 +26,7 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 import lcm_testpub  # noqa: E402
 
 BUILD, URL = sys.argv[1], sys.argv[2]
+POLICY = os.environ.get("UJ_LCM_POLICY", "none_d100")
 REL = os.path.join(BUILD, "release")
 ASAN = os.path.join(BUILD, "asan")
 N = 0
@@ -53,7 +54,7 @@ def lcm_tool(name: str) -> str:
 
 def start_node(binary: str, *extra: str) -> subprocess.Popen:
     out = open(os.path.join(TMP, f"node_{time.monotonic_ns()}.log"), "w")
-    p = subprocess.Popen([binary, "--lcm-url", URL, "--status-period-ms", "200", *extra],
+    p = subprocess.Popen([binary, "--lcm-url", URL, "--policy", POLICY, "--status-period-ms", "200", *extra],
                          stdout=out, stderr=subprocess.STDOUT)
     time.sleep(0.4)
     return p
@@ -65,7 +66,7 @@ def host(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
 
 
 def inproc(csv: str, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([os.path.join(REL, "uj_host"), "--inproc", "test_q8", "--csv", csv, *args],
+    return subprocess.run([os.path.join(REL, "uj_host"), "--inproc", POLICY, "--csv", csv, *args],
                           capture_output=True, text=True, timeout=300)
 
 
@@ -103,10 +104,11 @@ def cpu_ticks(pid: int) -> int:
 
 def test_end_to_end() -> None:
     log = os.path.join(TMP, "run.lcmlog")
-    logger = subprocess.Popen([lcm_tool("lcm-logger"), "-q", "-f", "-l", URL, log], stdout=subprocess.DEVNULL)
+    logger = subprocess.Popen([lcm_tool("lcm-logger"), "-q", "-f", "-l", URL, log], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)
     node = start_node(os.path.join(REL, "uj_node"))
     pub = lcm_testpub.Pub(URL, BUILD)
-    r = host("--episodes", "20", "--seed", "1000", "--speed", "0", "--policy", "test_q8", "--check", "test_q8",
+    r = host("--episodes", "20", "--seed", "1000", "--speed", "0", "--policy", POLICY, "--check", POLICY,
              "--csv", os.path.join(TMP, "lcm.csv"))
     ok(r.returncode == 0, "host over LCM: 20 episodes, no command timeout, no command differing from the onboard check",
        r.stdout + r.stderr)
@@ -160,7 +162,7 @@ def test_committed_log() -> None:
 def test_faults() -> None:
     node = start_node(os.path.join(ASAN, "uj_node"), "--pair-timeout-ms", "300")
     pub = lcm_testpub.Pub(URL, BUILD)
-    expect = lcm_testpub.fault_sequence(pub)
+    expect = lcm_testpub.fault_sequence(pub, policy=POLICY)
     st = status_of(pub)
     alive = node.poll() is None
     ok(alive, "ASan/UBSan node still running after malformed, truncated, oversized, duplicated, out-of-order, late messages")
@@ -180,7 +182,7 @@ def test_faults() -> None:
 def test_host_killed() -> None:
     node = start_node(os.path.join(REL, "uj_node"))
     h = subprocess.Popen([os.path.join(REL, "uj_host"), "--lcm-url", URL, "--episodes", "3", "--speed", "20",
-                          "--policy", "test_q8", "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                          "--policy", POLICY, "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     time.sleep(1.5)
     ok(h.poll() is None, "host running mid-episode before the kill")
     h.kill()
@@ -192,7 +194,7 @@ def test_host_killed() -> None:
     hz = os.sysconf("SC_CLK_TCK")
     cpu = (t1 - t0) / hz
     ok(node.poll() is None and cpu <= 0.03, f"host killed: node waits, CPU {cpu:.3f} s over {w1 - w0:.2f} s (<= 0.03 s)")
-    r = host("--episodes", "2", "--first-episode", "5", "--speed", "0", "--policy", "test_q8", "--check", "test_q8",
+    r = host("--episodes", "2", "--first-episode", "5", "--speed", "0", "--policy", POLICY, "--check", POLICY,
              "--csv", os.path.join(TMP, "restart.csv"))
     c = inproc(os.path.join(TMP, "restart_c.csv"), "--episodes", "2", "--first-episode", "5")
     ok(r.returncode == 0 and os.path.exists(os.path.join(TMP, "restart.csv"))

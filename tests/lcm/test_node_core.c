@@ -111,8 +111,8 @@ static sink_t sink;
 static void fresh(int64_t max_age_us, int64_t pair_timeout_us) {
   ujn_options_t o;
   memset(&o, 0, sizeof o);
-  o.model = uavjam_policy_find("test_q8");
-  o.policy_name = "test_q8";
+  o.model = uavjam_policy_find("none_d100");
+  o.policy_name = "none_d100";
   o.max_age_us = max_age_us;
   o.pair_timeout_us = pair_timeout_us;
   memset(&sink, 0, sizeof sink);
@@ -121,7 +121,7 @@ static void fresh(int64_t max_age_us, int64_t pair_timeout_us) {
 
 #define EID 77
 #define NN 6
-static void mission(void) { size_t n = enc_mission(EID, "test_q8", NN); ujn_handle(&core, UJN_MISSION, buf, n, 0); }
+static void mission(void) { size_t n = enc_mission(EID, "none_d100", NN); ujn_handle(&core, UJN_MISSION, buf, n, 0); }
 static void sensor(int64_t seq, int64_t ut) { size_t n = enc_sensor(EID, seq, ut, (float)seq); ujn_handle(&core, UJN_SENSOR, buf, n, ut); }
 static void radio(int64_t seq, int64_t ut) { size_t n = enc_radio(EID, seq, ut, NN, 1e-6f); ujn_handle(&core, UJN_RADIO, buf, n, ut); }
 static void pair(int64_t seq, int64_t ut) { sensor(seq, ut); radio(seq, ut); }
@@ -130,7 +130,7 @@ int main(void) {
   size_t n, cut;
   int64_t before;
 
-  ok(uavjam_policy_find("test_q8") != NULL, "policy test_q8 is in the registry");
+  ok(uavjam_policy_find("none_d100") != NULL, "policy none_d100 is in the registry");
 
   fresh(0, 0);
   pair(0, 10);
@@ -212,7 +212,7 @@ int main(void) {
     int64_t m0 = core.n.malformed, inv0 = core.n.invalid, total = 0;
     int kind;
     for (kind = 0; kind < 3; ++kind) {
-      n = kind == 0 ? enc_mission(EID, "test_q8", NN) : kind == 1 ? enc_sensor(EID, 9, 110, 9.0f)
+      n = kind == 0 ? enc_mission(EID, "none_d100", NN) : kind == 1 ? enc_sensor(EID, 9, 110, 9.0f)
                                                                  : enc_radio(EID, 9, 110, NN, 1e-6f);
       for (cut = 0; cut < n; ++cut) {
         uint8_t *copy = (uint8_t *)malloc(cut ? cut : 1);
@@ -259,7 +259,7 @@ int main(void) {
     ujn_handle(&core, UJN_MISSION, buf, n, 170);
     ok(core.n.mission_refused == 2 && !core.flying, "mission libuavjam refuses (deadline < 0): mission_refused");
   }
-  n = enc_mission(EID, "test_q8", UAVJAM_MAX_NODES + 1);
+  n = enc_mission(EID, "none_d100", UAVJAM_MAX_NODES + 1);
   ujn_handle(&core, UJN_MISSION, buf, n, 180);
   ok(core.n.invalid == 2, "mission with too many nodes: invalid");
 
@@ -285,7 +285,7 @@ int main(void) {
     ujlcm_node_status_t st;
     ujn_status(&core, 1, 2, &st);
     ok(st.steps == 1 && st.pair_timeout == 1 && st.late == 1 && st.state == UJLCM_NODE_STATUS_T_STATE_FLYING &&
-           st.episode_id == EID && strcmp(st.policy, "test_q8") == 0,
+           st.episode_id == EID && strcmp(st.policy, "none_d100") == 0,
        "status message carries the counters");
   }
   printf("1..%d\n", g_n);
