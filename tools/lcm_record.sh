@@ -10,7 +10,7 @@ if [ "${UJ_LCM_NETNS:-}" != 1 ]; then exec unshare -n env UJ_LCM_NETNS=1 bash "$
 ip link set lo up; ip route add 224.0.0.0/4 dev lo
 url='udpm://239.255.76.67:7667?ttl=0'
 site=$(.venv/bin/python -c 'import lcm, os; print(os.path.dirname(os.path.dirname(lcm.__file__)))')
-"$site/bin/lcm-logger" -q -f -l "$url" "$log" & lp=$!
+"$site/bin/lcm-logger" -q -f -l "$url&recv_buf_size=4194304" "$log" & lp=$!
 "$build/release/uj_node" --lcm-url "$url" --policy "$policy" > /dev/null & np=$!
 sleep 0.5
 rc=0

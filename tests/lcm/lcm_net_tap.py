@@ -104,7 +104,7 @@ def cpu_ticks(pid: int) -> int:
 
 def test_end_to_end() -> None:
     log = os.path.join(TMP, "run.lcmlog")
-    logger = subprocess.Popen([lcm_tool("lcm-logger"), "-q", "-f", "-l", URL, log], stdout=subprocess.DEVNULL,
+    logger = subprocess.Popen([lcm_tool("lcm-logger"), "-q", "-f", "-l", URL + "&recv_buf_size=4194304", log], stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL)
     node = start_node(os.path.join(REL, "uj_node"))
     pub = lcm_testpub.Pub(URL, BUILD)
