@@ -29,6 +29,11 @@ from training.world import DEFAULT_SCENARIO, INFO_DTYPE, JammerKind, World, Worl
 Policy = Callable[[npt.NDArray[np.float32], World], npt.ArrayLike]
 
 
+def onboard_policy(obs: npt.NDArray[np.float32], world: World) -> npt.ArrayLike:
+    """The decisions libuavjam made onboard (World(onboard=name)): the flight path."""
+    return world.onboard_actions()
+
+
 def scripted_pilot(obs: npt.NDArray[np.float32], world: World) -> npt.ArrayLike:
     """The world's scripted pilot: nearest active node, collect, then the goal."""
     return world.pilot_actions()
@@ -36,12 +41,16 @@ def scripted_pilot(obs: npt.NDArray[np.float32], world: World) -> npt.ArrayLike:
 
 def evaluate(n_episodes: int, seed: int, config: WorldConfig, batch: int = 256,
              scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
-             policy: Policy = scripted_pilot, progress: bool = True) -> npt.NDArray[Any]:
-    """Play episodes 0..n_episodes-1 of `seed`; returns their uj_info_t rows, in episode order."""
+             policy: Policy = scripted_pilot, progress: bool = True,
+             onboard: str | None = None) -> npt.NDArray[Any]:
+    """Play episodes 0..n_episodes-1 of `seed`; returns their uj_info_t rows, in episode order.
+
+    onboard: a committed policy header's name; the world's libuavjam contexts then run
+    uavjam_step with it and `policy` may read world.onboard_actions()."""
     if n_episodes <= 0:
         raise ValueError("n_episodes must be > 0")
     results = np.zeros(n_episodes, INFO_DTYPE)
-    with World(min(batch, n_episodes), config, scenario, lib) as world:
+    with World(min(batch, n_episodes), config, scenario, lib, onboard=onboard) as world:
         n = world.n_envs
         slot_ep = np.arange(n, dtype=np.int64)           # episode per slot, -1: filler past the end
         obs = world.reset(seed, slot_ep)

@@ -4,6 +4,7 @@ Usage:
   python -m training.evaluate --policy training/runs/x/policy.pt --episodes 5000 --seed 1000 \
       --jammer none|continuous|periodic [--jammer-pos X Y] [--jammer-power W] [--jammer-on S] \
       [--threshold 3.5] [--deadline 100] [--json out.json] [--per-episode out.csv] [--pilot]
+      [--engine torch|c [--c-policy NAME]]
 
 Episodes 0..N-1 of world seed `--seed` (default 1000; training uses seeds >= 1_000_000,
 see training.provenance) are played in a world of `--batch` slots (default: all episodes
@@ -11,6 +12,12 @@ at once, up to 5000) by tools.pilot_eval.evaluate, the same loop that evaluates 
 scripted pilot: each step, the observations of every slot go through one forward pass of
 the Q-network with batch-norm in eval mode, and the action is argmax Q. `--pilot` plays the
 world's scripted pilot through the same loop instead of a network.
+
+`--engine c` is the flight path: the decisions come from libuavjam itself (uavjam_step in each
+slot's onboard context, with the committed policy header libuavjam/policies/<NAME>.h, fixed
+point), not from PyTorch. NAME defaults to the name of the policy's folder (e.g.
+training/policies/none_d100/policy.pt -> none_d100); the header must have been exported from
+that very file (its source sha256 is checked).
 
 Deterministic: the world is a pure function of (seed, episode, actions), the network is in
 eval mode, and torch runs on a fixed number of threads (`--threads`, default 1) with a
@@ -35,12 +42,12 @@ import numpy as np
 import numpy.typing as npt
 import torch
 
-from tools.pilot_eval import add_world_args, config_from_args, evaluate as play, scripted_pilot
+from tools.pilot_eval import add_world_args, config_from_args, evaluate as play, onboard_policy, scripted_pilot
 from training import provenance as prov
 from training.d3qn import QNetwork, greedy_actions
 from training.env import outcome_arrays
 from training.metrics import Metrics, summarize
-from training.world import DEFAULT_SCENARIO, JammerKind, Layout, World, WorldConfig
+from training.world import DEFAULT_SCENARIO, JammerKind, Layout, World, WorldConfig, policy_info
 
 PER_EPISODE_FIELDS = ("episode_index", "seed", "success", "on_time", "arrived", "collided",
                       "n_collisions", "nfz", "n_nfz", "collected", "total", "return", "t_s", "steps")
@@ -72,16 +79,37 @@ def network_policy(net: QNetwork):
 
 def run_episodes(policy: Any, n_episodes: int, seed: int, config: WorldConfig, batch: int | None = None,
                  scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
-                 progress: bool = False) -> npt.NDArray[Any]:
-    """Episodes 0..n-1 of `seed` under `policy` (a QNetwork, 'pilot', or f(obs, world)); uj_info_t rows."""
-    if isinstance(policy, QNetwork):
+                 progress: bool = False, onboard: str | None = None) -> npt.NDArray[Any]:
+    """Episodes 0..n-1 of `seed` under `policy` (a QNetwork, 'pilot', 'onboard', or f(obs, world)); uj_info_t rows.
+
+    policy 'onboard' with onboard=NAME: decisions by libuavjam with the committed header NAME."""
+    if isinstance(policy, str) and policy == "onboard":
+        if not onboard:
+            raise ValueError("policy 'onboard' needs onboard=<policy header name>")
+        fn = onboard_policy
+    elif isinstance(policy, QNetwork):
         fn = network_policy(policy)
     elif isinstance(policy, str) and policy == "pilot":
         fn = scripted_pilot
     else:
         fn = policy
     batch = min(n_episodes, 5000) if batch is None else batch
-    return play(n_episodes, seed, config, batch, scenario, lib, policy=fn, progress=progress)
+    return play(n_episodes, seed, config, batch, scenario, lib, policy=fn, progress=progress, onboard=onboard)
+
+
+def c_policy_name(policy_path: Path) -> str:
+    """Default header name of a committed policy: its folder's name (training/policies/<name>/policy.pt)."""
+    return Path(policy_path).resolve().parent.name
+
+
+def check_c_policy(name: str, policy_path: Path, lib: str | Path | None = None) -> str:
+    """The header's kind, after checking it was exported from policy_path (sha256); ValueError otherwise."""
+    kind, src = policy_info(name, lib)
+    sha = prov.sha256_file(policy_path)
+    if src != sha:
+        raise ValueError(f"libuavjam/policies/{name}.h was exported from sha256 {src or '?'}, but {policy_path} "
+                         f"has {sha}: run `make export` to regenerate it")
+    return kind
 
 
 def per_episode_rows(rows: npt.NDArray[Any]) -> list[dict[str, Any]]:
@@ -122,6 +150,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--json", type=Path, default=None)
     p.add_argument("--per-episode", type=Path, default=None, help="CSV, one row per episode")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--engine", choices=["torch", "c"], default="torch",
+                   help="torch: PyTorch float decisions; c: libuavjam's uavjam_step with the committed header")
+    p.add_argument("--c-policy", default=None, help="header name for --engine c (default: the policy's folder)")
     p.add_argument("--allow-train-seeds", action="store_true",
                    help=f"permit --seed >= {prov.TRAIN_SEED_BASE} (those are training/validation seeds)")
     add_world_args(p)
@@ -146,10 +177,19 @@ def main(argv: Sequence[str] | None = None) -> int:
                       f"{config.deadline_s:g} s", file=sys.stderr)
         who = f"policy {args.policy}"
         policy = net
+        if args.engine == "c":
+            name = args.c_policy or c_policy_name(args.policy)
+            try:
+                kind = check_c_policy(name, args.policy, args.lib)
+            except (KeyError, ValueError) as e:
+                p.error(str(e))
+            who += f" through libuavjam ({name}.h, {kind})"
+            policy = "onboard"
 
     t0 = time.perf_counter()
     rows = run_episodes(policy, args.episodes, args.seed, config, args.batch, args.scenario, args.lib,
-                        progress=not args.no_progress)
+                        progress=not args.no_progress,
+                        onboard=(args.c_policy or c_policy_name(args.policy)) if args.engine == "c" else None)
     wall = time.perf_counter() - t0
     m: Metrics = summarize(rows)
     print(f"{who}: {args.episodes} episodes 0..{args.episodes - 1} of seed {args.seed}, {describe(config)}")
@@ -173,6 +213,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not args.pilot:
             rec["provenance"]["policy"] = {"path": str(args.policy), "sha256": prov.sha256_file(args.policy),
                                            "training": meta}
+            rec["engine"] = args.engine
+            if args.engine == "c":
+                rec["provenance"]["c_policy"] = args.c_policy or c_policy_name(args.policy)
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(rec, indent=2))
         print(f"  wrote {args.json}")

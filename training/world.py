@@ -181,6 +181,25 @@ class WorldConfig:
         return c
 
 
+def policy_names(lib: str | Path | None = None) -> list[str]:
+    """Names of the committed policy headers compiled into libujworld.so (libuavjam/policies/*.h)."""
+    dll = load_library(lib)
+    return [dll.uj_policy_name_at(i).decode() for i in range(int(dll.uj_policy_count()))]
+
+
+POLICY_KINDS = {1: "f32", 2: "q8", 3: "q16"}
+
+
+def policy_info(name: str, lib: str | Path | None = None) -> tuple[str, str]:
+    """(kind, source sha256) of a committed policy header; KeyError if it is not in the registry."""
+    dll = load_library(lib)
+    kind = int(dll.uj_policy_kind(name.encode()))
+    if kind == 0:
+        raise KeyError(f"no policy header named {name!r} (have: {', '.join(policy_names(lib)) or 'none'})")
+    src = dll.uj_policy_source_sha256(name.encode())
+    return POLICY_KINDS.get(kind, str(kind)), (src.decode() if src else "")
+
+
 # ---------------------------------------------------------------- library
 
 _LIBS: dict[Path, ctypes.CDLL] = {}
@@ -214,6 +233,13 @@ def load_library(path: str | Path | None = None) -> ctypes.CDLL:
     _prototype(dll, "uj_world_reset", c_int, _VP, _VP, _VP, _VP, _VP)
     _prototype(dll, "uj_world_step", c_int, _VP, _VP, _VP, _VP, _VP, _VP, _VP, _VP)
     _prototype(dll, "uj_world_pilot_actions", c_int, _VP, _VP)
+    _prototype(dll, "uj_world_set_policy", c_int, _VP, ctypes.c_char_p)
+    _prototype(dll, "uj_world_onboard_actions", c_int, _VP, _VP)
+    _prototype(dll, "uj_world_onboard_q", c_int, _VP, _VP, _VP)
+    _prototype(dll, "uj_policy_count", u32)
+    _prototype(dll, "uj_policy_name_at", ctypes.c_char_p, u32)
+    _prototype(dll, "uj_policy_source_sha256", ctypes.c_char_p, ctypes.c_char_p)
+    _prototype(dll, "uj_policy_kind", u32, ctypes.c_char_p)
     _prototype(dll, "uj_world_positions", c_int, _VP, _VP, _VP, _VP)
     _prototype(dll, "uj_world_nodes", c_int, _VP, u32, _VP, _VP, _VP)
     _LIBS[lib_path] = dll
@@ -258,7 +284,8 @@ class World:
     """
 
     def __init__(self, n_envs: int, config: WorldConfig | None = None,
-                 scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None) -> None:
+                 scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
+                 onboard: str | None = None) -> None:
         self._handle: int | None = None
         self._dll = load_library(lib)
         self.scenario = Path(scenario)
@@ -270,6 +297,13 @@ class World:
         if not handle:
             raise WorldError(_last_error(self._dll))
         self._handle = handle
+        self.onboard = onboard or None
+        if self.onboard is not None:  # decisions by libuavjam (uavjam_step) with a committed policy header
+            if self._dll.uj_world_set_policy(handle, self.onboard.encode()) < 0:
+                err = _last_error(self._dll)
+                self._dll.uj_world_destroy(handle)
+                self._handle = None
+                raise WorldError(err)
         self.n_envs = int(self._dll.uj_world_n_envs(handle))
         self.obs_size = int(self._dll.uj_world_obs_size(handle))
         self.n_actions = int(self._dll.uj_world_n_actions(handle))
@@ -287,6 +321,9 @@ class World:
         self._trunc = np.zeros(n, np.uint8)
         self._info = np.zeros(n, INFO_DTYPE)
         self._pilot = np.zeros(n, np.int32)
+        self._onboard = np.zeros(n, np.int32)
+        self._onboard_q = np.zeros(n, np.float32)
+        self._onboard_v = np.zeros(n, np.float32)
         self._uav_xy = np.zeros((n, 2), np.float32)
         self._other_xy = np.zeros((n, self.n_other, 2), np.float32)
         self._jam_xy = np.zeros((n, 2), np.float32)
@@ -388,6 +425,16 @@ class World:
         """The scripted pilot's action per slot (a view)."""
         _check(self._dll, self._dll.uj_world_pilot_actions(self._h(), self._p["_pilot"]))
         return self._pilot
+
+    def onboard_actions(self) -> I32:
+        """The onboard decision per slot (uavjam_step in each slot's context; needs `onboard`). A view."""
+        _check(self._dll, self._dll.uj_world_onboard_actions(self._h(), self._p["_onboard"]))
+        return self._onboard
+
+    def onboard_q(self) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
+        """Q of the onboard action and V per slot, as libuavjam reports them (views)."""
+        _check(self._dll, self._dll.uj_world_onboard_q(self._h(), self._p["_onboard_q"], self._p["_onboard_v"]))
+        return self._onboard_q, self._onboard_v
 
     def positions(self) -> Positions:
         """Ground-truth positions per slot (views, overwritten by the next call)."""
