@@ -48,7 +48,7 @@ TEST_EXTRA_BUILD :=  # targets that make test builds first
 TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ suites
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -170,6 +170,18 @@ train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W ja
 
 train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; 30 min) into training/runs/hst_d100_s$(SEED)
 	$(PY) -m training.train --defence hst $(TRAIN_COMMON) --out training/runs/hst_d100_s$(SEED)
+
+# Paper Table V (issue 6): node power 10^-1.8 / 10^-1.6 W, no defence and HST, 20 min each.
+train-power: deps world-release ## Table V policies: no defence and HST for node power 10^-1.8 and 10^-1.6 W (P=p18|p16, DEF=none|hst; 20 min)
+	$(PY) -m training.train --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P).json \
+	  $(subst --max-wall-s $(TRAIN_WALL_S),--max-wall-s 1200,$(TRAIN_COMMON)) --out training/runs/$(DEF)_$(P)_d100_s$(SEED)
+
+# Paper Fig. 9 counterpart (issue 6): DQN / DDQN / D3QN in the HST setting, the same 500k env-step budget.
+FIG9_STEPS ?= 500000
+train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3, HST setting, $(FIG9_STEPS) env steps
+	$(PY) -m training.train --defence hst --algo $(ALGO) --deadline 100 --seed $(SEED) --total-steps $(FIG9_STEPS) \
+	  --eps-decay-steps 400000 --eval-every 50000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625 \
+	  --out training/runs/fig9_$(ALGO)_s$(SEED)
 
 POLICY ?= training/policies/none_d100/policy.pt
 NAME ?= test_q8
