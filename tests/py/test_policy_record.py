@@ -1,9 +1,15 @@
-"""The committed no-defence policy, re-evaluated on 200 fixed episodes, reproduces the committed
-per-episode record exactly (evaluation is deterministic). Regenerate with `make policy-record`."""
+"""Each committed policy (none, vj, hst), re-evaluated on 200 fixed episodes (episodes 0..199 of seed 1000)
+with no jammer and with a continuous 1e-3/3 W jammer at (0, 0), reproduces its committed per-episode record
+exactly (evaluation is deterministic). Regenerate the records with `make policy-record`.
+
+The world is the test world of every table: deadline 100 s, the scenario's threshold 3.5 (the HST policy was
+trained at 3.9) and no virtual jammer (the VJ policy's is present in training only)."""
 from __future__ import annotations
 
 import csv
+import functools
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -11,11 +17,17 @@ from training.evaluate import PER_EPISODE_FIELDS, load_policy, per_episode_rows,
 from training.world import JammerKind, WorldConfig
 
 ROOT = Path(__file__).resolve().parents[2]
-POLICY = ROOT / "training/policies/none_d100/policy.pt"
-RECORDS = {
-    "none": ROOT / "tests/data/policy_none_d100_seed1000_200.csv",
-    "jammer_0_0": ROOT / "tests/data/policy_none_d100_jam00_seed1000_200.csv",
-}
+POLICIES = ("none", "vj", "hst")
+CASES = {"none": "seed1000_200", "jammer_0_0": "jam00_seed1000_200"}
+EPISODES, SEED = 200, 1000
+
+
+def policy_path(name: str) -> Path:
+    return ROOT / f"training/policies/{name}_d100/policy.pt"
+
+
+def record_path(name: str, case: str) -> Path:
+    return ROOT / f"tests/data/policy_{name}_d100_{CASES[case]}.csv"
 
 
 def _read(path: Path) -> list[dict[str, str]]:
@@ -23,17 +35,40 @@ def _read(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
-@pytest.mark.parametrize("case", sorted(RECORDS))
-def test_committed_policy_reproduces_record(case: str) -> None:
-    net, meta = load_policy(POLICY)
-    assert meta is not None and meta.get("env_steps", 0) > 0, "policy.pt must come with its provenance.json"
-    cfg = WorldConfig.from_scenario(deadline_s=100.0)
+@functools.lru_cache(maxsize=None)
+def _policy(name: str) -> tuple[Any, dict[str, Any] | None]:
+    return load_policy(policy_path(name))
+
+
+def _config(case: str) -> WorldConfig:
     if case == "jammer_0_0":
-        cfg = WorldConfig.from_scenario(deadline_s=100.0, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))
-    rows = per_episode_rows(run_episodes(net, 200, 1000, cfg))
-    want = _read(RECORDS[case])
-    assert len(want) == 200 == len(rows)
+        return WorldConfig.from_scenario(deadline_s=100.0, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))
+    return WorldConfig.from_scenario(deadline_s=100.0)
+
+
+@pytest.mark.parametrize("name", POLICIES)
+def test_committed_policy_has_provenance(name: str) -> None:
+    _, meta = _policy(name)
+    assert meta is not None and meta.get("env_steps", 0) > 0, "policy.pt must come with its provenance.json"
+    assert meta["args"]["defence"] == name
+    assert meta["feature_layout"]["name"] == "base"
+
+
+def test_test_world_has_no_defence_in_it() -> None:
+    for case in CASES:
+        cfg = _config(case)
+        assert not cfg.vj_enabled
+        assert cfg.sinr_threshold == pytest.approx(3.5)
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+@pytest.mark.parametrize("name", POLICIES)
+def test_committed_policy_reproduces_record(name: str, case: str) -> None:
+    net, _ = _policy(name)
+    rows = per_episode_rows(run_episodes(net, EPISODES, SEED, _config(case)))
+    want = _read(record_path(name, case))
+    assert len(want) == EPISODES == len(rows)
     for i, (got, exp) in enumerate(zip(rows, want)):
         for k in PER_EPISODE_FIELDS:
             g = int(got[k]) if isinstance(got[k], bool) else got[k]
-            assert str(g) == exp[k], f"episode {i} field {k}: got {g}, record {exp[k]}"
+            assert str(g) == exp[k], f"{name} episode {i} field {k}: got {g}, record {exp[k]}"
