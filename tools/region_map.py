@@ -344,6 +344,24 @@ def figure_panels(scn: Scenario) -> dict[str, list[Panel]]:
     return {"fig2_regions.png": fig2, "fig4_periodic.png": fig4}
 
 
+def draw_named_figure(name: str, path: Path, lib: UavJam, scn: Scenario, seed: int = 0,
+                      grid_n: int = 201) -> None:
+    """One figure of figure_panels (e.g. "fig4_periodic.png") for the node layout of `seed`, saved at `path`."""
+    panels = figure_panels(scn)[name]
+    nodes = sample_nodes(scn, seed)
+    goal = np.random.default_rng([seed, 1]).uniform(scn.goal_area.lo, scn.goal_area.hi)
+    grid = make_grid(scn, grid_n)
+    best_rx = best_node_rx(lib, scn, nodes, grid)
+    masks = [sinr_map(lib, scn, best_rx, grid, p.jammer) >= np.float32(scn.sinr_threshold) for p in panels]
+    radii = [reliable_radius(lib, scn, p.jammer) for p in panels]
+    peaks = [peak_sinr(lib, scn, p.jammer) for p in panels]
+    sup = (f"Reliable transmission regions: UAV at {scn.uav_altitude_m:g} m, node power "
+           f"{scn.node_power_w:g} W, noise {scn.noise_w:g} W, threshold {scn.sinr_threshold:g}, "
+           f"{len(nodes)} nodes (seed {seed})")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_figure(path, scn, nodes, goal, panels, masks, radii, peaks, sup)
+
+
 def _plain(s: str) -> str:
     return s.replace("$P^J$", "P_J").replace("$10^{-3}/", "1e-3/").replace("$10^{-3}$", "1e-3").replace("$", "")
 
