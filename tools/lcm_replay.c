@@ -8,7 +8,11 @@
  * --policy is given.
  * Usage: lcm_replay LOG [--policy NAME|none] [--max-age-ms MS] [--pair-timeout-ms MS]
  *                       [--quiet]
- * Exit status: 0 identical, 1 a difference, 2 usage or log error. */
+ * Exit status: 0 identical, 1 a difference, 2 usage or log error, 3 the log is incomplete:
+ * the host publishes every seq of an episode, so a sensor or radio seq that skips ahead
+ * within an episode, or a replayed command whose logged counterpart is missing while later
+ * ones are there, means the logger lost datagrams (UDP under load): such a log cannot
+ * reproduce the node's state, and the replay says where instead of reporting a difference. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -73,6 +77,7 @@ int main(int argc, char **argv) {
   lcm_eventlog_event_t *ev;
   ujn_options_t opt;
   char why[256];
+  int64_t gap_eid[2] = {0, 0}, gap_seq[2] = {-1, -1}; /* last logged sensor / radio (episode, seq) */
 
   for (i = 1; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -144,8 +149,32 @@ int main(int argc, char **argv) {
       }
       ujn_handle(&core, UJN_MISSION, ev->data, (size_t)ev->datalen, ev->timestamp);
     } else if (!strcmp(ch, "UJ_SENSOR") || !strcmp(ch, "UJ_RADIO")) {
+      const int is_s = ch[3] == 'S', k = is_s ? 0 : 1;
+      int64_t eid = 0, seq = -1;
       reports++;
-      ujn_handle(&core, ch[3] == 'S' ? UJN_SENSOR : UJN_RADIO, ev->data, (size_t)ev->datalen, ev->timestamp);
+      if (is_s && ujw_check_sensor(ev->data, (size_t)ev->datalen) == UJW_OK) {
+        ujlcm_sensor_t m;
+        if (ujlcm_sensor_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+          eid = m.episode_id, seq = m.seq;
+          ujlcm_sensor_t_decode_cleanup(&m);
+        }
+      } else if (!is_s && ujw_check_radio(ev->data, (size_t)ev->datalen) == UJW_OK) {
+        ujlcm_radio_t m;
+        if (ujlcm_radio_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+          eid = m.episode_id, seq = m.seq;
+          ujlcm_radio_t_decode_cleanup(&m);
+        }
+      }
+      if (seq >= 0) {
+        if (eid == gap_eid[k] && seq > gap_seq[k] + 1) {
+          printf("lcm_replay: log incomplete at event %lld: %s of episode %lld jumps from seq %lld to %lld "
+                 "(the logger lost datagrams); cannot replay past it\n",
+                 (long long)ev->eventnum, ch, (long long)eid, (long long)gap_seq[k], (long long)seq);
+          rc = 3;
+        }
+        if (eid != gap_eid[k] || seq > gap_seq[k]) gap_eid[k] = eid, gap_seq[k] = seq;
+      }
+      if (rc == 0) ujn_handle(&core, is_s ? UJN_SENSOR : UJN_RADIO, ev->data, (size_t)ev->datalen, ev->timestamp);
     } else if (!strcmp(ch, "UJ_COMMAND")) {
       ujlcm_command_t logged;
       int k, known = 0;
@@ -157,6 +186,12 @@ int main(int argc, char **argv) {
         for (k = 0; k < n_seen; ++k) known |= seen_eid[k] == logged.episode_id;
         if (!known) {
           skipped++; /* its mission was sent before the log started */
+        } else if (r.count == 0 && !(gap_eid[0] == logged.episode_id && gap_seq[0] >= logged.seq &&
+                                     gap_eid[1] == logged.episode_id && gap_seq[1] >= logged.seq)) {
+          printf("lcm_replay: log incomplete at event %lld: command for episode %lld seq %lld logged without "
+                 "its sensor and radio reports (the logger lost datagrams); cannot replay past it\n",
+                 (long long)ev->eventnum, (long long)logged.episode_id, (long long)logged.seq);
+          rc = 3;
         } else if (r.count == 0) {
           printf("lcm_replay: first difference at event %lld: logged command (episode %lld seq %lld) "
                  "has no replayed counterpart\n",
@@ -164,7 +199,17 @@ int main(int argc, char **argv) {
           rc = 1;
         } else {
           qcmd_t *mine = &r.fifo[r.head];
-          const char *d = diff(&logged, &mine->cmd, why, sizeof why);
+          const char *d;
+          if (mine->cmd.episode_id == logged.episode_id && mine->cmd.seq < logged.seq) {
+            printf("lcm_replay: log incomplete at event %lld: no logged command for episode %lld seq %lld "
+                   "(the logger lost datagrams); cannot replay past it\n",
+                   (long long)ev->eventnum, (long long)mine->cmd.episode_id, (long long)mine->cmd.seq);
+            rc = 3;
+            ujlcm_command_t_decode_cleanup(&logged);
+            lcm_eventlog_free_event(ev);
+            break;
+          }
+          d = diff(&logged, &mine->cmd, why, sizeof why);
           compared++;
           if (d) {
             printf("lcm_replay: first difference at event %lld (command %lld, episode %lld seq %lld): %s\n",

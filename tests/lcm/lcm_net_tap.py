@@ -102,36 +102,48 @@ def cpu_ticks(pid: int) -> int:
     return int(fields[11]) + int(fields[12])  # utime + stime (fields 14, 15)
 
 
-def test_end_to_end() -> None:
-    log = os.path.join(TMP, "run.lcmlog")
-    logger = subprocess.Popen([lcm_tool("lcm-logger"), "-q", "-f", "-l", URL + "&recv_buf_size=4194304", log], stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)
+def run_20(log: str) -> tuple[subprocess.CompletedProcess, object]:
+    """20 episodes over LCM with lcm-logger recording; returns the host run, steps, node status."""
+    logger = subprocess.Popen([lcm_tool("lcm-logger"), "-q", "-f", "-l", URL + "&recv_buf_size=4194304", log],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     node = start_node(os.path.join(REL, "uj_node"))
     pub = lcm_testpub.Pub(URL, BUILD)
     r = host("--episodes", "20", "--seed", "1000", "--speed", "0", "--policy", POLICY, "--check", POLICY,
              "--csv", os.path.join(TMP, "lcm.csv"))
-    ok(r.returncode == 0, "host over LCM: 20 episodes, no command timeout, no command differing from the onboard check",
-       r.stdout + r.stderr)
+    st = status_of(pub)
+    time.sleep(0.3)
+    stop(node)
+    logger.send_signal(signal.SIGINT)
+    logger.wait(timeout=10)
+    return r, st
+
+
+def test_end_to_end() -> None:
     c = inproc(os.path.join(TMP, "c.csv"), "--episodes", "20", "--seed", "1000")
     ok(c.returncode == 0, "in-process C path: 20 episodes", c.stdout + c.stderr)
+    steps = sum(int(line.split(",")[2]) for line in read(os.path.join(TMP, "c.csv")).splitlines()[1:])
+    # UDP may drop datagrams on their way to lcm-logger when the cores are loaded; the replay
+    # then says "log incomplete" (exit 3) and the run is recorded again, at most 3 times.
+    for attempt in range(1, 4):
+        log = os.path.join(TMP, f"run{attempt}.lcmlog")
+        r, st = run_20(log)
+        rp = subprocess.run([os.path.join(REL, "lcm_replay"), log], capture_output=True, text=True, timeout=120)
+        if rp.returncode != 3:
+            break
+        print(f"# attempt {attempt}: {rp.stdout.strip().splitlines()[0]}")
+    ok(r.returncode == 0, "host over LCM: 20 episodes, no command timeout, no command differing from the onboard check",
+       r.stdout + r.stderr)
     same = os.path.exists(os.path.join(TMP, "lcm.csv")) and read(os.path.join(TMP, "lcm.csv")) == read(os.path.join(TMP, "c.csv"))
     ok(same, "per-episode outcomes over LCM equal the C path bit for bit (hex floats)")
     ok(table(r.stdout) == table(c.stdout) and len(table(r.stdout)) == 3, "SR/DR/TR/CR table over LCM equals the C path",
        r.stdout + c.stdout)
-    st = status_of(pub)
-    steps = sum(int(line.split(",")[2]) for line in read(os.path.join(TMP, "c.csv")).splitlines()[1:])
     faults = ("malformed", "invalid", "no_mission", "duplicate", "out_of_order", "late", "utime_backwards",
               "unpaired", "pair_timeout", "refused", "mission_refused", "publish_failed")
     ok(st is not None and st.steps == steps and st.missions == 20 and all(getattr(st, f) == 0 for f in faults),
        f"node status: {steps} steps, 20 missions, every fault counter 0",
        "" if st is None else " ".join(f"{f}={getattr(st, f)}" for f in ("steps", "missions") + faults))
-    time.sleep(0.3)
-    stop(node)
-    logger.send_signal(signal.SIGINT)
-    logger.wait(timeout=10)
-    rp = subprocess.run([os.path.join(REL, "lcm_replay"), log], capture_output=True, text=True, timeout=120)
     ok(rp.returncode == 0 and f"{steps} commands compared bit-identical" in rp.stdout,
-       f"fresh log of this run ({steps} steps) replays bit-identical", rp.stdout + rp.stderr)
+       f"fresh log of this run ({steps} steps) replays bit-identical (attempt {attempt})", rp.stdout + rp.stderr)
 
 
 def test_committed_log() -> None:
@@ -157,6 +169,24 @@ def test_committed_log() -> None:
     rp = subprocess.run([os.path.join(REL, "lcm_replay"), bad], capture_output=True, text=True, timeout=120)
     ok(rp.returncode == 1 and "first difference" in rp.stdout and "command 10," in rp.stdout and "q:" in rp.stdout,
        "tampered log: the replay reports the first difference (command 10, field q)", rp.stdout + rp.stderr)
+
+
+    # lossy: drop the 20th sensor report (what a logger losing a datagram leaves)
+    lossy = os.path.join(TMP, "lossy.lcmlog")
+    src, dst = lcm.EventLog(log, "r"), lcm.EventLog(lossy, "w", overwrite=True)
+    n_s = 0
+    for ev in src:
+        if ev.channel == "UJ_SENSOR":
+            n_s += 1
+            if n_s == 20:
+                continue
+        dst.write_event(ev.timestamp, ev.channel, ev.data)
+    src.close()
+    dst.close()
+    rp = subprocess.run([os.path.join(REL, "lcm_replay"), lossy], capture_output=True, text=True, timeout=120)
+    ok(rp.returncode == 3 and "log incomplete" in rp.stdout and "seq 19" in rp.stdout,
+       "log missing one sensor report: the replay says the log is incomplete (exit 3), not a difference",
+       rp.stdout + rp.stderr)
 
 
 def test_faults() -> None:
