@@ -52,7 +52,7 @@ $(BUILD)/$(1)/lcm:
 endef
 $(foreach v,release asan,$(eval $(call LCM_VARIANT_RULES,$(v))))
 
-lcm-release: $(BUILD)/release/uj_node
+lcm-release: $(BUILD)/release/uj_node ## uj_node, uj_host, lcm_replay (release)
 lcm-asan: $(BUILD)/asan/uj_node
 
 WORLD_OBJS_release = $(patsubst firmware_sim/world/%.cpp,$(BUILD)/release/world/%.o,$(WORLD_SRCS))

@@ -4,8 +4,8 @@
  * utime, which is the node's wall clock), or the first difference is reported.
  * Reads the log with the lcm_eventlog API: no network, no wall clock (the node's
  * reception time is taken from each event's log timestamp).
- * The policy is the one the log's missions name (mission_t.policy), else none_d100, unless
- * --policy is given.
+ * The policy is the one the log's missions name (mission_t.policy), else none_d100, and the
+ * node's options those of its first status message in the log, unless given here.
  * Usage: lcm_replay LOG [--policy NAME|none] [--max-age-ms MS] [--pair-timeout-ms MS]
  *                       [--quiet]
  * Exit status: 0 identical, 1 a difference, 2 usage or log error, 3 the log is incomplete:
@@ -22,6 +22,7 @@
 #include "node_core.h"
 #include "registry.h"
 #include "ujlcm_mission_t.h"
+#include "ujlcm_node_status_t.h"
 #include "wire.h"
 
 #define QCAP 64
@@ -67,7 +68,7 @@ static const char *diff(const ujlcm_command_t *a, const ujlcm_command_t *b, char
 int main(int argc, char **argv) {
   const char *path = NULL, *policy = NULL;
   long max_age_ms = 1000, pair_ms = 500;
-  int quiet = 0, i, policy_set = 0, rc = 0;
+  int quiet = 0, i, policy_set = 0, age_set = 0, pair_set = 0, rc = 0;
   static replay_t r;
   static ujn_core_t core;
   static int64_t seen_eid[MAXEP];
@@ -82,8 +83,8 @@ int main(int argc, char **argv) {
   for (i = 1; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (!strcmp(a, "--policy") && v) policy = v, policy_set = 1, ++i;
-    else if (!strcmp(a, "--max-age-ms") && v) max_age_ms = strtol(v, NULL, 10), ++i;
-    else if (!strcmp(a, "--pair-timeout-ms") && v) pair_ms = strtol(v, NULL, 10), ++i;
+    else if (!strcmp(a, "--max-age-ms") && v) max_age_ms = strtol(v, NULL, 10), age_set = 1, ++i;
+    else if (!strcmp(a, "--pair-timeout-ms") && v) pair_ms = strtol(v, NULL, 10), pair_set = 1, ++i;
     else if (!strcmp(a, "--quiet")) quiet = 1;
     else if (a[0] != '-' && !path) path = a;
     else {
@@ -97,23 +98,35 @@ int main(int argc, char **argv) {
     return 2;
   }
   static char from_log[257];
-  if (!policy_set) { /* the policy the host asked for in the log's first mission that names one */
+  {
+    /* Defaults from the log: the policy the log's first mission names, and the options of
+     * the node from its first status message (unless given on the command line). */
+    int have_status = 0;
     log = lcm_eventlog_create(path, "r");
     if (!log) {
       fprintf(stderr, "lcm_replay: cannot open %s\n", path);
       return 2;
     }
-    while (!from_log[0] && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
+    while ((!from_log[0] || !have_status) && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
       ujlcm_mission_t m;
-      if (!strcmp(ev->channel, "UJ_MISSION") && ujw_check_mission(ev->data, (size_t)ev->datalen) == UJW_OK &&
+      ujlcm_node_status_t st;
+      if (!from_log[0] && !strcmp(ev->channel, "UJ_MISSION") &&
+          ujw_check_mission(ev->data, (size_t)ev->datalen) == UJW_OK &&
           ujlcm_mission_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
         strncpy(from_log, m.policy, sizeof from_log - 1);
         ujlcm_mission_t_decode_cleanup(&m);
+      } else if (!have_status && !strcmp(ev->channel, "UJ_NODE_STATUS") &&
+                 ujw_check_status(ev->data, (size_t)ev->datalen) == UJW_OK &&
+                 ujlcm_node_status_t_decode(ev->data, 0, ev->datalen, &st) >= 0) {
+        have_status = 1;
+        if (!age_set) max_age_ms = st.max_age_ms;
+        if (!pair_set) pair_ms = st.pair_timeout_ms;
+        ujlcm_node_status_t_decode_cleanup(&st);
       }
       lcm_eventlog_free_event(ev);
     }
     lcm_eventlog_destroy(log);
-    policy = from_log[0] ? from_log : "none_d100";
+    if (!policy_set) policy = from_log[0] ? from_log : "none_d100";
   }
   memset(&opt, 0, sizeof opt);
   if (strcmp(policy, "none") != 0) {
@@ -239,9 +252,9 @@ int main(int argc, char **argv) {
     rc = 1;
   }
   if (!quiet || rc == 0) {
-    printf("lcm_replay: %s (policy %s): %lld events, %lld missions, %lld reports, %lld commands compared%s, %lld skipped "
+    printf("lcm_replay: %s (policy %s, max age %ld ms, pair timeout %ld ms): %lld events, %lld missions, %lld reports, %lld commands compared%s, %lld skipped "
            "(mission before the log); node: %lld steps, %lld malformed, %lld duplicate, %lld out of order\n",
-           path, policy, events, missions, reports, compared, rc == 0 ? " bit-identical" : "", skipped,
+           path, policy, max_age_ms, pair_ms, events, missions, reports, compared, rc == 0 ? " bit-identical" : "", skipped,
            (long long)core.n.steps, (long long)core.n.malformed, (long long)core.n.duplicate,
            (long long)core.n.out_of_order);
   }

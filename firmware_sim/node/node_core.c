@@ -286,6 +286,8 @@ void ujn_status(const ujn_core_t *core, int64_t utime, int64_t seq, ujlcm_node_s
   st->seq = seq;
   st->episode_id = core->flying ? core->episode_id : 0;
   st->policy = core->opt.policy_name ? (char *)(uintptr_t)core->opt.policy_name : empty;
+  st->max_age_ms = (int32_t)(core->opt.max_age_us / 1000);
+  st->pair_timeout_ms = (int32_t)(core->opt.pair_timeout_us / 1000);
   st->state = core->flying ? UJLCM_NODE_STATUS_T_STATE_FLYING : UJLCM_NODE_STATUS_T_STATE_NO_MISSION;
   st->last_seq = core->last_seq;
   st->steps = n->steps;

@@ -6,6 +6,7 @@
 #include "uavjam/uavjam.h"
 #include "ujlcm_command_t.h"
 #include "ujlcm_mission_t.h"
+#include "ujlcm_node_status_t.h"
 #include "ujlcm_radio_t.h"
 #include "ujlcm_sensor_t.h"
 
@@ -69,15 +70,20 @@ static int finish(const cur_t *c, int invalid) {
   return invalid ? UJW_INVALID : UJW_OK;
 }
 
+/* An LCM string: int32 length including the NUL, the bytes, the NUL; at most 256. */
+static void string(cur_t *c) {
+  const int32_t slen = rd_i32(c);
+  if (!c->bad && (slen < 1 || slen > 256 || (size_t)slen > c->len - c->pos)) c->bad = 1;
+  if (!c->bad && c->p[c->pos + (size_t)slen - 1] != 0) c->bad = 1;
+  if (!c->bad) skip(c, (size_t)slen);
+}
+
 int ujw_check_mission(const void *buf, size_t len) {
   int inv = 0;
   cur_t c = start(buf, len, __ujlcm_mission_t_get_hash());
-  int32_t slen, n;
+  int32_t n;
   skip(&c, 5 * 8); /* utime seq episode_id seed episode */
-  slen = rd_i32(&c);
-  if (!c.bad && (slen < 1 || slen > 256 || (size_t)slen > c.len - c.pos)) c.bad = 1;
-  if (!c.bad && c.p[c.pos + (size_t)slen - 1] != 0) c.bad = 1;
-  if (!c.bad) skip(&c, (size_t)slen);
+  string(&c);      /* policy */
   n = rd_i32(&c);
   (void)dim(&c, n, UAVJAM_MAX_NODES, 8 + 4, &inv); /* node_pos_m[n][2], node_data[n] */
   skip(&c, 8 + 6 * 4 + 2 * 4 + 2 * 4);             /* dest .. sensing_radius_m */
@@ -110,4 +116,12 @@ int ujw_check_command(const void *buf, size_t len) {
   cur_t c = start(buf, len, __ujlcm_command_t_get_hash());
   skip(&c, 3 * 8 + 8 + 8 + 4 + 7 * 4); /* ids, vel, heading_unit, heading_rad, action..node_flags */
   return finish(&c, inv);
+}
+
+int ujw_check_status(const void *buf, size_t len) {
+  cur_t c = start(buf, len, __ujlcm_node_status_t_get_hash());
+  skip(&c, 3 * 8);       /* utime seq episode_id */
+  string(&c);            /* policy */
+  skip(&c, 3 * 4 + 18 * 8); /* max_age_ms pair_timeout_ms state, last_seq .. publish_failed */
+  return finish(&c, 0);
 }

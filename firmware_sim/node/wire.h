@@ -27,6 +27,7 @@ int ujw_check_mission(const void *buf, size_t len);
 int ujw_check_sensor(const void *buf, size_t len);
 int ujw_check_radio(const void *buf, size_t len);
 int ujw_check_command(const void *buf, size_t len);
+int ujw_check_status(const void *buf, size_t len);
 
 #ifdef __cplusplus
 }

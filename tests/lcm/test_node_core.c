@@ -288,6 +288,20 @@ int main(void) {
            st.episode_id == EID && strcmp(st.policy, "none_d100") == 0,
        "status message carries the counters");
   }
+  {
+    ujlcm_node_status_t st;
+    uint8_t b2[4096];
+    int len, cut2, bad = 0;
+    ujn_status(&core, 1, 2, &st);
+    len = ujlcm_node_status_t_encode(b2, 0, sizeof b2, &st);
+    for (cut2 = 0; cut2 < len; ++cut2) bad += ujw_check_status(b2, (size_t)cut2) != UJW_MALFORMED;
+    ok(len > 0 && ujw_check_status(b2, (size_t)len) == UJW_OK && bad == 0,
+       "status: the encoder's bytes pass the check, every truncation is malformed");
+    len = ujlcm_command_t_encode(b2, 0, sizeof b2, &sink.last);
+    for (cut2 = 0, bad = 0; cut2 < len; ++cut2) bad += ujw_check_command(b2, (size_t)cut2) != UJW_MALFORMED;
+    ok(len > 0 && ujw_check_command(b2, (size_t)len) == UJW_OK && bad == 0,
+       "command: the encoder's bytes pass the check, every truncation is malformed");
+  }
   printf("1..%d\n", g_n);
   return g_fail ? 1 : 0;
 }
