@@ -66,7 +66,7 @@ static void usage(void) {
 int main(int argc, char **argv) {
   const char *url = NULL, *policy = "none_d100";
   long max_age_ms = 1000, pair_ms = 500, status_ms = 1000;
-  int i;
+  int i, rc = 0;
   static node_t n;
   ujn_options_t opt;
   int64_t status_seq = 0, next_status;
@@ -84,6 +84,9 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--list-policies")) {
       uint32_t k;
       for (k = 0; k < uavjam_policy_count(); ++k) printf("%s\n", uavjam_policy_name_at(k));
+      return 0;
+    } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+      usage();
       return 0;
     } else {
       usage();
@@ -139,10 +142,12 @@ int main(int argc, char **argv) {
     r = select(fd + 1, &fds, NULL, NULL, &tv);
     if (r < 0 && errno != EINTR) {
       perror("uj_node: select");
+      rc = 1;
       break;
     }
     if (r > 0 && FD_ISSET(fd, &fds) && lcm_handle(n.lcm) != 0) {
       fprintf(stderr, "uj_node: lcm_handle failed\n");
+      rc = 1;
       break;
     }
     now = wall_us();
@@ -163,5 +168,5 @@ int main(int argc, char **argv) {
            (long long)c->pair_timeout, (long long)c->resent);
   }
   lcm_destroy(n.lcm);
-  return 0;
+  return rc;
 }
