@@ -9,6 +9,12 @@
 #define BIT_SENSOR 1
 #define BIT_RADIO 2
 
+/* |a - b| > d without signed overflow (times come from the wire and from logs). */
+static int farther_than(int64_t a, int64_t b, int64_t d) {
+  const uint64_t diff = a >= b ? (uint64_t)a - (uint64_t)b : (uint64_t)b - (uint64_t)a;
+  return d >= 0 && diff > (uint64_t)d;
+}
+
 void ujn_init(ujn_core_t *core, const ujn_options_t *opt, ujn_emit_fn emit, void *user) {
   memset(core, 0, sizeof *core);
   core->opt = *opt;
@@ -45,7 +51,7 @@ static void do_step(ujn_core_t *core) {
   uavjam_cmd_t c;
   int err;
   core->ps.has = core->pr.has = 0;
-  if (ut < core->last_utime) {
+  if (core->opt.max_age_us > 0 && ut < core->last_utime) {
     core->n.utime_backwards++;
     return;
   }
@@ -67,7 +73,7 @@ static int admit(ujn_core_t *core, int bit, int64_t seq, int64_t eid, int64_t ut
     core->n.no_mission++;
     return 0;
   }
-  if (core->opt.max_age_us > 0 && now - utime > core->opt.max_age_us) {
+  if (core->opt.max_age_us > 0 && farther_than(now, utime, core->opt.max_age_us)) { /* stale or from the future */
     core->n.late++;
     return 0;
   }
@@ -265,16 +271,16 @@ static void expire(ujn_core_t *core, ujn_pending_t *p) {
 void ujn_tick(ujn_core_t *core, int64_t now_us) {
   const int64_t t = core->opt.pair_timeout_us;
   if (t <= 0) return;
-  if (core->ps.has && now_us - core->ps.recv_us > t) expire(core, &core->ps);
-  if (core->pr.has && now_us - core->pr.recv_us > t) expire(core, &core->pr);
+  if (core->ps.has && now_us > core->ps.recv_us && farther_than(now_us, core->ps.recv_us, t)) expire(core, &core->ps);
+  if (core->pr.has && now_us > core->pr.recv_us && farther_than(now_us, core->pr.recv_us, t)) expire(core, &core->pr);
 }
 
 int64_t ujn_next_deadline(const ujn_core_t *core) {
   int64_t d = INT64_MAX;
   const int64_t t = core->opt.pair_timeout_us;
   if (t <= 0) return d;
-  if (core->ps.has && core->ps.recv_us + t < d) d = core->ps.recv_us + t;
-  if (core->pr.has && core->pr.recv_us + t < d) d = core->pr.recv_us + t;
+  if (core->ps.has && core->ps.recv_us < INT64_MAX - t && core->ps.recv_us + t < d) d = core->ps.recv_us + t;
+  if (core->pr.has && core->pr.recv_us < INT64_MAX - t && core->pr.recv_us + t < d) d = core->pr.recv_us + t;
   return d;
 }
 

@@ -132,7 +132,7 @@ int main(void) {
 
   ok(uavjam_policy_find("none_d100") != NULL, "policy none_d100 is in the registry");
 
-  fresh(0, 0);
+  fresh(1000000000, 0); /* max age 1000 s: the utime checks on, nothing late */
   pair(0, 10);
   ok(sink.count == 0 && core.n.no_mission == 2, "reports before any mission: dropped, counted no_mission");
   mission();
@@ -281,10 +281,27 @@ int main(void) {
   pair(1, 600);
   ok(sink.count == 2 && sink.last.seq == 1 && core.n.steps == 1, "next pair steps");
 
+  /* times from the wire at the ends of int64: no overflow (UBSan), defined outcome */
+  {
+    int64_t late0 = core.n.late;
+    size_t k = enc_sensor(EID, 2, INT64_MIN, 2.0f);
+    ujn_handle(&core, UJN_SENSOR, buf, k, 700);
+    k = enc_sensor(EID, 2, INT64_MAX, 2.0f);
+    ujn_handle(&core, UJN_SENSOR, buf, k, 700);
+    k = enc_sensor(EID, 2, 700 + 5000, 2.0f);
+    ujn_handle(&core, UJN_SENSOR, buf, k, 700);
+    ok(core.n.late - late0 == 3 && !core.ps.has, "utime INT64_MIN, INT64_MAX, 5 ms in the future: late (outside max age)");
+    k = enc_sensor(EID, 2, 700, 2.0f);
+    ujn_handle(&core, UJN_SENSOR, buf, k, INT64_MAX);
+    ok(core.n.late - late0 == 4, "reception time INT64_MAX (a crafted log): late, no overflow");
+    ujn_tick(&core, INT64_MIN);
+    ujn_tick(&core, INT64_MAX);
+    ok(ujn_next_deadline(&core) == INT64_MAX, "ticks at the ends of int64: nothing pending, no overflow");
+  }
   {
     ujlcm_node_status_t st;
     ujn_status(&core, 1, 2, &st);
-    ok(st.steps == 1 && st.pair_timeout == 1 && st.late == 1 && st.state == UJLCM_NODE_STATUS_T_STATE_FLYING &&
+    ok(st.steps == 1 && st.pair_timeout == 1 && st.late == 5 && st.state == UJLCM_NODE_STATUS_T_STATE_FLYING &&
            st.episode_id == EID && strcmp(st.policy, "none_d100") == 0,
        "status message carries the counters");
   }
