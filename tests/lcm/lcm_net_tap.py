@@ -10,6 +10,8 @@ Node and host run as separate processes over udpm on loopback (ttl=0):
      the valid pairs and counts every fault as firmware_sim/README.md says.
   4. host killed mid-episode: the node waits without spinning (CPU time over 1 s ~ 0), and a
      restarted host completes its episodes with the same outcomes as the C path.
+  5. node killed mid-episode and restarted: the host hovers through the outage, retransmits the
+     mission with the reports, and the new node picks the episode up.
 Usage: python tests/lcm/lcm_net_tap.py BUILD_DIR URL
 """
 from __future__ import annotations
@@ -233,8 +235,29 @@ def test_host_killed() -> None:
     ok(stop(node) == 0, "node still healthy, exits on SIGTERM")
 
 
+def test_node_killed() -> None:
+    node = start_node(os.path.join(REL, "uj_node"))
+    h = subprocess.Popen([os.path.join(REL, "uj_host"), "--lcm-url", URL, "--episodes", "2", "--speed", "20",
+                          "--policy", POLICY], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(1.0)
+    node.kill()
+    node.wait()
+    time.sleep(1.0)
+    node = start_node(os.path.join(REL, "uj_node"))
+    pub = lcm_testpub.Pub(URL, BUILD)
+    out, _ = h.communicate(timeout=120)
+    st = status_of(pub)
+    ok(h.returncode == 4 and "2 episodes" in out and "timeouts" in out,
+       "node killed mid-episode and restarted: the host hovers through the outage (command timeouts, exit 4) "
+       "and finishes its episodes", out)
+    ok(st is not None and st.missions >= 1 and st.seq_gap >= 1 and st.steps > 0,
+       "restarted node took the repeated mission and stepped on (seq_gap counted)",
+       "" if st is None else f"missions={st.missions} seq_gap={st.seq_gap} steps={st.steps}")
+    ok(stop(node) == 0, "restarted node exits on SIGTERM")
+
+
 def main() -> int:
-    for t in (test_end_to_end, test_committed_log, test_faults, test_host_killed):
+    for t in (test_end_to_end, test_committed_log, test_faults, test_host_killed, test_node_killed):
         try:
             t()
         except Exception as e:  # a crash of the harness is a failure, not a silent pass
