@@ -31,6 +31,11 @@ bench)
   "$build/release/uj_host" --lcm-url "$url" --speed 0 --policy "$policy" --quiet --stats "$@" | grep -E '^steps'
   echo "== in-process C path (World with the policy onboard), same episodes"
   "$build/release/uj_host" --inproc "$policy" --quiet --stats "$@" | grep -E '^steps'
+  echo "== transport alone: node without a policy (uavjam_step observes and hovers), 10 episodes to the horizon"
+  kill "$np"; wait "$np" 2>/dev/null || true
+  "$build/release/uj_node" --lcm-url "$url" --policy none > "$tmp/node2.log" 2>&1 & np=$!
+  sleep 0.4
+  "$build/release/uj_host" --lcm-url "$url" --speed 0 --quiet --stats --episodes 10 --no-truth | grep -E '^steps' || true
   ;;
 *) echo "usage: tools/lcm_run.sh demo|bench BUILD_DIR [uj_host args]"; exit 2 ;;
 esac
