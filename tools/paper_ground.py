@@ -29,7 +29,7 @@ data), the quality bar of issue 5 (pass/fail per item with the numbers), reliabl
 radii from libuavjam's channel model, and a hand-written discussion from
 results/ground_jamming.notes.md (text before the first `<!-- notes: KEY -->` marker follows
 Table II; a section after `<!-- notes: 3 -->` follows Table III, and so on for 4, 6, gen,
-quality). Figures: paper Fig. 3 a-d (results/fig3{a,b,c,d}_*.png) and Fig. 4
+quality, nodes, channel, figures). Figures: paper Fig. 3 a-d (results/fig3{a,b,c,d}_*.png) and Fig. 4
 (results/fig4_periodic.png).
 
 Extending: a table is a list of jammer rows x a list of sources (who plays: a policy through an
@@ -683,7 +683,7 @@ def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) ->
 
     scn, ch = load_scenario(DEFAULT_SCENARIO), load_channel()
     base = base_config()
-    paths = []
+    paths, recs = [], []
     for name in policies:
         net, _ = load_policy(policy_path(name))
         for fname, jam in FIG3[name]:
@@ -692,9 +692,15 @@ def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) ->
             p = out / fname
             draw(p, traj, scn, cfg, ch, episode_title(seed, episode, SOURCES[name].label, cfg, traj))
             paths.append(p)
+            recs.append({"file": fname, "source": source_record(SOURCES[name]), "seed": seed, "episode": episode,
+                         "config": config_record(cfg),
+                         "outcome": {k: (v.item() if hasattr(v, "item") else v) for k, v in traj.outcome.items()}})
     p4 = out / "fig4_periodic.png"
     draw_named_figure("fig4_periodic.png", p4, ch, scn, seed=0)
     paths.append(p4)
+    (out / "ground" / "figures.json").write_text(json.dumps(
+        {"fig3": recs, "fig4": {"file": p4.name, "node_layout_seed": 0, "scenario": prov.scenario_record(DEFAULT_SCENARIO)},
+         "world_lib": world_lib_record(), "git": prov.git_record()}, indent=2, default=str))
     return paths
 
 
@@ -805,6 +811,21 @@ def write_report(out: Path) -> Path:
         parts.append("## Figures\n\nTrajectories of one test episode (paper Fig. 3 a-d: no jammer; jammer at (0, 0) "
                      "with no defence, VJ, HST) and the reliable regions of the periodic powers while on (paper Fig. "
                      "4): " + ", ".join(f"`{f}`" for f in figs) + ".\n")
+        fj = out / "ground" / "figures.json"
+        if fj.is_file():
+            fr = json.loads(fj.read_text())["fig3"]
+            if fr:
+                parts.append(f"The episode (episode {fr[0]['episode']} of seed {fr[0]['seed']}, fixed by `--fig-episode`, "
+                             "not selected) ends as follows (JSON: `ground/figures.json`):\n\n"
+                             "| figure | who | jammer | arrived at s | on time | data collected | collision steps | "
+                             "return |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n"
+                             + "\n".join(f"| `{r['file']}` | {r['source']['label']} | {r['config']['jammer']} | "
+                                         f"{r['outcome']['t_s']:.0f} | {'yes' if r['outcome']['on_time'] else 'no'} | "
+                                         f"{r['outcome']['collected']:.1f}/{r['outcome']['total']:.0f} | "
+                                         f"{r['outcome']['n_collisions']} | {r['outcome']['return']:.1f} |" for r in fr)
+                             + "\n")
+        if "figures" in notes:
+            parts.append(notes["figures"] + "\n")
     if recs:
         parts.append("## Policies\n\n" + training_lines(recs))
     md = out / "ground_jamming.md"
@@ -823,6 +844,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--out", default=str(REPO / "results"))
     ap.add_argument("--fig-episode", type=int, default=3, help="episode of --seed drawn in Fig. 3")
     ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--figures-only", action="store_true", help="draw Figs. 3 a-d and 4, then rebuild the report")
     ap.add_argument("--report-only", action="store_true", help="rebuild the markdown from results/ground/*.json")
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
     ap.add_argument("--policy-dir", default=str(POLICY_DIR), help="holds <name>_d100/policy.pt (none, vj, hst)")
@@ -840,7 +862,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         ap.error(f"unknown tables {bad}; choose from {ALL_TABLES}")
     out = Path(a.out)
     (out / "ground").mkdir(parents=True, exist_ok=True)
-    if not a.report_only:
+    if a.figures_only:
+        for p in draw_figures(out, a.seed, a.fig_episode, ["none", "vj", "hst"]):
+            print(f"wrote {p}")
+    elif not a.report_only:
         import torch
         from tqdm import tqdm
 
