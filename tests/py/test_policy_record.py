@@ -72,3 +72,18 @@ def test_committed_policy_reproduces_record(name: str, case: str) -> None:
         for k in PER_EPISODE_FIELDS:
             g = int(got[k]) if isinstance(got[k], bool) else got[k]
             assert str(g) == exp[k], f"{name} episode {i} field {k}: got {g}, record {exp[k]}"
+
+
+def test_paper_ground_smoke(tmp_path: Path) -> None:
+    """tools.paper_ground on a few episodes of two tables (CI never runs the 5000-episode tables)."""
+    import json
+
+    from tools import paper_ground
+
+    assert paper_ground.main(["--tables", "3,6", "--episodes", "12", "--no-figures", "--out", str(tmp_path)]) == 0
+    rec = json.loads((tmp_path / "ground" / "table3.json").read_text())
+    assert rec["episodes"] == 12 and rec["sources"]["vj"]["policy"] == "training/policies/vj_d100/policy.pt"
+    assert all(r["config"]["vj_enabled"] is False and r["config"]["sinr_threshold"] == pytest.approx(3.5)
+               for r in rec["results"])
+    md = (tmp_path / "ground_jamming.md").read_text()
+    assert "Table III" in md and "Table VI" in md and "quality bar needs tables 2, 4" in md
