@@ -33,8 +33,11 @@ quality, nodes, channel, figures). Figures: paper Fig. 3 a-d (results/fig3{a,b,c
 (results/fig4_periodic.png).
 
 Extending: a table is a list of jammer rows x a list of sources (who plays: a policy through an
-engine, or the scripted pilot) x a list of metric columns (COLUMNS). A new engine (e.g. the C
-fixed-point policy) is one entry in ENGINES and one more Source in a table's `sources`.
+engine, or the scripted pilot) x a list of metric columns (COLUMNS). An engine is one entry in
+ENGINES: "c" (libuavjam's uavjam_step with the committed header libuavjam/policies/<policy>_d100.h,
+as training.evaluate --engine c) is there already, so a C line in a table is one more source, e.g.
+Source("none_c", "D3QN, no defence, C fixed point", "none", "c") in `tables()`. Headers exist
+only for the policies exported with `make export` (none_d100 so far).
 """
 from __future__ import annotations
 
@@ -232,8 +235,15 @@ def _pilot_engine(source: Source, config: WorldConfig, episodes: int, seed: int)
     return run_episodes("pilot", episodes, seed, config)
 
 
+def _c_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
+    """Decisions by libuavjam (uavjam_step) with the committed policy header <policy>_d100 (training.evaluate --engine c)."""
+    from training.evaluate import run_episodes
+    assert source.policy is not None
+    return run_episodes("onboard", episodes, seed, config, onboard=f"{source.policy}_d100")
+
+
 Engine = Callable[[Source, WorldConfig, int, int], npt.NDArray[Any]]
-ENGINES: dict[str, Engine] = {"torch": _torch_engine, "pilot": _pilot_engine}
+ENGINES: dict[str, Engine] = {"torch": _torch_engine, "pilot": _pilot_engine, "c": _c_engine}
 
 
 def failure_causes(rows: npt.NDArray[Any]) -> dict[str, Any]:
