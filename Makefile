@@ -36,6 +36,12 @@ WARN_CXX := -std=c++17 -Wall -Wextra -Werror -Wshadow
 INC_WORLD := $(INC) -Ilibuavjam/policies -I/usr/include/eigen3 -Ifirmware_sim/world
 
 OPT_release := -O2
+# The library's release objects also let GCC vectorise loops that need a scalar epilogue (the
+# fixed-point dot products: SSE2 pmaddwd on the x86-64 baseline). Integer results are exact
+# whatever the vector width; float loops are not reassociated (no -ffast-math), so the float
+# path keeps its bits.
+LIB_VEC_release := -fvect-cost-model=dynamic
+LIB_VEC_asan :=
 OPT_asan    := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero -fno-sanitize-recover=all
 LDFLAGS_asan := -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero
 LDFLAGS_release :=
@@ -48,14 +54,14 @@ TEST_EXTRA_BUILD :=  # targets that make test builds first
 TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ suites
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
 
 define VARIANT_RULES
 $(BUILD)/$(1)/obj/%.o: libuavjam/src/%.c $(LIB_HDRS) | $(BUILD)/$(1)/obj
-	$(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_$(1)) -fPIC $(INC) -c $$< -o $$@
+	$(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_$(1)) $(LIB_VEC_$(1)) -fPIC $(INC) -c $$< -o $$@
 
 $(BUILD)/$(1)/libuavjam.a: $(patsubst libuavjam/src/%.c,$(BUILD)/$(1)/obj/%.o,$(LIB_SRCS))
 	rm -f $$@ && $(AR) rcs $$@ $$^
@@ -116,7 +122,7 @@ size: $(BUILD)/release/libuavjam.a ## Code and data size of each object, and siz
 ##@ Set-up
 deps: $(VENV)/.deps-stamp ## Install Debian packages (root) and the Python venv from requirements.txt (idempotent)
 
-$(VENV)/.deps-stamp: requirements.txt
+$(VENV)/.deps-stamp: requirements.txt $(wildcard mk/*.mk)
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "deps: installing Debian packages:$$missing"; \
@@ -135,16 +141,26 @@ test: deps ## Set up, build both variants, run every CMocka and C++ suite (relea
 	@bash tools/run_tests.sh $(BUILD) $(PY) $(foreach v,release asan,$(addprefix $(BUILD)/$(v)/tests/,$(TEST_NAMES) $(WTEST_NAMES))) $(TEST_EXTRA_BINS)
 
 ##@ Run
-demo: deps all ## Reliable-transmission-region maps (paper Figs. 2 and 4) from the C channel model
+LCM ?=
+demo: deps all world-release ## The mission through libuavjam's C path: committed policies, no jammer / jammer (0,0), 1000 episodes each; LCM=1 over LCM
+ifeq ($(LCM),)
+	$(PY) -m tools.demo --lib $(BUILD)/release/libujworld.so --channel-lib $(BUILD)/release/libuavjam.so --out results/demo
 	$(PY) -m tools.region_map --lib $(BUILD)/release/libuavjam.so --out results/demo
+else
+	$(MAKE) --no-print-directory demo-lcm
+endif
 
 bench: deps all world-release $(BUILD)/release/bench_step ## uavjam_step instructions (callgrind) and ns; world env-steps/s vs a numpy baseline
 	@bash tools/bench.sh $(BUILD)/release/bench_step
 	@echo "== world: env-steps/s with random actions on one core, C world vs numpy baseline (tools/numpy_world.py)"
 	@$(PY) -m tools.bench_env --lib $(BUILD)/release/libujworld.so
 
-$(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a
-	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) $< $(BUILD)/release/libuavjam.a -o $@
+# The float32 C reference of the committed policy (folded batch-norm), for the benchmark only.
+$(BUILD)/bench/none_d100_f32.h: training/policies/none_d100/policy.pt training/export.py | deps
+	$(PY) -m training.export --policy $< --name none_d100 --out $(BUILD)/bench/none_d100_q16_copy.h --float-header $@
+
+$(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -I$(BUILD)/bench $< $(BUILD)/release/libuavjam.a -o $@
 
 paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, quality bar, generalisation, Figs. 3 a-d and 4 from the committed policies (TABLES=2,3,4,6,gen EPISODES=5000)
 	$(PY) -m tools.paper_ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES))
@@ -183,10 +199,23 @@ train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3,
 	  --eps-decay-steps 400000 --eval-every 50000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625 \
 	  --out training/runs/fig9_$(ALGO)_s$(SEED)
 
+# Committed policy headers (Q16: int8 weights, int16 activations, GPTQ rounding) and the Q8 test fixture.
+EXPORT_POLICIES ?= none_d100 vj_d100 hst_d100
+export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)
+	@for n in $(EXPORT_POLICIES); do \
+	  g=""; [ $$n = none_d100 ] && g="--golden tests/data/golden_none_d100.h"; \
+	  echo "== export $$n"; \
+	  $(PY) -m training.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 $$g \
+	    --agreement 100000 --agreement-json results/export/$$n.json || exit 1; done
+	$(PY) -m training.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 \
+	  --golden tests/data/golden_test_q8.h
+
 POLICY ?= training/policies/none_d100/policy.pt
-NAME ?= test_q8
-export: deps all world-release ## Int8 C header libuavjam/policies/$(NAME).h (+ golden vectors) from POLICY; default: the test fixture
-	$(PY) -m training.export --policy $(POLICY) --name $(NAME) --golden tests/data/golden_$(NAME).h --agreement 100000
+NAME ?= custom
+BITS ?= 16
+export-one: deps all world-release ## One header libuavjam/policies/$(NAME).h from POLICY (BITS=16|8)
+	$(PY) -m training.export --policy $(POLICY) --name $(NAME) --in-bits $(BITS) --agreement 100000 \
+	  --agreement-json results/export/$(NAME).json
 
 ##@ Install
 install: all ## Install headers, libuavjam.a/.so and uavjam.pc under PREFIX (default /usr/local)

@@ -80,13 +80,8 @@ lcm-test-build: $(BUILD)/release/uj_node $(BUILD)/release/uj_host $(BUILD)/relea
 $(BUILD)/release/tests/lcm_net: tests/lcm/run_net.sh mk/lcm.mk | $(BUILD)/release/tests
 	printf '#!/bin/sh\nexec bash tests/lcm/run_net.sh "%s" "%s"\n' '$(BUILD)' '$(PY)' > $@ && chmod +x $@
 .PHONY: lcm-test-build
-# Needs the policy registry and World's sensor/radio/onboard_action (lead's change); until
-# both are in the tree, make test leaves the LCM suites out rather than failing to build.
-LCM_READY := $(and $(wildcard libuavjam/policies/registry.h),$(shell grep -l onboard_action firmware_sim/world/world.hpp 2>/dev/null))
-ifneq ($(LCM_READY),)
 TEST_EXTRA_BUILD += lcm-test-build
 TEST_EXTRA_BINS += $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core $(BUILD)/release/tests/lcm_net
-endif
 
 lcm-test: deps lcm-test-build ## LCM suites only: node logic (release, ASan) and the end-to-end network suite
 	@for t in $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core; do $$t | grep -v '^ok' ; done

@@ -1,18 +1,44 @@
 #!/usr/bin/env bash
-# make bench: instruction counts (callgrind; stable) and median wall time per uavjam_step.
+# make bench, C part: instructions per decision (callgrind; stable) and median wall time of
+# uavjam_step with no policy, the int path (Q16 and Q8) and the float32 C path, on the same
+# inputs. Writes build/bench/c_policy.json for tools/bench_policy.py (onnxruntime, PyTorch).
+# Usage: tools/bench.sh BENCH_STEP_BINARY [OUT_JSON]
 set -euo pipefail
 bin=$1
-echo "== uavjam_step without a policy, 10 nodes, 2 neighbours, 2 no-fly zones"
-echo "   release flags: gcc -O2 -ffp-contract=off -fno-math-errno (no -march; x86-64 baseline)"
+json=${2:-build/bench/c_policy.json}
+mkdir -p "$(dirname "$json")"
+echo "== one decision: uavjam_step (features + scheduling + ledger + filter + forward pass + action), 10 nodes, 2 neighbours, 2 no-fly zones"
+echo "   release flags: gcc -O2 -ffp-contract=off -fno-math-errno (no -march: x86-64 baseline, SSE2)"
+declare -A instr fwd
 if command -v valgrind >/dev/null; then
   out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
-  for layout in base ijdef; do
-    valgrind --tool=callgrind --callgrind-out-file="$out/$layout.out" --toggle-collect=uavjam_step \
-      "$bin" count "$layout" >/dev/null 2>"$out/$layout.log"
-    total=$(grep -E '^(summary|totals):' "$out/$layout.out" | tail -1 | awk '{print $2}')
-    echo "callgrind ($layout): $total instructions / 1000 steps = $((total / 1000)) instructions per uavjam_step (target < 20000)"
+  for c in "base none" "ijdef none" "base q16" "base q8" "base f32"; do
+    set -- $c
+    for fn in uavjam_step uavjam_policy_forward; do
+      [ "$2" = none ] && [ "$fn" = uavjam_policy_forward ] && continue
+      valgrind --tool=callgrind --callgrind-out-file="$out/o" --toggle-collect=$fn "$bin" count "$1" "$2" >/dev/null 2>"$out/log"
+      total=$(grep -E '^(summary|totals):' "$out/o" | tail -1 | awk '{print $2}')
+      if [ $fn = uavjam_step ]; then instr["$1 $2"]=$((total / 1000)); else fwd["$1 $2"]=$((total / 1000)); fi
+    done
   done
 else
-  echo "valgrind not installed: run make deps"
+  echo "valgrind not installed: run make deps"; exit 1
 fi
-"$bin" time
+timing=$("$bin" time)
+ns() { echo "$timing" | awk -v l="$1" -v p="$2" '$2 == l && $3 == p {print $5}'; }
+printf '\n| case | instructions / decision | of which forward pass | median ns / decision | p10-p90 ns |\n|---|---:|---:|---:|---:|\n'
+for c in "base none" "ijdef none" "base q16" "base q8" "base f32"; do
+  set -- $c
+  row=$(echo "$timing" | awk -v l="$1" -v p="$2" '$2 == l && $3 == p {print $7 "-" $9}')
+  printf '| %s layout, %s | %s | %s | %s | %s |\n' "$1" "$2" "${instr[$c]}" "${fwd[$c]:--}" "$(ns "$1" "$2")" "$row"
+done
+echo
+echo "int (q16) vs float C: $(awk -v a="${instr[base q16]}" -v b="${instr[base f32]}" 'BEGIN{printf "%.2fx the instructions", a/b}'), $(awk -v a="$(ns base q16)" -v b="$(ns base f32)" 'BEGIN{printf "%.2fx the time", a/b}'); target < 150000 instructions per decision: $([ "${instr[base q16]}" -lt 150000 ] && echo met || echo NOT met)"
+cat > "$json" <<J
+{"int": {"instructions": ${instr[base q16]}, "forward_instructions": ${fwd[base q16]}, "ns_median": $(ns base q16)},
+ "int8": {"instructions": ${instr[base q8]}, "forward_instructions": ${fwd[base q8]}, "ns_median": $(ns base q8)},
+ "float": {"instructions": ${instr[base f32]}, "forward_instructions": ${fwd[base f32]}, "ns_median": $(ns base f32)},
+ "no_policy": {"instructions": ${instr[base none]}, "ns_median": $(ns base none)},
+ "flags": "gcc -O2 -ffp-contract=off -fno-math-errno", "load": "$(cut -d' ' -f1-3 /proc/loadavg)"}
+J
+echo "wrote $json"

@@ -49,9 +49,12 @@ class Trajectory:
 
 
 def run_episode(seed: int, episode: int, config: WorldConfig, scenario: str | Path = DEFAULT_SCENARIO,
-                lib: str | Path | None = None, policy: Policy = scripted_pilot) -> Trajectory:
-    """Fly episode `episode` of `seed` with `policy`, recording positions each step."""
-    with World(1, config, scenario, lib) as world:
+                lib: str | Path | None = None, policy: Policy = scripted_pilot,
+                onboard: str | None = None) -> Trajectory:
+    """Fly episode `episode` of `seed` with `policy`, recording positions each step.
+
+    onboard: a committed policy header's name: libuavjam decides (policy = tools.pilot_eval.onboard_policy)."""
+    with World(1, config, scenario, lib, onboard=onboard) as world:
         obs = world.reset(seed, episode)
         layout = world.nodes(0)
         uav, other, jam = [], [], []

@@ -19,11 +19,14 @@ libuavjam/src/policy.c:
     folded into the columns of the first layer's weights (W'[:, j] * s_j), so features of small
     range (e.g. normalised powers near 1e-3) keep their precision instead of sharing the scale of
     the largest feature.
-  * Weights: int8, symmetric, per output channel: sw_o = max_i |W'_oi| / 127, w = rnd(W' / sw_o)
-    in [-127, 127]. Biases: int32 in the accumulator scale s_acc_o = s_in_layer * sw_o, with bias
+  * Weights: int8, symmetric, per output channel: sw_o = max_i |W'_oi| / 127, w in [-127, 127],
+    rounded by GPTQ (default, --rounding gptq: column by column, each column's rounding error fed
+    back into the columns not yet rounded through the inverse Hessian x^T x of the layer's
+    calibration inputs) or to nearest (--rounding nearest). Biases: int32 in the accumulator scale s_acc_o = s_in_layer * sw_o, with bias
     correction (unless --no-bias-correction): b += mean over the calibration inputs of the layer
     of (W - dequantised W) h, which cancels the mean error of the weight rounding.
-  * Hidden activations: int8 in [0, 127] with one scale per layer s_h = max(h) / 127 over the
+  * Hidden activations: int8 in [0, 127] (--in-bits 8, kind Q8) or int16 in [0, 32767] (--in-bits 16,
+    kind Q16, the default for the committed policies) with one scale per layer s_h = max(h) / QA over the
     calibration states (h = the folded float model's post-ReLU output). Requantisation of the
     int32 accumulator: y = rnd(acc * M_o / 2^shift_o) with M_o in [2^30, 2^31) (Q31 mantissa of
     s_acc_o / s_h) and shift_o in [1, 62], the product in int64, rounding half away from zero on
@@ -33,8 +36,14 @@ libuavjam/src/policy.c:
     is the integer argmax (ties to the lowest index), equal to the argmax of the real advantages up
     to quantisation. Value head: int32 in its accumulator scale, kept for reporting Q
     (Q = V + A[a] - mean(A) in float from adv_scale and value_scale).
-  * Bound checked at export: |b_q| + n_in * 127 * QIN < 2^31, so the int32 accumulator of C
-    cannot overflow.
+  * Bound checked at export and by uavjam_model_check: per row |b_q| + sum_i |w_i| * QA <= 2^31 - 1,
+    so no partial sum of the int32 accumulator of C can overflow.
+
+Why int16 activations and GPTQ (measured on the committed none_d100 policy, 30k rollout states of
+seed 1000): same greedy action as the float model 83% with int8 activations and nearest rounding,
+90.7% with int16 activations, 96.6% with int16 + GPTQ (mean regret 3.4e-5 in Q). The rest is the
+int8 weights themselves: the float top-2 Q gap has median 0.008 (0.1% of max|Q|); 12-bit weights
+would be needed for 99.3%. Where the gap exceeds 1% of max|Q| the int path agrees in 100%.
 
 Calibration states: observations recorded from greedy rollouts of the float policy in the world
 (training.evaluate.run_episodes), world seed CALIB_SEED (outside the training, validation and
@@ -150,8 +159,31 @@ def float_forward(fm: dict[str, Any], x: npt.NDArray[Any]) -> tuple[list[npt.NDA
     return hs, a, v
 
 
+def gptq_round(w: npt.NDArray[np.float64], sw: npt.NDArray[np.float64], x: npt.NDArray[np.float64],
+               damp: float = 0.01) -> npt.NDArray[np.int64]:
+    """int8 weights w ~= q * sw[:, None] chosen column by column so that the layer's output on the
+    calibration inputs x (N, n_in; the layer's integer-domain inputs) stays close to the float one
+    (GPTQ, Frantar et al. 2023): after rounding column i, its error is spread over the columns not
+    yet rounded through the inverse Hessian of the layer's least-squares problem, H = x^T x / N.
+    The per-channel scales sw are kept. Plain rounding is the special case H = identity."""
+    w = np.array(w, dtype=np.float64, copy=True)
+    n_in = w.shape[1]
+    h = x.T @ x / max(1, x.shape[0])
+    dead = np.diag(h) <= 0.0
+    h[dead, dead] = 1.0          # an input never seen non-zero: its column is rounded plainly
+    h += damp * float(np.mean(np.diag(h))) * np.eye(n_in)
+    u = np.linalg.cholesky(np.linalg.inv(h)).T  # upper: inverse-Hessian rows for the updates
+    q = np.zeros(w.shape, np.int64)
+    for i in range(n_in):
+        qi = np.clip(rnd_half_away(w[:, i] / sw), -Q8, Q8)
+        q[:, i] = qi
+        err = (w[:, i] - qi * sw) / u[i, i]
+        w[:, i + 1:] -= np.outer(err, u[i, i + 1:])
+    return q
+
+
 def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 8,
-             bias_correction: bool = True) -> dict[str, Any]:
+             bias_correction: bool = True, gptq: bool = False) -> dict[str, Any]:
     """The integer model (numpy int arrays, scales) from the folded float model and the calibration states."""
     qin = act_max(in_bits)
     amax = np.abs(calib.astype(np.float64)).max(axis=0)
@@ -197,6 +229,8 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
         hmax = float(hs[k].max())
         s_out = hmax / qin if hmax > 0 else 1.0
         wq, sw = qweights(w_eff, b, s_out)
+        if gptq:
+            wq = gptq_round(w_eff, sw, ins[k] / col)
         s_acc = sw
         b = bias_corr(w, b, wq, sw, col, ins[k])
         bq = qbias(b, s_acc, wq, qx)
@@ -208,6 +242,8 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
     def head(w: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> tuple[dict[str, Any], float]:
         m = np.abs(w * s_prev).max(axis=1)
         wq, sw = qweights(w * s_prev, b, float(np.where(m > 0, m / Q8, 1.0).min()) * 2.0**-8)
+        if gptq:
+            wq = gptq_round(w * s_prev, sw, hs[-1] / s_prev)
         s_acc = sw  # w * s_prev already carries the input scale
         b = bias_corr(w, b, wq, sw, s_prev, hs[-1])
         s_common = float(s_acc.min())
@@ -222,6 +258,13 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
             "n_inputs": int(calib.shape[1]), "n_actions": int(fm["adv"][0].shape[0])}
 
 
+def int_matmul(h: npt.NDArray[np.int64], w: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
+    """h @ w.T exactly, through float64 BLAS: every product and partial sum is an integer below
+    2^31 (the bound uavjam_model_check enforces), far inside float64's exact range 2^53, so the
+    result does not depend on the summation order."""
+    return (h.astype(np.float64) @ w.T.astype(np.float64)).astype(np.int64)
+
+
 def int_forward(qm: dict[str, Any], x: npt.NDArray[Any]) -> dict[str, Any]:
     """Python reference of the C integer arithmetic; x (B, n_in) or (n_in,). Per-layer int outputs."""
     x = np.atleast_2d(np.asarray(x, dtype=np.float32))
@@ -229,13 +272,13 @@ def int_forward(qm: dict[str, Any], x: npt.NDArray[Any]) -> dict[str, Any]:
     out: dict[str, Any] = {"q_in": q, "hidden": []}
     h = q
     for L in qm["hidden"]:
-        acc = h @ L["w"].T + L["b"]
+        acc = int_matmul(h, L["w"]) + L["b"]
         assert np.all(np.abs(acc) < 2**31)
         h = np.clip(requant(acc, L["mult"], L["shift"]), 0, qm["qin"])
         out["hidden"].append(h)
     for name in ("adv", "value"):
         L = qm[name]
-        acc = h @ L["w"].T + L["b"]
+        acc = int_matmul(h, L["w"]) + L["b"]
         out[name] = np.clip(requant(acc, L["mult"], L["shift"]), -I32_MAX, I32_MAX)
     out["value"] = out["value"][:, 0]
     out["action"] = np.argmax(out["adv"], axis=1)  # first maximum: ties to the lowest index
@@ -371,6 +414,36 @@ def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]
     path.write_text("".join(out))
 
 
+def write_header_f32(path: Path, fm: dict[str, Any], name: str, info: dict[str, Any]) -> None:
+    """The folded float model as a UAVJAM_MODEL_F32 header (the float32 C reference path; benchmarks)."""
+    p = f"uavjam_policy_{name}"
+    guard = f"UAVJAM_POLICY_{name.upper()}_H"
+    out = [f"/* Generated by {GENERATOR}: do not edit. Float32 reference (batch-norm folded) of\n"
+           f" * {info['policy']} (sha256 {info['sha256']}).\n * command: {info['command']}\n */\n",
+           f"#ifndef {guard}\n#define {guard}\n\n#include \"uavjam/policy.h\"\n\n"]
+    layers = list(fm["hidden"]) + [fm["adv"], fm["value"]]
+    names = [f"h{k}" for k in range(len(fm["hidden"]))] + ["adv", "value"]
+    for nm, (w, b) in zip(names, layers):
+        out.append(c_array("float", f"{p}_{nm}_w", [c_float(v) for v in w.astype(np.float32).ravel()], 8))
+        out.append(c_array("float", f"{p}_{nm}_b", [c_float(v) for v in b.astype(np.float32).ravel()], 8))
+
+    def layer_init(nm: str, w: npt.NDArray[Any]) -> str:
+        return f"{{{w.shape[1]}u, {w.shape[0]}u, {p}_{nm}_w, {p}_{nm}_b, NULL, NULL, NULL, NULL}}"
+
+    hid = ",\n  ".join(layer_init(nm, w) for nm, (w, _) in zip(names, fm["hidden"]))
+    out.append(f"static const uavjam_layer_t {p}_hidden[{len(fm['hidden'])}] = {{\n  {hid}\n}};\n")
+    out.append(f"static const uavjam_model_t {p} = {{\n"
+               f"  .magic = UAVJAM_MODEL_MAGIC,\n  .format_version = UAVJAM_MODEL_FORMAT_VERSION,\n"
+               f"  .kind = UAVJAM_MODEL_F32,\n  .layout_hash = {info['layout']['hash']}u,\n"
+               f"  .scenario_hash = {info['scenario']['fnv1a32']}u,\n"
+               f"  .n_inputs = {fm['hidden'][0][0].shape[1]}u,\n  .n_actions = {fm['adv'][0].shape[0]}u,\n"
+               f"  .n_hidden = {len(fm['hidden'])}u,\n  .hidden = {p}_hidden,\n"
+               f"  .adv = {layer_init('adv', fm['adv'][0])},\n  .value = {layer_init('value', fm['value'][0])},\n"
+               f"  .name = \"{name}\",\n  .source_sha256 = \"{info['sha256']}\"\n}};\n\n#endif /* {guard} */\n")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("".join(out))
+
+
 def write_golden(path: Path, qm: dict[str, Any], x: npt.NDArray[np.float32], float_q: npt.NDArray[np.float64],
                  check_action: npt.NDArray[np.bool_], tol: float, name: str, info: dict[str, Any]) -> None:
     io = int_forward(qm, x)
@@ -435,11 +508,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--name", required=True)
     ap.add_argument("--calib-states", type=int, default=4000)
     ap.add_argument("--calib-episodes", type=int, default=32, help="per jammer case")
-    ap.add_argument("--in-bits", type=int, choices=(8, 16), default=8)
+    ap.add_argument("--in-bits", type=int, choices=(8, 16), default=16)
     ap.add_argument("--no-bias-correction", action="store_true")
+    ap.add_argument("--rounding", choices=("gptq", "nearest"), default="gptq",
+                    help="weight rounding: GPTQ error feedback on the calibration states, or nearest")
     ap.add_argument("--out", type=Path, default=None, help="default libuavjam/policies/<name>.h")
     ap.add_argument("--golden", type=Path, default=None, help="write golden vectors here (C header)")
     ap.add_argument("--golden-n", type=int, default=40)
+    ap.add_argument("--float-header", type=Path, default=None,
+                    help="also write the folded float model as a UAVJAM_MODEL_F32 header here (name <name>_f32)")
+    ap.add_argument("--agreement-json", type=Path, default=None, help="write the agreement figures here")
     ap.add_argument("--agreement", type=int, default=0,
                     help="also report int vs float agreement on this many rollout states of world seed 1000")
     args = ap.parse_args(argv)
@@ -458,7 +536,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     cfgs = world_configs(meta, scenario)
     calib = sample_states(net, args.calib_states, CALIB_SEED, cfgs, scenario, args.calib_episodes)
     fm = fold(net)
-    qm = quantise(fm, calib, args.in_bits, not args.no_bias_correction)
+    qm = quantise(fm, calib, args.in_bits, not args.no_bias_correction, gptq=args.rounding == "gptq")
     try:
         shown = str(args.policy.resolve().relative_to(REPO_ROOT))
     except ValueError:
@@ -471,6 +549,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = args.out or (REPO_ROOT / "libuavjam" / "policies" / f"{args.name}.h")
     write_header(out, qm, args.name, info)
     print(f"wrote {out}")
+    if args.float_header:
+        write_header_f32(args.float_header, fm, f"{args.name}_f32", info)
+        print(f"wrote {args.float_header}")
     report("calibration states", agreement(net, qm, calib))
     if args.golden:
         # 20 random calibration states and the 20 of clearest decision (largest top-2 gap of the
@@ -498,7 +579,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.agreement:
         n_ep = max(8, args.agreement // 150)
         xs = sample_states(net, args.agreement, prov.EVAL_SEED_DEFAULT, cfgs, scenario, n_ep)
-        report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", agreement(net, qm, xs))
+        ag = agreement(net, qm, xs)
+        report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
+        if args.agreement_json:
+            import json
+            rec = {"policy": shown, "sha256": sha, "header": str(out.relative_to(REPO_ROOT)) if out.is_relative_to(REPO_ROOT) else str(out),
+                   "kind": kind_name(qm), "rounding": args.rounding, "calib_states": int(calib.shape[0]),
+                   "states": f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes "
+                             f"without jammer + {n_ep} with a continuous jammer at (0,0), {xs.shape[0]} sampled",
+                   "command": cmd, **ag}
+            args.agreement_json.parent.mkdir(parents=True, exist_ok=True)
+            args.agreement_json.write_text(json.dumps(rec, indent=2) + "\n")
+            print(f"wrote {args.agreement_json}")
     return 0
 
 
