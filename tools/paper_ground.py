@@ -839,7 +839,9 @@ def write_report(out: Path) -> Path:
     if recs:
         parts.append("## Policies\n\n" + training_lines(recs))
     md = out / "ground_jamming.md"
-    md.write_text("\n".join(parts))
+    # keep the section that tools/paper_power.py writes between its markers (Table V, Fig. 9)
+    kept = re.search(r"<!-- power-study:begin -->.*?<!-- power-study:end -->\n?", md.read_text(), re.S) if md.is_file() else None
+    md.write_text("\n".join(parts) + ("\n" + kept.group(0) if kept else ""))
     return md
 
 

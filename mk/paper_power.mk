@@ -1,0 +1,14 @@
+# Paper Table V (node and jammer power) and the Fig. 9 counterpart (DQN / DDQN / D3QN), issue 6.
+# Included at the end of the top-level Makefile: uses its PY and BUILD.
+#
+#   make paper-power               Table V (5000 episodes per row), radii, Fig. 9 and its table from the
+#                                  committed policies training/policies/{none,hst}_{p18,p16}_d100 and the
+#                                  committed logs training/logs/fig9; writes results/power_study.md,
+#                                  results/power/*.json, results/fig9_convergence.png and a marked section
+#                                  of results/ground_jamming.md
+#   make paper-power PARTS=fig9    one part (table5, radii, fig9); EPISODES=N for fewer episodes
+
+.PHONY: paper-power
+
+paper-power: deps all world-release ## Paper Table V, radii and Fig. 9 (DQN/DDQN/D3QN) from committed policies and logs (PARTS=table5,radii,fig9 EPISODES=5000)
+	$(PY) -m tools.paper_power --episodes $(or $(EPISODES),5000) $(if $(PARTS),--parts $(PARTS))
