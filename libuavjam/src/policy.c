@@ -128,35 +128,164 @@ static void quantise_input(const float *x, const float *inv, uint32_t n, int32_t
   }
 }
 
-/* int32 dot product of int8 weights and int16 activations: a plain loop the compiler
- * can vectorise (widen, multiply-add pairs). uavjam_model_check bounds every partial sum. */
-static int32_t dot_q(const int8_t *w, const int16_t *x, uint32_t n) {
-  int32_t acc = 0;
-  uint32_t i;
-  for (i = 0; i < n; ++i) acc += (int32_t)w[i] * (int32_t)x[i];
-  return acc;
+/* Activations are consumed in blocks of UAVJAM_QBLK. A layer whose n_in is not a
+ * multiple of it reads its activation buffer up to the next multiple (qpad), which
+ * forward_q zero-fills when that still fits in the UAVJAM_MAX_WIDTH buffer: the extra
+ * products are then w * 0 = 0. The weights that go with them are the first ones of the
+ * next row of the same array (rows are packed with stride n_in), so a row may only do
+ * this when it is not the array's last row; that row takes the exact scalar tail. */
+#define UAVJAM_QBLK 16u
+
+static uint32_t qpad(uint32_t n) {
+  uint32_t p = (n + (UAVJAM_QBLK - 1u)) / UAVJAM_QBLK * UAVJAM_QBLK;
+  return p <= UAVJAM_MAX_WIDTH ? p : n;
 }
 
-/* Hidden layer: activations in, activations out in [0, qa] (ReLU as the clamp). */
+/* UAVJAM_QROWS rows (w, w + s, w + 2s, ...) against the same activations, nb blocks:
+ * one pass over x, one int32 reduction per row, all vectorised in one loop (widen,
+ * multiply-add pairs). uavjam_model_check bounds every row's partial sums, so any
+ * order of summation is exact. */
+#define UAVJAM_QROWS 8u
+
+/* Offset binary: u = w + 128 in [0, 255] (the byte with its top bit flipped), so the
+ * widening is a zero extension. sum_i w_i x_i = sum_i u_i x_i - 128 sum_i x_i; the
+ * caller subtracts the second term. The sums are taken mod 2^32 (uint32_t: no
+ * overflow, whatever n_in), and the true result fits in int32, so it is exact. */
+#define UAVJAM_U8(p) ((int32_t)(uint8_t)((uint8_t)(p)[i] ^ 0x80u))
+
+static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, uint32_t acc[UAVJAM_QROWS]) {
+  uint32_t a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
+  uint32_t i, n = nb * UAVJAM_QBLK;
+  const int8_t *w1 = w + s, *w2 = w1 + s, *w3 = w2 + s, *w4 = w3 + s, *w5 = w4 + s, *w6 = w5 + s,
+               *w7 = w6 + s;
+  for (i = 0; i < n; ++i) {
+    int32_t xi = x[i];
+    a0 += (uint32_t)(UAVJAM_U8(w) * xi);
+    a1 += (uint32_t)(UAVJAM_U8(w1) * xi);
+    a2 += (uint32_t)(UAVJAM_U8(w2) * xi);
+    a3 += (uint32_t)(UAVJAM_U8(w3) * xi);
+    a4 += (uint32_t)(UAVJAM_U8(w4) * xi);
+    a5 += (uint32_t)(UAVJAM_U8(w5) * xi);
+    a6 += (uint32_t)(UAVJAM_U8(w6) * xi);
+    a7 += (uint32_t)(UAVJAM_U8(w7) * xi);
+  }
+  acc[0] += a0;
+  acc[1] += a1;
+  acc[2] += a2;
+  acc[3] += a3;
+  acc[4] += a4;
+  acc[5] += a5;
+  acc[6] += a6;
+  acc[7] += a7;
+}
+
+/* The int32 whose value is u mod 2^32 (no implementation-defined conversion). */
+static int32_t u32_to_s32(uint32_t u) { return u <= (uint32_t)INT32_MAX ? (int32_t)u : -(int32_t)~u - 1; }
+
+static int32_t dot1_blk(const int8_t *w, const int16_t *x, uint32_t nb) {
+  int32_t a = 0;
+  uint32_t i, n = nb * UAVJAM_QBLK;
+  for (i = 0; i < n; ++i) a += (int32_t)w[i] * (int32_t)x[i];
+  return a;
+}
+
+static int32_t dot_tail(const int8_t *w, const int16_t *x, uint32_t from, uint32_t n) {
+  int32_t a = 0;
+  uint32_t i;
+  for (i = from; i < n; ++i) a += (int32_t)w[i] * (int32_t)x[i];
+  return a;
+}
+
+/* sum_i x[i] mod 2^32 for i < n (x int16, zero-padded). */
+static uint32_t sum_x(const int16_t *x, uint32_t n) {
+  uint32_t a = 0, i;
+  for (i = 0; i < n; ++i) {
+    const int32_t v = x[i];
+    a += (uint32_t)v;
+  }
+  return a;
+}
+
+/* acc[r] = b[o + r] + sum_i w[o + r][i] * x[i] for the cnt rows from o (cnt is
+ * UAVJAM_QROWS, or 1); x must be readable and zero from n_in up to qpad(n_in). The
+ * padded blocks read the first weights of the next row, so never for the last row.
+ * sx[0] = 128 * sum x[i < n_in / QBLK * QBLK], sx[1] = 128 * sum x[i < n_in], mod 2^32. */
+static void rows_acc(const uavjam_layer_t *l, const int16_t *x, const uint32_t sx[2], uint32_t o,
+                     uint32_t cnt, int32_t *acc) {
+  const uint32_t n_in = l->n_in;
+  const int pad = o + cnt < l->n_out && qpad(n_in) > n_in;
+  const uint32_t nb = (pad ? qpad(n_in) : n_in) / UAVJAM_QBLK, done = pad ? n_in : nb * UAVJAM_QBLK;
+  const int8_t *w = l->w_q8 + (size_t)o * n_in;
+  uint32_t r;
+  if (cnt == UAVJAM_QROWS) {
+    uint32_t u[UAVJAM_QROWS];
+    const uint32_t c = sx[pad ? 1 : 0];
+    for (r = 0; r < cnt; ++r) u[r] = (uint32_t)l->b_q32[o + r] - c;
+    dotr_blk(w, n_in, x, nb, u);
+    for (r = 0; r < cnt; ++r) acc[r] = u32_to_s32(u[r]);
+  } else {
+    for (r = 0; r < cnt; ++r) acc[r] = l->b_q32[o + r] + dot1_blk(w + (size_t)r * n_in, x, nb);
+  }
+  if (done < n_in) {
+    for (r = 0; r < cnt; ++r) acc[r] += dot_tail(w + (size_t)r * n_in, x, done, n_in);
+  }
+}
+
+static void layer_sums(const uavjam_layer_t *l, const int16_t *x, uint32_t sx[2]) {
+  const uint32_t n0 = l->n_in / UAVJAM_QBLK * UAVJAM_QBLK;
+  sx[0] = 128u * sum_x(x, n0);
+  sx[1] = sx[0] + 128u * sum_x(x + n0, l->n_in - n0);
+}
+
+static uint32_t rows_next(uint32_t o, uint32_t n_out) { return n_out - o >= UAVJAM_QROWS ? UAVJAM_QROWS : 1u; }
+
+/* Hidden layer: activations in, activations out in [0, qa] (ReLU as the clamp).
+ * mult > 0, so acc <= 0 gives rnd(acc * mult / 2^shift) <= 0, clamped to 0; for
+ * acc > 0 the product is its own magnitude (shift_round without the signs). */
 static void dense_q_relu(const uavjam_layer_t *l, const int16_t *x, int32_t qa, int16_t *y) {
-  uint32_t o;
-  for (o = 0; o < l->n_out; ++o) {
-    int32_t acc = l->b_q32[o] + dot_q(l->w_q8 + (size_t)o * l->n_in, x, l->n_in);
-    int64_t r = requant(acc, l->mult[o], l->shift[o]);
-    y[o] = (int16_t)(r < 0 ? 0 : (r > qa ? qa : r));
+  int32_t acc[UAVJAM_QROWS];
+  uint32_t sx[2];
+  uint32_t o, r, cnt;
+  layer_sums(l, x, sx);
+  for (o = 0; o < l->n_out; o += cnt) {
+    cnt = rows_next(o, l->n_out);
+    rows_acc(l, x, sx, o, cnt, acc);
+    for (r = 0; r < cnt; ++r) {
+      const int32_t a = acc[r];
+      int16_t q = 0;
+      if (a > 0) {
+        const unsigned sh = (unsigned)l->shift[o + r];
+        const uint64_t p = (uint64_t)(uint32_t)a * (uint64_t)(uint32_t)l->mult[o + r];
+        const uint64_t m = (p + ((uint64_t)1 << (sh - 1u))) >> sh;
+        q = (int16_t)(m > (uint64_t)qa ? qa : (int32_t)m);
+      }
+      y[o + r] = q;
+    }
   }
 }
 
 /* Head: int32 out in one common scale, saturating to +-(2^31 - 1). */
 static void dense_q_head(const uavjam_layer_t *l, const int16_t *x, int32_t *y) {
-  uint32_t o;
-  for (o = 0; o < l->n_out; ++o) {
-    int32_t acc = l->b_q32[o] + dot_q(l->w_q8 + (size_t)o * l->n_in, x, l->n_in);
-    int64_t r = requant(acc, l->mult[o], l->shift[o]);
-    if (r > (int64_t)INT32_MAX) r = INT32_MAX;
-    if (r < -(int64_t)INT32_MAX) r = -(int64_t)INT32_MAX;
-    y[o] = (int32_t)r;
+  int32_t acc[UAVJAM_QROWS];
+  uint32_t sx[2];
+  uint32_t o, r, cnt;
+  layer_sums(l, x, sx);
+  for (o = 0; o < l->n_out; o += cnt) {
+    cnt = rows_next(o, l->n_out);
+    rows_acc(l, x, sx, o, cnt, acc);
+    for (r = 0; r < cnt; ++r) {
+      int64_t v = requant(acc[r], l->mult[o + r], l->shift[o + r]);
+      if (v > (int64_t)INT32_MAX) v = INT32_MAX;
+      if (v < -(int64_t)INT32_MAX) v = -(int64_t)INT32_MAX;
+      y[o + r] = (int32_t)v;
+    }
   }
+}
+
+/* Zero a buffer of UAVJAM_MAX_WIDTH from n up to qpad(n). */
+static void zero_pad(int16_t *q, uint32_t n) {
+  uint32_t i, p = qpad(n);
+  for (i = n; i < p; ++i) q[i] = 0;
 }
 
 static int forward_q(const uavjam_model_t *m, const float *x, uavjam_policy_scratch_t *scratch,
@@ -176,6 +305,7 @@ static int forward_q(const uavjam_model_t *m, const float *x, uavjam_policy_scra
     return UAVJAM_EMODEL;
   }
   quantise_input(x, m->in_scale_inv, m->n_inputs, qa, qin);
+  zero_pad(qin, m->n_inputs);
   if (t_in) {
     for (i = 0; i < m->n_inputs; ++i) t_in[i] = qin[i];
   }
@@ -183,6 +313,7 @@ static int forward_q(const uavjam_model_t *m, const float *x, uavjam_policy_scra
   for (k = 0; k < m->n_hidden; ++k) {
     const uavjam_layer_t *l = &m->hidden[k];
     dense_q_relu(l, in, qa, a);
+    zero_pad(a, l->n_out);
     if (t_hidden) {
       for (i = 0; i < l->n_out; ++i) t_hidden[off + i] = a[i];
       off += l->n_out;
