@@ -208,13 +208,16 @@ static uint32_t sum_x(const int16_t *x, uint32_t n) {
 
 /* acc[r] = b[o + r] + sum_i w[o + r][i] * x[i] for the cnt rows from o (cnt is
  * UAVJAM_QROWS, or 1); x must be readable and zero from n_in up to qpad(n_in). The
- * padded blocks read the first weights of the next row, so never for the last row.
+ * padded blocks read the first weights of the next row(s), so only when that read
+ * stays inside the layer's weight array; otherwise the exact scalar tail.
  * sx[0] = 128 * sum x[i < n_in / QBLK * QBLK], sx[1] = 128 * sum x[i < n_in], mod 2^32. */
 static void rows_acc(const uavjam_layer_t *l, const int16_t *x, const uint32_t sx[2], uint32_t o,
                      uint32_t cnt, int32_t *acc) {
   const uint32_t n_in = l->n_in;
-  const int pad = o + cnt < l->n_out && qpad(n_in) > n_in;
-  const uint32_t nb = (pad ? qpad(n_in) : n_in) / UAVJAM_QBLK, done = pad ? n_in : nb * UAVJAM_QBLK;
+  const uint32_t np = qpad(n_in);
+  /* the padded read of the group's last row ends inside the array */
+  const int pad = np > n_in && (size_t)(o + cnt - 1u) * n_in + np <= (size_t)l->n_out * n_in;
+  const uint32_t nb = (pad ? np : n_in) / UAVJAM_QBLK, done = pad ? n_in : nb * UAVJAM_QBLK;
   const int8_t *w = l->w_q8 + (size_t)o * n_in;
   uint32_t r;
   if (cnt == UAVJAM_QROWS) {
