@@ -54,7 +54,7 @@ TEST_EXTRA_BUILD :=  # targets that make test builds first
 TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ suites
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: paper export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -114,10 +114,18 @@ check-source: ## Fail if libuavjam/ sources mention heap or stdio calls or inclu
 	  echo "check-source: forbidden include in libuavjam/"; exit 1; fi
 	@echo "check-source: no heap, stdio or libm in libuavjam/"
 
-size: $(BUILD)/release/libuavjam.a ## Code and data size of each object, and sizeof(uavjam_ctx_t)
-	@size -t $(BUILD)/release/obj/*.o
-	@printf '#include "uavjam/uavjam.h"\n#include <stdio.h>\nint main(void){printf("sizeof(uavjam_ctx_t) = %%zu bytes\\n", sizeof(uavjam_ctx_t));return 0;}\n' > $(BUILD)/sizeof.c
-	@$(CC) $(INC) $(BUILD)/sizeof.c -o $(BUILD)/sizeof && $(BUILD)/sizeof
+SIZE_POLICY ?= none_d100
+size: $(BUILD)/release/libuavjam.a ## Code/data/bss of libuavjam.a and of one linked policy ($(SIZE_POLICY)), RAM of the context, stack depth of uavjam_step
+	@echo "== libuavjam.a (release objects)"; size -t $(BUILD)/release/obj/*.o | tail -n +1
+	@mkdir -p $(BUILD)/size
+	@printf '#include "$(SIZE_POLICY).h"\nconst uavjam_model_t *const uj_size_policy = &uavjam_policy_$(SIZE_POLICY);\n' > $(BUILD)/size/policy.c
+	@$(CC) -std=c99 -O2 $(INC) -Ilibuavjam/policies -c $(BUILD)/size/policy.c -o $(BUILD)/size/policy_$(SIZE_POLICY).o
+	@echo "== one policy linked: libuavjam/policies/$(SIZE_POLICY).h (weights, scales, multipliers as const data)"; size $(BUILD)/size/policy_$(SIZE_POLICY).o
+	@printf '#include "uavjam/uavjam.h"\n#include <stdio.h>\nint main(void){printf("RAM: sizeof(uavjam_ctx_t) = %%zu bytes (of which forward-pass scratch %%zu), no other state\\n", sizeof(uavjam_ctx_t), sizeof(uavjam_policy_scratch_t));return 0;}\n' > $(BUILD)/size/sizeof.c
+	@$(CC) $(INC) $(BUILD)/size/sizeof.c -o $(BUILD)/size/sizeof && $(BUILD)/size/sizeof
+	@rm -rf $(BUILD)/size/su && mkdir -p $(BUILD)/size/su
+	@cd $(BUILD)/size/su && for f in $(abspath $(LIB_SRCS)); do $(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_release) $(LIB_VEC_release) -I$(abspath libuavjam/include) -fstack-usage -fcallgraph-info=su -c $$f -o $$(basename $$f .c).o || exit 1; done
+	@$(PY) -m tools.stack_usage $(BUILD)/size/su uavjam_step uavjam_init
 
 ##@ Set-up
 deps: $(VENV)/.deps-stamp ## Install Debian packages (root) and the Python venv from requirements.txt (idempotent)
@@ -150,10 +158,15 @@ else
 	$(MAKE) --no-print-directory demo-lcm
 endif
 
-bench: deps all world-release $(BUILD)/release/bench_step ## uavjam_step instructions (callgrind) and ns; world env-steps/s vs a numpy baseline
-	@bash tools/bench.sh $(BUILD)/release/bench_step
-	@echo "== world: env-steps/s with random actions on one core, C world vs numpy baseline (tools/numpy_world.py)"
+bench: deps all world-release $(BUILD)/release/bench_step ## One decision in C (int Q16/Q8, float; callgrind + ns) beside onnxruntime and PyTorch; LCM round trip; world env-steps/s vs numpy
+	@bash tools/bench.sh $(BUILD)/release/bench_step $(BUILD)/bench/c_policy.json
+	@echo; echo "== one decision at batch 1 on one core: C paths beside onnxruntime and PyTorch (tools/bench_policy.py)"
+	@$(MAKE) --no-print-directory bench-policy C_JSON=$(BUILD)/bench/c_policy.json
+	@echo; echo "== LCM: host -> node -> host round trip per step over udpm loopback, beside the in-process C path"
+	@$(MAKE) --no-print-directory bench-lcm
+	@echo; echo "== world: env-steps/s with random actions on one core, C world vs numpy baseline (tools/numpy_world.py)"
 	@$(PY) -m tools.bench_env --lib $(BUILD)/release/libujworld.so
+	@echo; $(MAKE) --no-print-directory size
 
 # The float32 C reference of the committed policy (folded batch-norm), for the benchmark only.
 $(BUILD)/bench/none_d100_f32.h: training/policies/none_d100/policy.pt training/export.py | deps
@@ -162,7 +175,9 @@ $(BUILD)/bench/none_d100_f32.h: training/policies/none_d100/policy.pt training/e
 $(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -I$(BUILD)/bench $< $(BUILD)/release/libuavjam.a -o $@
 
-paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, quality bar, generalisation, Figs. 3 a-d and 4 from the committed policies (TABLES=2,3,4,6,gen EPISODES=5000)
+paper: paper-ground paper-power ## Every paper table and figure from the committed policies and logs (5000 episodes per row)
+
+paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000)
 	$(PY) -m tools.paper_ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES))
 
 policy-record: deps all world-release ## Per-episode records of each committed policy (none, vj, hst) on 200 episodes (tests/data), checked by make test

@@ -66,7 +66,7 @@ POSITIONS: list[tuple[float, float]] = [(0.0, 0.0), (20.0, 20.0), (-20.0, 30.0),
 GEN_SEED = 5          # numpy default_rng seed of the generalisation positions (issue 5)
 GEN_COUNT = 8
 GEN_BOX = (-30.0, 30.0)
-ALL_TABLES = ("2", "3", "4", "6", "gen", "nodes")
+ALL_TABLES = ("2", "3", "4", "6", "c", "gen", "nodes")
 ROMAN = {"2": "II", "3": "III", "4": "IV", "6": "VI"}
 
 Record = dict[str, Any]
@@ -153,6 +153,10 @@ SOURCES = {
     "vj": Source("vj", "D3QN, VJ defence", "vj"),
     "hst": Source("hst", "D3QN, HST defence", "hst"),
     "pilot": Source("pilot", "scripted pilot", None, "pilot"),
+    # the same policies flown by libuavjam itself (uavjam_step, committed Q16 header): the flight path
+    "none_c": Source("none_c", "no defence, C fixed point", "none", "c"),
+    "vj_c": Source("vj_c", "VJ defence, C fixed point", "vj", "c"),
+    "hst_c": Source("hst_c", "HST defence, C fixed point", "hst", "c"),
 }
 
 
@@ -212,6 +216,11 @@ def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
                    [s["none"], s["vj"], s["hst"], s["pilot"]], episodes,
                    "the no-defence, VJ and HST policies, and the scripted pilot (which hovers until a node is done, "
                    "so it waits out the jammer)"),
+        "c": Table("c", "The mission through libuavjam's fixed-point path beside PyTorch",
+                   [paper_rows[0], paper_rows[1], periodic_rows(base)[-1]],
+                   [s["none"], s["none_c"], s["vj"], s["vj_c"], s["hst"], s["hst_c"]], episodes,
+                   "each committed policy flown by PyTorch (float32, batch forward) and by libuavjam's uavjam_step "
+                   "with its committed header (int8 weights, int16 activations) on the same episodes"),
         "gen": Table("gen", "Generalisation: continuous jammer at positions that are not the paper's",
                      continuous_rows(base, gen_positions(), nojam=False), [s["none"], s["vj"], s["hst"]],
                      min(gen_episodes, episodes), "every policy"),
@@ -503,6 +512,27 @@ def markdown_table(rec: Record) -> str:
     return head + "\n".join(lines) + "\n"
 
 
+def c_vs_torch(rec: Record) -> str:
+    """Issue 7's check: SR and DR through the C path within 1 point of PyTorch on the same episodes."""
+    lines = ["| policy | jammer | SR torch / C | DR torch / C | within 1 point |", "| --- | --- | --- | --- | --- |"]
+    ok_all = True
+    for key in rec["sources"]:
+        if not key.endswith("_c"):
+            continue
+        base = key[:-2]
+        for row in rec["rows"]:
+            mt, mc = pick(rec, row, base)["metrics"], pick(rec, row, key)["metrics"]
+            d = [abs(_v(mc, k) - _v(mt, k)) for k in ("sr", "dr")]
+            ok = all(x <= 1.0 for x in d)
+            ok_all &= ok
+            lines.append(f"| {rec['sources'][base]['label']} | {row} | {_v(mt, 'sr'):.2f} / {_v(mc, 'sr'):.2f} | "
+                         f"{_v(mt, 'dr'):.2f} / {_v(mc, 'dr'):.2f} | {'yes' if ok else '**no**'} "
+                         f"(SR {d[0]:.2f}, DR {d[1]:.2f}) |")
+    head = ("C path against PyTorch (issue 7: SR and DR within 1 point on the same episodes): "
+            + ("every row within 1 point." if ok_all else "**not every row within 1 point**.") + "\n\n")
+    return head + "\n".join(lines) + "\n"
+
+
 def agreement_sentence(rec: Record) -> str:
     """Mechanical comparison of SR, DR, TR with the paper over the rows that have paper numbers."""
     parts = []
@@ -785,7 +815,9 @@ def write_report(out: Path) -> Path:
                      + (f"Positions: {', '.join(f'({x:g}, {y:g})' for x, y in rec['positions'])}; drawn once by "
                         f"`{rec['positions_rule']}`, not chosen.\n" if k == "gen" else "")
                      + "\n" + markdown_table(rec) + "\n" + provenance_lines(rec) + "\n")
-        if k != "gen":
+        if k == "c":
+            parts.append(c_vs_torch(rec) + "\n")
+        elif k != "gen":
             parts.append(agreement_sentence(rec) + "\n")
         else:
             parts.append(gen_summary(rec, recs) + "\n")

@@ -29,6 +29,8 @@
 #ifndef UAVJAM_POLICY_H
 #define UAVJAM_POLICY_H
 
+#include <stddef.h> /* NULL in the generated policy headers */
+
 #include "uavjam/config.h"
 
 #define UAVJAM_MODEL_MAGIC 0x4d4a5655u /* "UVJM" little-endian */
