@@ -153,7 +153,13 @@ static uint32_t qpad(uint32_t n) {
  * overflow, whatever n_in), and the true result fits in int32, so it is exact. */
 #define UAVJAM_U8(p) ((int32_t)(uint8_t)((uint8_t)(p)[i] ^ 0x80u))
 
-static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, uint32_t acc[UAVJAM_QROWS]) {
+/* The int32 whose value is u mod 2^32 (no implementation-defined conversion). */
+static int32_t u32_to_s32(uint32_t u) { return u <= (uint32_t)INT32_MAX ? (int32_t)u : -(int32_t)~u - 1; }
+
+/* acc[r] = b[r] + sum_{i < 16 nb} w[r s + i] x[i] for the UAVJAM_QROWS rows, with
+ * c = 128 sum_{i < 16 nb} x[i] mod 2^32. */
+static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, const int32_t *b, uint32_t c,
+                     int32_t *acc) {
   uint32_t a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
   uint32_t i, n = nb * UAVJAM_QBLK;
   const int8_t *w1 = w + s, *w2 = w1 + s, *w3 = w2 + s, *w4 = w3 + s, *w5 = w4 + s, *w6 = w5 + s,
@@ -169,18 +175,15 @@ static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, u
     a6 += (uint32_t)(UAVJAM_U8(w6) * xi);
     a7 += (uint32_t)(UAVJAM_U8(w7) * xi);
   }
-  acc[0] += a0;
-  acc[1] += a1;
-  acc[2] += a2;
-  acc[3] += a3;
-  acc[4] += a4;
-  acc[5] += a5;
-  acc[6] += a6;
-  acc[7] += a7;
+  acc[0] = u32_to_s32((uint32_t)b[0] - c + a0);
+  acc[1] = u32_to_s32((uint32_t)b[1] - c + a1);
+  acc[2] = u32_to_s32((uint32_t)b[2] - c + a2);
+  acc[3] = u32_to_s32((uint32_t)b[3] - c + a3);
+  acc[4] = u32_to_s32((uint32_t)b[4] - c + a4);
+  acc[5] = u32_to_s32((uint32_t)b[5] - c + a5);
+  acc[6] = u32_to_s32((uint32_t)b[6] - c + a6);
+  acc[7] = u32_to_s32((uint32_t)b[7] - c + a7);
 }
-
-/* The int32 whose value is u mod 2^32 (no implementation-defined conversion). */
-static int32_t u32_to_s32(uint32_t u) { return u <= (uint32_t)INT32_MAX ? (int32_t)u : -(int32_t)~u - 1; }
 
 static int32_t dot1_blk(const int8_t *w, const int16_t *x, uint32_t nb) {
   int32_t a = 0;
@@ -219,15 +222,12 @@ static void rows_acc(const uavjam_layer_t *l, const int16_t *x, const uint32_t s
   const int pad = np > n_in && (size_t)(o + cnt - 1u) * n_in + np <= (size_t)l->n_out * n_in;
   const uint32_t nb = (pad ? np : n_in) / UAVJAM_QBLK, done = pad ? n_in : nb * UAVJAM_QBLK;
   const int8_t *w = l->w_q8 + (size_t)o * n_in;
+  const int32_t *b = l->b_q32 + o;
   uint32_t r;
   if (cnt == UAVJAM_QROWS) {
-    uint32_t u[UAVJAM_QROWS];
-    const uint32_t c = sx[pad ? 1 : 0];
-    for (r = 0; r < cnt; ++r) u[r] = (uint32_t)l->b_q32[o + r] - c;
-    dotr_blk(w, n_in, x, nb, u);
-    for (r = 0; r < cnt; ++r) acc[r] = u32_to_s32(u[r]);
+    dotr_blk(w, n_in, x, nb, b, sx[pad ? 1 : 0], acc);
   } else {
-    for (r = 0; r < cnt; ++r) acc[r] = l->b_q32[o + r] + dot1_blk(w + (size_t)r * n_in, x, nb);
+    for (r = 0; r < cnt; ++r) acc[r] = b[r] + dot1_blk(w + (size_t)r * n_in, x, nb);
   }
   if (done < n_in) {
     for (r = 0; r < cnt; ++r) acc[r] += dot_tail(w + (size_t)r * n_in, x, done, n_in);
@@ -246,23 +246,29 @@ static uint32_t rows_next(uint32_t o, uint32_t n_out) { return n_out - o >= UAVJ
  * mult > 0, so acc <= 0 gives rnd(acc * mult / 2^shift) <= 0, clamped to 0; for
  * acc > 0 the product is its own magnitude (shift_round without the signs). */
 static void dense_q_relu(const uavjam_layer_t *l, const int16_t *x, int32_t qa, int16_t *y) {
+  const int32_t *mult = l->mult;
+  const int8_t *shift = l->shift;
+  const uint32_t n_out = l->n_out;
   int32_t acc[UAVJAM_QROWS];
   uint32_t sx[2];
   uint32_t o, r, cnt;
   layer_sums(l, x, sx);
-  for (o = 0; o < l->n_out; o += cnt) {
-    cnt = rows_next(o, l->n_out);
+  for (o = 0; o < n_out; o += cnt) {
+    const int32_t *mo = mult + o;
+    const int8_t *so = shift + o;
+    int16_t *yo = y + o;
+    cnt = rows_next(o, n_out);
     rows_acc(l, x, sx, o, cnt, acc);
     for (r = 0; r < cnt; ++r) {
       const int32_t a = acc[r];
       int16_t q = 0;
       if (a > 0) {
-        const unsigned sh = (unsigned)l->shift[o + r];
-        const uint64_t p = (uint64_t)(uint32_t)a * (uint64_t)(uint32_t)l->mult[o + r];
-        const uint64_t m = (p + ((uint64_t)1 << (sh - 1u))) >> sh;
+        /* floor((p + 2^(s-1)) / 2^s) = (floor(p / 2^(s-1)) + 1) / 2, floored */
+        const uint64_t p = (uint64_t)(uint32_t)a * (uint64_t)(uint32_t)mo[r];
+        const uint64_t m = ((p >> (unsigned)(so[r] - 1)) + 1u) >> 1;
         q = (int16_t)(m > (uint64_t)qa ? qa : (int32_t)m);
       }
-      y[o + r] = q;
+      yo[r] = q;
     }
   }
 }
