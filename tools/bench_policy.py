@@ -27,7 +27,9 @@ a warm-up, with the garbage collector off:
         all alike; compute = median(full) - median(identity) (p10/p90: differences of the quantiles).
 
 `--c-json FILE` ({"int": {"instructions": N, "ns_median": X}, "float": {...}}, from
-tools/bench_step.c) adds the C paths to one table with every row's ratio to the int C path.
+tools/bench.sh / bench_step.c; optional entries "int8", "no_policy", and "forward_instructions",
+"ns_p10", "ns_p90" are shown when present) adds the C paths to one table with every row's
+ratio to the int C path.
 Note the C figures are for a whole decision (features, scheduling, forward pass) while the
 Python figures are the forward pass alone on ready features: the ratios favour Python.
 The table is printed (markdown) and written with the raw figures and the machine load to --json.
@@ -237,11 +239,12 @@ def table(res: dict[str, Any], c: dict[str, Any] | None) -> tuple[str, list[dict
     """Markdown table and its rows; with C figures, a ratio column against the int C path."""
     rows: list[dict[str, Any]] = []
     if c is not None:
-        for k, label in (("int", "C int8 path, one decision (bench_step.c)"),
-                         ("float", "C float32 path, one decision (bench_step.c)")):
-            rows.append({"key": f"c_{k}", "what": label, "median_ns": float(c[k]["ns_median"]),
-                         "p10_ns": c[k].get("ns_p10"), "p90_ns": c[k].get("ns_p90"),
-                         "instructions": int(c[k]["instructions"])})
+        labels = {"int": "C int path", "int8": "C int8 path", "float": "C float32 path", "no_policy": "C, no policy"}
+        for k in [k for k in labels if isinstance(c.get(k), dict)]:
+            e = c[k]
+            rows.append({"key": f"c_{k}", "what": f"{labels[k]} ('{k}'), one decision (bench_step.c)",
+                         "median_ns": float(e["ns_median"]), "p10_ns": e.get("ns_p10"), "p90_ns": e.get("ns_p90"),
+                         "instructions": int(e["instructions"]), "forward_instructions": e.get("forward_instructions")})
     for k, label in ROWS:
         s = res[k]
         rows.append({"key": k, "what": label, "median_ns": s["median"], "p10_ns": s["p10"], "p90_ns": s["p90"],
@@ -256,8 +259,10 @@ def table(res: dict[str, Any], c: dict[str, Any] | None) -> tuple[str, list[dict
     for r in rows:
         if base:
             r["ratio_to_int_c"] = r["median_ns"] / base
-        line = (f"| {r['what']} | {fmt(r['median_ns'])} | {fmt(r['p10_ns'])} | {fmt(r['p90_ns'])} | "
-                f"{fmt(r['instructions'])} |")
+        instr = fmt(r["instructions"])
+        if r.get("forward_instructions") is not None:
+            instr += f" (forward {fmt(r['forward_instructions'])})"
+        line = f"| {r['what']} | {fmt(r['median_ns'])} | {fmt(r['p10_ns'])} | {fmt(r['p90_ns'])} | {instr} |"
         lines.append(line + (f" {r['ratio_to_int_c']:.2f} |" if base else ""))
     return "\n".join(lines) + "\n", rows
 

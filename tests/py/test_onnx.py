@@ -105,3 +105,6 @@ def test_bench_helpers_identity_model_and_c_table(states: npt.NDArray[np.float32
     md, rows = table({k: s for k, _ in ROWS}, c)
     assert rows[0]["ratio_to_int_c"] == 1.0 and rows[1]["ratio_to_int_c"] == 4.0
     assert all(r["ratio_to_int_c"] == 2.0 for r in rows[2:]) and "/ int C" in md
+    c["int8"] = {"instructions": 1, "forward_instructions": 1, "ns_median": 500.0}
+    md, rows = table({k: s for k, _ in ROWS}, c)
+    assert [r["key"] for r in rows[:3]] == ["c_int", "c_int8", "c_float"] and rows[1]["ratio_to_int_c"] == 0.5
