@@ -209,84 +209,61 @@ static uint32_t sum_x(const int16_t *x, uint32_t n) {
   return a;
 }
 
-/* acc[r] = b[o + r] + sum_i w[o + r][i] * x[i] for the cnt rows from o (cnt is
- * UAVJAM_QROWS, or 1); x must be readable and zero from n_in up to qpad(n_in). The
- * padded blocks read the first weights of the next row(s), so only when that read
- * stays inside the layer's weight array; otherwise the exact scalar tail.
- * sx[0] = 128 * sum x[i < n_in / QBLK * QBLK], sx[1] = 128 * sum x[i < n_in], mod 2^32. */
-static void rows_acc(const uavjam_layer_t *l, const int16_t *x, const uint32_t sx[2], uint32_t o,
-                     uint32_t cnt, int32_t *acc) {
-  const uint32_t n_in = l->n_in;
-  const uint32_t np = qpad(n_in);
-  /* the padded read of the group's last row ends inside the array */
-  const int pad = np > n_in && (size_t)(o + cnt - 1u) * n_in + np <= (size_t)l->n_out * n_in;
-  const uint32_t nb = (pad ? np : n_in) / UAVJAM_QBLK, done = pad ? n_in : nb * UAVJAM_QBLK;
-  const int8_t *w = l->w_q8 + (size_t)o * n_in;
-  const int32_t *b = l->b_q32 + o;
-  uint32_t r;
-  if (cnt == UAVJAM_QROWS) {
-    dotr_blk(w, n_in, x, nb, b, sx[pad ? 1 : 0], acc);
-  } else {
-    for (r = 0; r < cnt; ++r) acc[r] = b[r] + dot1_blk(w + (size_t)r * n_in, x, nb);
-  }
-  if (done < n_in) {
-    for (r = 0; r < cnt; ++r) acc[r] += dot_tail(w + (size_t)r * n_in, x, done, n_in);
-  }
+/* Requantised hidden output in [0, qa] (ReLU as the clamp). mult > 0, so acc <= 0
+ * gives rnd(acc * mult / 2^shift) <= 0, clamped to 0; for acc > 0 the product is its
+ * own magnitude, and floor((p + 2^(s-1)) / 2^s) = floor((floor(p / 2^(s-1)) + 1) / 2). */
+static int16_t requant_relu(int32_t acc, int32_t mult, int8_t shift, int32_t qa) {
+  uint64_t p, m;
+  if (acc <= 0) return 0;
+  p = (uint64_t)(uint32_t)acc * (uint64_t)(uint32_t)mult;
+  m = ((p >> (unsigned)(shift - 1)) + 1u) >> 1;
+  return (int16_t)(m > (uint64_t)qa ? qa : (int32_t)m);
 }
 
-static void layer_sums(const uavjam_layer_t *l, const int16_t *x, uint32_t sx[2]) {
-  const uint32_t n0 = l->n_in / UAVJAM_QBLK * UAVJAM_QBLK;
-  sx[0] = 128u * sum_x(x, n0);
-  sx[1] = sx[0] + 128u * sum_x(x + n0, l->n_in - n0);
+/* Head output: int32 in one common scale, saturating to +-(2^31 - 1). */
+static int32_t requant_head(int32_t acc, int32_t mult, int8_t shift) {
+  int64_t r = requant(acc, mult, shift);
+  if (r > (int64_t)INT32_MAX) r = INT32_MAX;
+  if (r < -(int64_t)INT32_MAX) r = -(int64_t)INT32_MAX;
+  return (int32_t)r;
 }
 
-static uint32_t rows_next(uint32_t o, uint32_t n_out) { return n_out - o >= UAVJAM_QROWS ? UAVJAM_QROWS : 1u; }
-
-/* Hidden layer: activations in, activations out in [0, qa] (ReLU as the clamp).
- * mult > 0, so acc <= 0 gives rnd(acc * mult / 2^shift) <= 0, clamped to 0; for
- * acc > 0 the product is its own magnitude (shift_round without the signs). */
-static void dense_q_relu(const uavjam_layer_t *l, const int16_t *x, int32_t qa, int16_t *y) {
-  const int32_t *mult = l->mult;
+/* One layer: acc = b + W x per row, UAVJAM_QROWS rows per pass over x, then the
+ * requantisation: hidden (y16 != NULL, ReLU to [0, qa]) or head (y32). x must be
+ * readable and zero from n_in up to qpad(n_in). A group's padded blocks read the
+ * first weights of the next row(s), so only when that read of its last row stays
+ * inside the layer's weight array; otherwise the exact scalar tail. */
+static void dense_q(const uavjam_layer_t *l, const int16_t *x, int32_t qa, int16_t *y16, int32_t *y32) {
+  const uint32_t n_in = l->n_in, n_out = l->n_out, np = qpad(n_in);
+  const uint32_t nb = n_in / UAVJAM_QBLK, done = nb * UAVJAM_QBLK;
+  const size_t w_end = (size_t)n_out * n_in;
+  const int8_t *w = l->w_q8;
+  const int32_t *b = l->b_q32, *mult = l->mult;
   const int8_t *shift = l->shift;
-  const uint32_t n_out = l->n_out;
+  /* 128 sum x over the unpadded blocks, and over all of x (= the padded blocks) */
+  const uint32_t sx0 = 128u * sum_x(x, done), sx1 = sx0 + 128u * sum_x(x + done, n_in - done);
   int32_t acc[UAVJAM_QROWS];
-  uint32_t sx[2];
-  uint32_t o, r, cnt;
-  layer_sums(l, x, sx);
-  for (o = 0; o < n_out; o += cnt) {
-    const int32_t *mo = mult + o;
-    const int8_t *so = shift + o;
-    int16_t *yo = y + o;
-    cnt = rows_next(o, n_out);
-    rows_acc(l, x, sx, o, cnt, acc);
-    for (r = 0; r < cnt; ++r) {
-      const int32_t a = acc[r];
-      int16_t q = 0;
-      if (a > 0) {
-        /* floor((p + 2^(s-1)) / 2^s) = (floor(p / 2^(s-1)) + 1) / 2, floored */
-        const uint64_t p = (uint64_t)(uint32_t)a * (uint64_t)(uint32_t)mo[r];
-        const uint64_t m = ((p >> (unsigned)(so[r] - 1)) + 1u) >> 1;
-        q = (int16_t)(m > (uint64_t)qa ? qa : (int32_t)m);
+  uint32_t o, r;
+  for (o = 0; o < n_out; o += UAVJAM_QROWS) {
+    const int8_t *wo = w + (size_t)o * n_in;
+    uint32_t cnt = n_out - o >= UAVJAM_QROWS ? UAVJAM_QROWS : n_out - o;
+    const int pad = np > n_in && (size_t)(o + cnt - 1u) * n_in + np <= w_end;
+    if (cnt == UAVJAM_QROWS) {
+      dotr_blk(wo, n_in, x, pad ? np / UAVJAM_QBLK : nb, b + o, pad ? sx1 : sx0, acc);
+    } else {
+      for (r = 0; r < cnt; ++r) {
+        const int pr = np > n_in && (size_t)(o + r) * n_in + np <= w_end;
+        acc[r] = b[o + r] + dot1_blk(wo + (size_t)r * n_in, x, pr ? np / UAVJAM_QBLK : nb);
+        if (!pr) acc[r] += dot_tail(wo + (size_t)r * n_in, x, done, n_in);
       }
-      yo[r] = q;
     }
-  }
-}
-
-/* Head: int32 out in one common scale, saturating to +-(2^31 - 1). */
-static void dense_q_head(const uavjam_layer_t *l, const int16_t *x, int32_t *y) {
-  int32_t acc[UAVJAM_QROWS];
-  uint32_t sx[2];
-  uint32_t o, r, cnt;
-  layer_sums(l, x, sx);
-  for (o = 0; o < l->n_out; o += cnt) {
-    cnt = rows_next(o, l->n_out);
-    rows_acc(l, x, sx, o, cnt, acc);
-    for (r = 0; r < cnt; ++r) {
-      int64_t v = requant(acc[r], l->mult[o + r], l->shift[o + r]);
-      if (v > (int64_t)INT32_MAX) v = INT32_MAX;
-      if (v < -(int64_t)INT32_MAX) v = -(int64_t)INT32_MAX;
-      y[o + r] = (int32_t)v;
+    if (cnt == UAVJAM_QROWS && !pad && done < n_in) {
+      for (r = 0; r < cnt; ++r) acc[r] += dot_tail(wo + (size_t)r * n_in, x, done, n_in);
+    }
+    if (y16) {
+      for (r = 0; r < cnt; ++r) y16[o + r] = requant_relu(acc[r], mult[o + r], shift[o + r], qa);
+    } else {
+      for (r = 0; r < cnt; ++r) y32[o + r] = requant_head(acc[r], mult[o + r], shift[o + r]);
     }
   }
 }
@@ -321,7 +298,7 @@ static int forward_q(const uavjam_model_t *m, const float *x, uavjam_policy_scra
   in = qin;
   for (k = 0; k < m->n_hidden; ++k) {
     const uavjam_layer_t *l = &m->hidden[k];
-    dense_q_relu(l, in, qa, a);
+    dense_q(l, in, qa, a, NULL);
     zero_pad(a, l->n_out);
     if (t_hidden) {
       for (i = 0; i < l->n_out; ++i) t_hidden[off + i] = a[i];
@@ -332,12 +309,12 @@ static int forward_q(const uavjam_model_t *m, const float *x, uavjam_policy_scra
     a = b;
     b = t;
   }
-  dense_q_head(&m->adv, in, adv);
+  dense_q(&m->adv, in, qa, NULL, adv);
   for (i = 0; i < m->n_actions; ++i) {
     sum += adv[i];
     if (adv[i] > adv[best]) best = i;
   }
-  if (m->value.w_q8 != NULL) dense_q_head(&m->value, in, &v);
+  if (m->value.w_q8 != NULL) dense_q(&m->value, in, qa, NULL, &v);
   out->action = best;
   out->value = (float)v * m->value_scale;
   out->adv_mean = (float)sum * m->adv_scale / (float)m->n_actions;
