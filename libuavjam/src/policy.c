@@ -129,11 +129,12 @@ static void quantise_input(const float *x, const float *inv, uint32_t n, int32_t
 }
 
 /* Activations are consumed in blocks of UAVJAM_QBLK. A layer whose n_in is not a
- * multiple of it reads its activation buffer up to the next multiple (qpad), which
+ * multiple of it may read its activation buffer up to the next multiple (qpad), which
  * forward_q zero-fills when that still fits in the UAVJAM_MAX_WIDTH buffer: the extra
  * products are then w * 0 = 0. The weights that go with them are the first ones of the
- * next row of the same array (rows are packed with stride n_in), so a row may only do
- * this when it is not the array's last row; that row takes the exact scalar tail. */
+ * next row(s) of the same array (rows are packed with stride n_in, the format is
+ * unchanged), so this is done only when the read stays inside the layer's weight
+ * array; otherwise (the last row(s)) the exact scalar tail. */
 #define UAVJAM_QBLK 16u
 
 static uint32_t qpad(uint32_t n) {
@@ -141,23 +142,23 @@ static uint32_t qpad(uint32_t n) {
   return p <= UAVJAM_MAX_WIDTH ? p : n;
 }
 
-/* UAVJAM_QROWS rows (w, w + s, w + 2s, ...) against the same activations, nb blocks:
- * one pass over x, one int32 reduction per row, all vectorised in one loop (widen,
- * multiply-add pairs). uavjam_model_check bounds every row's partial sums, so any
- * order of summation is exact. */
+/* Rows per pass over the activations (dotr_blk has that many accumulators). */
 #define UAVJAM_QROWS 8u
 
 /* Offset binary: u = w + 128 in [0, 255] (the byte with its top bit flipped), so the
- * widening is a zero extension. sum_i w_i x_i = sum_i u_i x_i - 128 sum_i x_i; the
- * caller subtracts the second term. The sums are taken mod 2^32 (uint32_t: no
- * overflow, whatever n_in), and the true result fits in int32, so it is exact. */
+ * widening to 16 bits is a zero extension, cheaper than a sign extension without
+ * SSSE3/SSE4.1. sum_i w_i x_i = sum_i u_i x_i - 128 sum_i x_i, the second term shared by
+ * every row of the layer. |u_i x_i| < 2^23; the sums are taken mod 2^32 (uint32_t, no
+ * overflow whatever n_in), and the true accumulator fits in int32 (uavjam_model_check),
+ * so reducing it mod 2^32 gives it back exactly. */
 #define UAVJAM_U8(p) ((int32_t)(uint8_t)((uint8_t)(p)[i] ^ 0x80u))
 
 /* The int32 whose value is u mod 2^32 (no implementation-defined conversion). */
 static int32_t u32_to_s32(uint32_t u) { return u <= (uint32_t)INT32_MAX ? (int32_t)u : -(int32_t)~u - 1; }
 
-/* acc[r] = b[r] + sum_{i < 16 nb} w[r s + i] x[i] for the UAVJAM_QROWS rows, with
- * c = 128 sum_{i < 16 nb} x[i] mod 2^32. */
+/* acc[r] = b[r] + sum_{i < 16 nb} w[r s + i] x[i] for the UAVJAM_QROWS rows w, w + s,
+ * ..., with c = 128 sum_{i < 16 nb} x[i] mod 2^32: one pass over x, the rows' reductions
+ * vectorised together in one loop (zero extension, multiply-add pairs). */
 static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, const int32_t *b, uint32_t c,
                      int32_t *acc) {
   uint32_t a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
@@ -185,6 +186,8 @@ static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, c
   acc[7] = u32_to_s32((uint32_t)b[7] - c + a7);
 }
 
+/* One row, nb blocks, and the scalar tail [from, n): plain int32 partial sums of a row,
+ * bounded by uavjam_model_check in any order of summation. */
 static int32_t dot1_blk(const int8_t *w, const int16_t *x, uint32_t nb) {
   int32_t a = 0;
   uint32_t i, n = nb * UAVJAM_QBLK;
