@@ -310,6 +310,13 @@ def equivalent_power(ch: Any, scn: Any, node_w: float, target_r: float, thr: flo
     return math.sqrt(lo * hi)
 
 
+def equivalent_threshold(ch: Any, scn: Any, thr: float, p_jam: float) -> float:
+    """Training threshold that, with no jammer, cuts a node's SINR margin as a jammer at the node does:
+    thr * (noise + interference) / noise (the SINR over the node scales by noise / (noise + interference))."""
+    i = ch.jammer_interference_w(p_jam, scn.alpha, 0.0, scn.uav_altitude_m, 0.0)
+    return float(thr * (scn.noise_w + i) / scn.noise_w)
+
+
 def radii_facts() -> Record:
     """Reliable radii (libuavjam) of the default setting and each Table V node power, with and without jammers."""
     from tools.region_map import load_scenario
@@ -337,7 +344,8 @@ def radii_facts() -> Record:
                     "jammers_w": list(jams), "cases": cases,
                     "peak_sinr": {"no jammer": _peak(ch, scn, w, 0.0),
                                   **{jam_label(pj): _peak(ch, scn, w, pj) for pj in jams}},
-                    "equivalent_jammer_w": equivalent_power(ch, scn, w, target, thr)})
+                    "equivalent_jammer_w": equivalent_power(ch, scn, w, target, thr),
+                    "equivalent_threshold": {jam_label(pj): equivalent_threshold(ch, scn, thr, pj) for pj in jams}})
     return {"settings": out, "threshold": thr, "threshold_hst": thr_hst, "default_jammer_w": dflt.ground_power_w,
             "noise_w": dflt.noise_w, "altitude_m": dflt.uav_altitude_m, "channel_lib": str(ch.path),
             "equivalent_rule": f"jammer power at the node that leaves the reliable radius at threshold {thr:g} of the "
@@ -375,6 +383,14 @@ def radii_markdown(f: Mapping[str, Any]) -> str:
     out.append("")
     out.append(f"Equivalent attack: the {f['equivalent_rule']}. "
                + "; ".join(f"{s['label']}: {s['equivalent_jammer_w'] * 1e3:.2f}e-3 W" for s in f["settings"]) + ".")
+    if all("equivalent_threshold" in s for s in f["settings"]):
+        out.append("")
+        out.append(f"HST's stand-in for a jammer: with no jammer, a training threshold thr' = {thr:g} x (noise + "
+                   "interference) / noise leaves a node the SINR margin that the jammer at the node leaves at "
+                   f"{thr:g}; HST trains at {th:g}. "
+                   + "; ".join(f"{'1e-3/3 W' if s['key'] == 'default' else k} "
+                               f"at {s['label']}: thr' = {v:.2f}" for s in f["settings"]
+                               for k, v in s["equivalent_threshold"].items()) + ".")
     return "\n".join(out) + "\n"
 
 
@@ -499,8 +515,9 @@ def fastest(summ: Mapping[str, Record]) -> Record:
     cand = [a for a in FIG9_ALGOS if summ[a]["runs"]]
     key = lambda a: (-summ[a]["reached"], summ[a]["mean_updates"] if summ[a]["mean_updates"] is not None else math.inf)  # noqa: E731
     order = sorted(cand, key=key)
-    return {"order": order, "fastest": order[0] if order else None,
-            "d3qn_fastest": bool(order) and order[0] == "d3qn",
+    top = [a for a in order if order and key(a) == key(order[0]) and summ[a]["reached"] > 0]
+    return {"order": order, "fastest": top[0] if len(top) == 1 else None, "tied": top if len(top) > 1 else [],
+            "any_reached": bool(top), "d3qn_fastest": top == ["d3qn"],
             "rule": "more seeds reaching validation SR >= 95% first, then fewer mean gradient updates to the first "
                     "such validation"}
 
@@ -578,6 +595,22 @@ def _reach(h: Mapping[str, float] | None) -> str:
     return (f"{int(h['updates']):,} | {h['wall_s']:.0f} | {int(h['env_steps']):,}") if h else "not reached | - | -"
 
 
+def verdict(rk: Mapping[str, Any]) -> str:
+    """One sentence: is D3QN the fastest to SR >= 95%, as the paper's Fig. 9 says?"""
+    paper = "the paper's Fig. 9 (\"D3QN is more rewarding and converges much faster\")"
+    if not rk["any_reached"]:
+        return f"No algorithm reached validation SR >= 95% in these logs, so {paper} can be neither confirmed nor refuted."
+    if rk["d3qn_fastest"]:
+        return f"D3QN is the fastest to converge here, as in {paper}."
+    if rk["tied"]:
+        who = " and ".join(a.upper() for a in rk["tied"])
+        return (f"**{who} tie** as the fastest" + (" (D3QN among them)" if "d3qn" in rk["tied"] else
+                                                   ": D3QN is not the fastest to converge here")
+                + f", against {paper}; the evidence is the table above and the curves.")
+    return (f"**D3QN is not the fastest to converge here: {str(rk['fastest']).upper()} is**, against {paper}; the "
+            "evidence is the table above and the curves.")
+
+
 def fig9_markdown(rec: Record) -> str:
     out = [f"Logs: `{rec['logs']}/fig9_<algo>_s<seed>/` (progress.csv, validation.csv, provenance.json; sha256 in "
            "`power/fig9.json`). Figure: `fig9_convergence.png`: the mean return over the last 100 training episodes "
@@ -613,10 +646,7 @@ def fig9_markdown(rec: Record) -> str:
                       + ")" for a in rk["order"])
     out.append("")
     out.append(f"Order ({rk['rule']}): {order}. "
-               + ("D3QN is the fastest to converge here, as in the paper's Fig. 9." if rk["d3qn_fastest"] else
-                  f"**D3QN is not the fastest to converge here: {str(rk['fastest']).upper()} is**, against the paper's "
-                  "Fig. 9 (\"D3QN is more rewarding and converges much faster\"); the evidence is the table above and "
-                  "the curves."))
+               + verdict(rk))
     rew = {a: s["mean_final_return"] for a, s in algos.items() if s["mean_final_return"] is not None}
     if rew:
         best = max(rew, key=lambda k: rew[k])
@@ -736,7 +766,8 @@ def report_body(out: Path, h: str) -> str:
                      "only; the HST rows at the weaker jammer and with no jammer are ours, as is the pilot. 95% intervals "
                      "(Wilson for rates, normal for DR and reward); DR is over successful episodes.\n\n"
                      + table5_markdown(recs) + "\n" + provenance_markdown(recs) + "\n" + agreement_markdown(recs)
-                     + "\n" + shape_markdown(checks) + "\n")
+                     + "\n" + shape_markdown(checks) + "\n"
+                     + "Failure causes (mutually exclusive outcomes, as in Tables II-VI):\n\n" + pg.causes_table(recs) + "\n")
         if "2" in notes:
             parts.append(notes["2"] + "\n")
     if radii:
