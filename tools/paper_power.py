@@ -523,13 +523,12 @@ def fastest(summ: Mapping[str, Record]) -> Record:
 
 
 def curve_stats(runs: Sequence[Fig9Run], x_key: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """x grid (of the first seed) over the range every seed covers; mean, min, max of mean_return."""
+    """x grid (of the longest run); mean, min, max of mean_return over the seeds whose logs reach each x."""
     xs = [np.array([p[x_key] for p in r.progress]) for r in runs]
     ys = [np.array([p["mean_return"] for p in r.progress]) for r in runs]
-    end = min(x[-1] for x in xs)
-    grid = xs[0][xs[0] <= end]
-    stack = np.vstack([np.interp(grid, x, y) for x, y in zip(xs, ys)])
-    return grid, stack.mean(axis=0), stack.min(axis=0), stack.max(axis=0)
+    grid = max(xs, key=lambda x: x[-1])
+    stack = np.vstack([np.where(grid <= x[-1], np.interp(grid, x, y), np.nan) for x, y in zip(xs, ys)])
+    return grid, np.nanmean(stack, axis=0), np.nanmin(stack, axis=0), np.nanmax(stack, axis=0)
 
 
 def draw_fig9(runs: Sequence[Fig9Run], path: Path, title_note: str) -> None:
@@ -566,7 +565,7 @@ def draw_fig9(runs: Sequence[Fig9Run], path: Path, title_note: str) -> None:
         a_.grid(alpha=0.3)
         a_.legend(fontsize=8, loc="lower right")
     fig.suptitle("DQN / DDQN / D3QN in the HST setting (threshold 3.9 in training, no jammer; deadline 100 s)"
-                 + (f" - {title_note}" if title_note else ""))
+                 + (f"\nINCOMPLETE: {title_note}" if title_note else ""), fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=90)
