@@ -57,6 +57,7 @@ FIG9_DIR = REPO / "training/logs/fig9"
 FIG9_ALGOS = ("dqn", "ddqn", "d3qn")
 FIG9_SEEDS = (1, 2, 3)
 SR_TARGET = 0.95
+SECONDARY_TARGETS = (0.90, 0.80)   # reported beside the 95% target, which a 500k-step run may not reach
 ALL_PARTS = ("table5", "radii", "fig9")
 BEGIN, END = "<!-- power-study:begin -->", "<!-- power-study:end -->"
 JAM_POS = (0.0, 0.0)
@@ -478,48 +479,65 @@ def stays_reach(val: Sequence[Mapping[str, float]], target: float = SR_TARGET) -
     return hit
 
 
+KEEP = ("env_steps", "updates", "wall_s")
+
+
+def _pick(h: Mapping[str, float] | None) -> dict[str, float] | None:
+    return {k: h[k] for k in KEEP} if h else None
+
+
 def run_summary(r: Fig9Run) -> Record:
-    f, s = first_reach(r.validation), stays_reach(r.validation)
     last = r.progress[-1]
     tail = [x["mean_return"] for x in r.progress[-10:] if not math.isnan(x["mean_return"])]
+    val = list({v["env_steps"]: v for v in r.validation}.values())   # the final validation may repeat the last
     pv = r.provenance or {}
-    keep = ("env_steps", "updates", "wall_s")
     return {"run": r.name, "algo": r.algo, "seed": r.seed, "finished": r.provenance is not None,
             "env_steps": pv.get("env_steps", last["env_steps"]), "updates": pv.get("updates", last["updates"]),
             "wall_s": pv.get("wall_s", last["wall_s"]), "stop_reason": pv.get("stop_reason", "unfinished"),
-            "validations": len(r.validation),
-            "first_sr95": {k: f[k] for k in keep} if f else None,
-            "stays_sr95": {k: s[k] for k in keep} if s else None,
-            "final_validation_sr": r.validation[-1]["sr"] if r.validation else None,
-            "best_validation_score": max((v["score"] for v in r.validation), default=None),
+            "validations": len(val),
+            "first_sr95": _pick(first_reach(val)), "stays_sr95": _pick(stays_reach(val)),
+            "first_sr": {f"{t:g}": _pick(first_reach(val, t)) for t in SECONDARY_TARGETS},
+            "mean_validation_sr": float(np.mean([v["sr"] for v in val])) if val else None,
+            "final_validation_sr": val[-1]["sr"] if val else None,
+            "best_validation_score": max((v["score"] for v in val), default=None),
             "final_mean_return": float(np.mean(tail)) if tail else None,
             "command": pv.get("command"), "agent_config": pv.get("agent_config")}
+
+
+def _reach_stats(hits: Sequence[Mapping[str, float]]) -> dict[str, Any]:
+    return {"reached": len(hits), **{f"mean_{k}": (float(np.mean([h[k] for h in hits])) if hits else None)
+                                     for k in KEEP}}
+
+
+def _mean(xs: Sequence[float | None]) -> float | None:
+    v = [x for x in xs if x is not None]
+    return float(np.mean(v)) if v else None
 
 
 def algo_summary(runs: Sequence[Record]) -> dict[str, Record]:
     out = {}
     for algo in FIG9_ALGOS:
         rs = [r for r in runs if r["algo"] == algo]
-        hit = [r["first_sr95"] for r in rs if r["first_sr95"]]
-        out[algo] = {"runs": len(rs), "finished": sum(r["finished"] for r in rs), "reached": len(hit),
-                     **{f"mean_{k}": (float(np.mean([h[k] for h in hit])) if hit else None)
-                        for k in ("env_steps", "updates", "wall_s")},
-                     "mean_final_return": (float(np.mean([r["final_mean_return"] for r in rs
-                                                          if r["final_mean_return"] is not None])) if rs else None),
-                     "mean_run_wall_s": float(np.mean([r["wall_s"] for r in rs])) if rs else None}
+        out[algo] = {"runs": len(rs), "finished": sum(r["finished"] for r in rs),
+                     **_reach_stats([r["first_sr95"] for r in rs if r["first_sr95"]]),
+                     "secondary": {t: _reach_stats([r["first_sr"][t] for r in rs if r["first_sr"].get(t)])
+                                   for t in (f"{x:g}" for x in SECONDARY_TARGETS)},
+                     "mean_validation_sr": _mean([r["mean_validation_sr"] for r in rs]),
+                     "mean_final_return": _mean([r["final_mean_return"] for r in rs]),
+                     "mean_run_wall_s": _mean([r["wall_s"] for r in rs])}
     return out
 
 
-def fastest(summ: Mapping[str, Record]) -> Record:
-    """Rank by seeds that reached SR >= 95% (more first), then by mean updates to reach it."""
+def fastest(summ: Mapping[str, Mapping[str, Any]], target: float = SR_TARGET) -> Record:
+    """Rank by seeds that reached SR >= target (more first), then by mean updates to the first such validation."""
     cand = [a for a in FIG9_ALGOS if summ[a]["runs"]]
     key = lambda a: (-summ[a]["reached"], summ[a]["mean_updates"] if summ[a]["mean_updates"] is not None else math.inf)  # noqa: E731
     order = sorted(cand, key=key)
     top = [a for a in order if order and key(a) == key(order[0]) and summ[a]["reached"] > 0]
     return {"order": order, "fastest": top[0] if len(top) == 1 else None, "tied": top if len(top) > 1 else [],
-            "any_reached": bool(top), "d3qn_fastest": top == ["d3qn"],
-            "rule": "more seeds reaching validation SR >= 95% first, then fewer mean gradient updates to the first "
-                    "such validation"}
+            "any_reached": bool(top), "d3qn_fastest": top == ["d3qn"], "target": target,
+            "rule": f"more seeds reaching validation SR >= {100 * target:g}% first, then fewer mean gradient updates "
+                    "to the first such validation"}
 
 
 def curve_stats(runs: Sequence[Fig9Run], x_key: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -585,7 +603,10 @@ def fig9_record(root: Path, fig_path: Path) -> Record | None:
     algos = algo_summary(summ)
     files = {r.name: {n: prov.sha256_file(root / r.name / n) for n in ("progress.csv", "validation.csv", "provenance.json")
                       if (root / r.name / n).is_file()} for r in runs}
-    return {"runs": summ, "algos": algos, "ranking": fastest(algos), "missing": missing, "unfinished": unfinished,
+    secondary = {f"{t:g}": fastest({a: {"runs": s["runs"], **s["secondary"][f"{t:g}"]} for a, s in algos.items()}, t)
+                 for t in SECONDARY_TARGETS}
+    return {"runs": summ, "algos": algos, "ranking": fastest(algos), "ranking_secondary": secondary,
+            "missing": missing, "unfinished": unfinished,
             "logs": str(root.relative_to(REPO)) if root.is_relative_to(REPO) else str(root), "log_sha256": files,
             "figure": fig_path.name, "sr_target": SR_TARGET, "git": prov.git_record()}
 
@@ -595,19 +616,45 @@ def _reach(h: Mapping[str, float] | None) -> str:
 
 
 def verdict(rk: Mapping[str, Any]) -> str:
-    """One sentence: is D3QN the fastest to SR >= 95%, as the paper's Fig. 9 says?"""
+    """One sentence: is D3QN the fastest to SR >= target, as the paper's Fig. 9 says?"""
     paper = "the paper's Fig. 9 (\"D3QN is more rewarding and converges much faster\")"
+    t = f"{100 * rk.get('target', SR_TARGET):g}%"
     if not rk["any_reached"]:
-        return f"No algorithm reached validation SR >= 95% in these logs, so {paper} can be neither confirmed nor refuted."
+        return f"No algorithm reached validation SR >= {t} in these logs, so this target neither confirms nor refutes {paper}."
     if rk["d3qn_fastest"]:
-        return f"D3QN is the fastest to converge here, as in {paper}."
+        return f"To SR >= {t}, D3QN is the fastest, as in {paper}."
     if rk["tied"]:
         who = " and ".join(a.upper() for a in rk["tied"])
-        return (f"**{who} tie** as the fastest" + (" (D3QN among them)" if "d3qn" in rk["tied"] else
-                                                   ": D3QN is not the fastest to converge here")
-                + f", against {paper}; the evidence is the table above and the curves.")
-    return (f"**D3QN is not the fastest to converge here: {str(rk['fastest']).upper()} is**, against {paper}; the "
-            "evidence is the table above and the curves.")
+        return (f"To SR >= {t}, **{who} tie** as the fastest"
+                + (" (D3QN among them)" if "d3qn" in rk["tied"] else ": **D3QN is not the fastest**")
+                + f", against {paper}.")
+    return f"To SR >= {t}, **D3QN is not the fastest: {str(rk['fastest']).upper()} is**, against {paper}."
+
+
+def order_text(rk: Mapping[str, Any], stats: Mapping[str, Mapping[str, Any]]) -> str:
+    return ", ".join(f"{a.upper()} ({stats[a]['reached']}/{stats[a]['runs']} seeds"
+                     + (f", {stats[a]['mean_updates']:,.0f} updates" if stats[a]["mean_updates"] is not None else "")
+                     + ")" for a in rk["order"])
+
+
+def secondary_markdown(rec: Record) -> str:
+    """Per algorithm: seeds and mean updates to the lower SR targets, mean validation SR over the run, final return."""
+    ts = [f"{t:g}" for t in SECONDARY_TARGETS]
+    out = ["| algorithm | " + " | ".join(f"to SR >= {100 * float(t):g}%: seeds, mean updates, mean wall s" for t in ts)
+           + " | mean validation SR over the run % | final training return |",
+           "| --- | " + " | ".join("---" for _ in ts) + " | --- | --- |"]
+    for a, s in rec["algos"].items():
+        if not s["runs"]:
+            continue
+        cells = []
+        for t in ts:
+            x = s["secondary"][t]
+            cells.append(f"{x['reached']}/{s['runs']}, {x['mean_updates']:,.0f}, {x['mean_wall_s']:.0f}" if x["reached"]
+                         else f"0/{s['runs']}, -, -")
+        mv = f"{100 * s['mean_validation_sr']:.1f}" if s["mean_validation_sr"] is not None else "-"
+        fr = f"{s['mean_final_return']:.1f}" if s["mean_final_return"] is not None else "-"
+        out.append(f"| {a.upper()} | " + " | ".join(cells) + f" | {mv} | {fr} |")
+    return "\n".join(out) + "\n"
 
 
 def fig9_markdown(rec: Record) -> str:
@@ -640,16 +687,25 @@ def fig9_markdown(rec: Record) -> str:
                    f"mean run wall {s['mean_run_wall_s']:.0f} s |")
     rk = rec["ranking"]
     algos = rec["algos"]
-    order = ", ".join(f"{a.upper()} ({algos[a]['reached']}/{algos[a]['runs']} seeds"
-                      + (f", {algos[a]['mean_updates']:,.0f} updates" if algos[a]["mean_updates"] is not None else "")
-                      + ")" for a in rk["order"])
     out.append("")
-    out.append(f"Order ({rk['rule']}): {order}. "
-               + verdict(rk))
+    out.append(f"Order ({rk['rule']}): {order_text(rk, algos)}. " + verdict(rk))
+    out.append("")
+    out.append("Lower targets and threshold-free measures (the mean of every validation SR of a run is larger for a "
+               "run that gets good sooner):\n")
+    out.append(secondary_markdown(rec))
+    for t, rk2 in rec.get("ranking_secondary", {}).items():
+        st = {a: {"runs": s["runs"], **s["secondary"][t]} for a, s in algos.items()}
+        out.append(f"- Order ({rk2['rule']}): {order_text(rk2, st)}. " + verdict(rk2))
+    mv = {a: s["mean_validation_sr"] for a, s in algos.items() if s["mean_validation_sr"] is not None}
+    if mv:
+        best_v = max(mv, key=lambda k: mv[k])
+        out.append(f"- Highest mean validation SR over the run: {best_v.upper()} ("
+                   + ", ".join(f"{k.upper()} {100 * v:.1f}%" for k, v in sorted(mv.items(), key=lambda kv: -kv[1])) + ").")
+    out.append("")
     rew = {a: s["mean_final_return"] for a, s in algos.items() if s["mean_final_return"] is not None}
     if rew:
         best = max(rew, key=lambda k: rew[k])
-        out.append(f"Most rewarding at the end of the budget (mean training return over the last 100k env steps, mean "
+        out.append(f"- Most rewarding at the end of the budget (mean training return over the last 100k env steps, mean "
                    f"over seeds): {best.upper()} ("
                    + ", ".join(f"{k.upper()} {v:.1f}" for k, v in sorted(rew.items(), key=lambda kv: -kv[1])) + ").")
     out.append("Mean over the seeds that reached the target; the validation grid is 50k env steps (3,125 updates), "

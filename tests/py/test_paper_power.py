@@ -92,7 +92,11 @@ def test_fig9_synthetic(tmp_path: Path) -> None:
     assert rec["ranking"]["order"] == ["dqn", "d3qn", "ddqn"] and not rec["ranking"]["d3qn_fastest"]
     assert rec["unfinished"] == ["fig9_d3qn_s3"]
     md = (out / "power_study.md").read_text()
-    assert "D3QN is not the fastest to converge here: DQN is" in md and "unfinished" in md
+    assert "To SR >= 95%, **D3QN is not the fastest: DQN is**" in md and "unfinished" in md
+    # synthetic SR jumps 0.5 -> 0.97, so the lower targets are first reached at the same validation
+    assert rec["ranking_secondary"]["0.9"]["order"] == ["dqn", "d3qn", "ddqn"]
+    assert a["dqn"]["secondary"]["0.8"]["mean_updates"] == pytest.approx(3125 * 7 / 3)
+    assert rec["runs"][0]["mean_validation_sr"] == pytest.approx((0.5 + 9 * 0.97) / 10)
 
 
 def test_sections_are_kept(tmp_path: Path) -> None:
