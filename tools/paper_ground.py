@@ -217,7 +217,7 @@ def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
                    "the no-defence, VJ and HST policies, and the scripted pilot (which hovers until a node is done, "
                    "so it waits out the jammer)"),
         "c": Table("c", "The mission through libuavjam's fixed-point path beside PyTorch",
-                   [paper_rows[0], paper_rows[1], periodic_rows(base)[-1]],
+                   [paper_rows[0], paper_rows[1]],
                    [s["none"], s["none_c"], s["vj"], s["vj_c"], s["hst"], s["hst_c"]], episodes,
                    "each committed policy flown by PyTorch (float32, batch forward) and by libuavjam's uavjam_step "
                    "with its committed header (int8 weights, int16 activations) on the same episodes"),
@@ -291,6 +291,9 @@ def source_record(source: Source) -> dict[str, Any]:
                     "training": {k: meta.get(k) for k in ("command", "seed", "env_steps", "updates", "episodes",
                                                           "wall_s", "stop_reason", "policy_best", "final_validation")},
                     "training_world_config": meta.get("world_config")})
+        if source.engine == "c":
+            h = REPO / "libuavjam" / "policies" / f"{source.policy}_d100.h"
+            rec.update({"header": str(h.relative_to(REPO)), "header_sha256": prov.sha256_file(h)})
     return rec
 
 
@@ -306,12 +309,44 @@ def world_lib_record() -> dict[str, Any]:
     return rec
 
 
+def cache_key(src: Source, config: WorldConfig, episodes: int) -> tuple[str, str, int]:
+    return (src.key.removesuffix("_c") + "/" + src.engine, json.dumps(config_record(config), sort_keys=True), episodes)
+
+
+def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[tuple[str, str, int], Record]:
+    """Evaluations already recorded in results/ground/table*.json that this run would repeat: same seed,
+    episodes, world config, source and engine, and the policy file unchanged (sha256). Deterministic
+    evaluation makes them the same numbers; each reused entry names the file and commit it came from."""
+    want = {(src.key, src.engine): src for t in todo for src in t.sources}
+    cache: dict[tuple[str, str, int], Record] = {}
+    for f in sorted((out / "ground").glob("table*.json")):
+        rec = json.loads(f.read_text())
+        if rec.get("seed") != seed or "results" not in rec:
+            continue
+        for r in rec["results"]:
+            srec = rec["sources"].get(r["source"], {})
+            src = want.get((r["source"], srec.get("engine", "torch")))
+            if src is None or "metrics" not in r:
+                continue
+            if src.policy is not None and srec.get("policy_sha256") != prov.sha256_file(policy_path(src.policy)):
+                continue
+            if src.engine == "c" and srec.get("header_sha256") != prov.sha256_file(
+                    REPO / "libuavjam" / "policies" / f"{src.policy}_d100.h"):
+                continue
+            ck = (src.key.removesuffix("_c") + "/" + src.engine, json.dumps(r["config"], sort_keys=True), rec["episodes"])
+            cache.setdefault(ck, {"metrics": r["metrics"], "causes": r.get("causes"), "wall_s": r.get("wall_s"),
+                                  "reused_from": {"file": f"results/ground/{f.name}",
+                                                  "git": rec.get("git", {}).get("commit"),
+                                                  "world_lib": rec.get("world_lib")}})
+    return cache
+
+
 def evaluate_table(tab: Table, seed: int, cache: dict[tuple[str, str, int], Record], bar: Any) -> Record:
     t0 = time.perf_counter()
     results: list[Record] = []
     for src in tab.sources:
         for row in tab.rows:
-            ck = (src.key + "/" + src.engine, json.dumps(config_record(row.config), sort_keys=True), tab.episodes)
+            ck = cache_key(src, row.config, tab.episodes)
             if ck not in cache:
                 bar.set_postfix_str(f"table {tab.key}: {src.key} {row.label}")
                 t1 = time.perf_counter()
@@ -321,7 +356,7 @@ def evaluate_table(tab: Table, seed: int, cache: dict[tuple[str, str, int], Reco
                 bar.update(tab.episodes)
                 bar.write(f"  table {tab.key} {src.key:>5} {row.label:>30}: " + line(m)
                           + f"  ({cache[ck]['wall_s']:.1f} s)")
-            else:
+            elif not cache[ck].get("reused_from"):
                 bar.update(tab.episodes)  # the same evaluation in an earlier table
             results.append({"row": row.label, "source": src.key, "config": config_record(row.config), **cache[ck]})
     return {
@@ -891,6 +926,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--figures-only", action="store_true", help="draw Figs. 3 a-d and 4, then rebuild the report")
     ap.add_argument("--report-only", action="store_true", help="rebuild the markdown from results/ground/*.json")
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
+    ap.add_argument("--no-reuse", action="store_true",
+                    help="evaluate again even what results/ground/*.json already records for the same policy file")
     ap.add_argument("--policy-dir", default=str(POLICY_DIR), help="holds <name>_d100/policy.pt (none, vj, hst)")
     ap.add_argument("--world-lib-note", default="", help="recorded beside the world library's path and sha256 "
                     "(e.g. how a UJWORLD_LIB build was made)")
@@ -917,7 +954,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         specs = tables(a.episodes, a.gen_episodes)
         todo = [specs[k] for k in keys]
         total = sum(t.episodes * len(t.rows) * len(t.sources) for t in todo)
-        cache: dict[tuple[str, str, int], Record] = {}
+        cache: dict[tuple[str, str, int], Record] = {} if a.no_reuse else earlier_results(out, a.seed, todo)
+        if cache:
+            print(f"reusing {len(cache)} evaluations recorded in results/ground/*.json (same seed, episodes, config "
+                  "and policy sha256; --no-reuse to evaluate again)", file=sys.stderr)
+        total -= sum(t.episodes for t in todo if t.key != "nodes" for src in t.sources for row in t.rows
+                     if cache_key(src, row.config, t.episodes) in cache)
         t0 = time.perf_counter()
         with tqdm(total=total, unit="ep", file=sys.stderr, smoothing=0.1) as bar:
             for tab in todo:

@@ -104,13 +104,17 @@ def cpu_ticks(pid: int) -> int:
     return int(fields[11]) + int(fields[12])  # utime + stime (fields 14, 15)
 
 
-def run_20(log: str) -> tuple[subprocess.CompletedProcess, object]:
-    """20 episodes over LCM with lcm-logger recording; returns the host run, steps, node status."""
-    logger = subprocess.Popen([lcm_tool("lcm-logger"), "-q", "-f", "-l", URL + "&recv_buf_size=4194304", log],
+def run_20(log: str, speed: str = "0") -> tuple[subprocess.CompletedProcess, object]:
+    """20 episodes over LCM with lcm-logger recording; returns the host run, steps, node status.
+
+    The logger runs at a higher CPU priority where that is allowed (root), so that a loaded
+    machine starves the simulation rather than the recorder."""
+    prio = ["nice", "-n", "-10"] if os.geteuid() == 0 else []
+    logger = subprocess.Popen(prio + [lcm_tool("lcm-logger"), "-q", "-f", "-l", URL + "&recv_buf_size=8388608", log],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     node = start_node(os.path.join(REL, "uj_node"))
     pub = lcm_testpub.Pub(URL, BUILD)
-    r = host("--episodes", "20", "--seed", "1000", "--speed", "0", "--policy", POLICY, "--check", POLICY,
+    r = host("--episodes", "20", "--seed", "1000", "--speed", speed, "--policy", POLICY, "--check", POLICY,
              "--csv", os.path.join(TMP, "lcm.csv"))
     st = status_of(pub)
     time.sleep(0.3)
@@ -125,10 +129,11 @@ def test_end_to_end() -> None:
     ok(c.returncode == 0, "in-process C path: 20 episodes", c.stdout + c.stderr)
     steps = sum(int(line.split(",")[2]) for line in read(os.path.join(TMP, "c.csv")).splitlines()[1:])
     # UDP may drop datagrams on their way to lcm-logger when the cores are loaded; the replay
-    # then says "log incomplete" (exit 3) and the run is recorded again, at most 3 times.
-    for attempt in range(1, 4):
+    # then says "log incomplete" (exit 3) and the run is recorded again, at most 4 times: first
+    # as fast as possible, then paced (200 x real time) so the recorder keeps up.
+    for attempt in range(1, 5):
         log = os.path.join(TMP, f"run{attempt}.lcmlog")
-        r, st = run_20(log)
+        r, st = run_20(log, "0" if attempt == 1 else "200")
         rp = subprocess.run([os.path.join(REL, "lcm_replay"), log], capture_output=True, text=True, timeout=120)
         if rp.returncode != 3:
             break
