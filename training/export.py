@@ -585,7 +585,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             import json
             rec = {"policy": shown, "sha256": sha, "header": str(out.relative_to(REPO_ROOT)) if out.is_relative_to(REPO_ROOT) else str(out),
                    "kind": kind_name(qm), "rounding": args.rounding, "calib_states": int(calib.shape[0]),
-                   "states": f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes "
+                   "state_source": f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes "
                              f"without jammer + {n_ep} with a continuous jammer at (0,0), {xs.shape[0]} sampled",
                    "command": cmd, **ag}
             args.agreement_json.parent.mkdir(parents=True, exist_ok=True)
