@@ -428,7 +428,7 @@ def radii_sentence(f: Mapping[str, Any], checks: Sequence[ShapeCheck]) -> str:
     if checks:
         agree = sum(c.paper == c.ours for c in checks)
         txt += (f" The paper's shape holds in {agree} of {len(checks)} claims"
-                + (": " + "; ".join(c.what for c in checks if c.paper != c.ours) + " differ." if agree < len(checks)
+                + ("; these differ: " + "; ".join(c.what for c in checks if c.paper != c.ours) + "." if agree < len(checks)
                    else ".") + "")
     return txt + "\n"
 
@@ -523,6 +523,7 @@ def algo_summary(runs: Sequence[Record]) -> dict[str, Record]:
                      "secondary": {t: _reach_stats([r["first_sr"][t] for r in rs if r["first_sr"].get(t)])
                                    for t in (f"{x:g}" for x in SECONDARY_TARGETS)},
                      "mean_validation_sr": _mean([r["mean_validation_sr"] for r in rs]),
+                     "mean_best_score": _mean([r["best_validation_score"] for r in rs]),
                      "mean_final_return": _mean([r["final_mean_return"] for r in rs]),
                      "mean_run_wall_s": _mean([r["wall_s"] for r in rs])}
     return out
@@ -625,9 +626,11 @@ def verdict(rk: Mapping[str, Any]) -> str:
         return f"To SR >= {t}, D3QN is the fastest, as in {paper}."
     if rk["tied"]:
         who = " and ".join(a.upper() for a in rk["tied"])
-        return (f"To SR >= {t}, **{who} tie** as the fastest"
-                + (" (D3QN among them)" if "d3qn" in rk["tied"] else ": **D3QN is not the fastest**")
-                + f", against {paper}.")
+        if "d3qn" in rk["tied"]:
+            return (f"To SR >= {t}, **{who} tie** as the fastest: D3QN is not faster than "
+                    + " and ".join(a.upper() for a in rk["tied"] if a != "d3qn")
+                    + f" here, so this target does not show {paper}.")
+        return f"To SR >= {t}, **{who} tie** as the fastest: **D3QN is not the fastest**, against {paper}."
     return f"To SR >= {t}, **D3QN is not the fastest: {str(rk['fastest']).upper()} is**, against {paper}."
 
 
@@ -641,8 +644,8 @@ def secondary_markdown(rec: Record) -> str:
     """Per algorithm: seeds and mean updates to the lower SR targets, mean validation SR over the run, final return."""
     ts = [f"{t:g}" for t in SECONDARY_TARGETS]
     out = ["| algorithm | " + " | ".join(f"to SR >= {100 * float(t):g}%: seeds, mean updates, mean wall s" for t in ts)
-           + " | mean validation SR over the run % | final training return |",
-           "| --- | " + " | ".join("---" for _ in ts) + " | --- | --- |"]
+           + " | mean validation SR over the run % | best validation score (SR x DR), mean of seeds | final training "
+           "return |", "| --- | " + " | ".join("---" for _ in ts) + " | --- | --- | --- |"]
     for a, s in rec["algos"].items():
         if not s["runs"]:
             continue
@@ -653,7 +656,8 @@ def secondary_markdown(rec: Record) -> str:
                          else f"0/{s['runs']}, -, -")
         mv = f"{100 * s['mean_validation_sr']:.1f}" if s["mean_validation_sr"] is not None else "-"
         fr = f"{s['mean_final_return']:.1f}" if s["mean_final_return"] is not None else "-"
-        out.append(f"| {a.upper()} | " + " | ".join(cells) + f" | {mv} | {fr} |")
+        bs = f"{s['mean_best_score']:.3f}" if s.get("mean_best_score") is not None else "-"
+        out.append(f"| {a.upper()} | " + " | ".join(cells) + f" | {mv} | {bs} | {fr} |")
     return "\n".join(out) + "\n"
 
 
@@ -661,7 +665,7 @@ def fig9_markdown(rec: Record) -> str:
     out = [f"Logs: `{rec['logs']}/fig9_<algo>_s<seed>/` (progress.csv, validation.csv, provenance.json; sha256 in "
            "`power/fig9.json`). Figure: `fig9_convergence.png`: the mean return over the last 100 training episodes "
            "(logged every 10k env steps) against env steps and against gradient updates, mean over the seeds with "
-           "the min-max band, and each seed's validation SR. Validation is greedy, 256 episodes of the run's "
+           "the min-max band (symmetric-log y axis, linear within +-100), and each seed's validation SR. Validation is greedy, 256 episodes of the run's "
            "validation seed, in the training world (HST: threshold 3.9), every 50k env steps.\n"]
     if rec["missing"] or rec["unfinished"]:
         out.append(f"**Incomplete:** {'missing runs: ' + ', '.join(rec['missing']) + '. ' if rec['missing'] else ''}"
@@ -696,6 +700,11 @@ def fig9_markdown(rec: Record) -> str:
     for t, rk2 in rec.get("ranking_secondary", {}).items():
         st = {a: {"runs": s["runs"], **s["secondary"][t]} for a, s in algos.items()}
         out.append(f"- Order ({rk2['rule']}): {order_text(rk2, st)}. " + verdict(rk2))
+    sc = {a: s["mean_best_score"] for a, s in algos.items() if s.get("mean_best_score") is not None}
+    if sc:
+        out.append(f"- Highest best validation score (success x data ratio, what picks a checkpoint), mean over seeds: "
+                   f"{max(sc, key=lambda k: sc[k]).upper()} ("
+                   + ", ".join(f"{k.upper()} {v:.3f}" for k, v in sorted(sc.items(), key=lambda kv: -kv[1])) + ").")
     mv = {a: s["mean_validation_sr"] for a, s in algos.items() if s["mean_validation_sr"] is not None}
     if mv:
         best_v = max(mv, key=lambda k: mv[k])
