@@ -128,17 +128,10 @@ int main(int argc, char **argv) {
     lcm_eventlog_destroy(log);
     if (!policy_set) policy = from_log[0] ? from_log : "none_d100";
   }
-  memset(&opt, 0, sizeof opt);
-  if (strcmp(policy, "none") != 0) {
-    opt.model = uavjam_policy_find(policy);
-    if (!opt.model) {
-      fprintf(stderr, "lcm_replay: unknown policy '%s'\n", policy);
-      return 2;
-    }
-    opt.policy_name = policy;
+  if (ujn_options_from(&opt, policy, max_age_ms, pair_ms) != 0) {
+    fprintf(stderr, "lcm_replay: unknown policy '%s'\n", policy);
+    return 2;
   }
-  opt.max_age_us = (int64_t)max_age_ms * 1000;
-  opt.pair_timeout_us = (int64_t)pair_ms * 1000;
   ujn_init(&core, &opt, emit, &r);
 
   log = lcm_eventlog_create(path, "r");

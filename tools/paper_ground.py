@@ -309,8 +309,10 @@ def world_lib_record() -> dict[str, Any]:
     return rec
 
 
-def cache_key(src: Source, config: WorldConfig, episodes: int) -> tuple[str, str, int]:
-    return (src.key.removesuffix("_c") + "/" + src.engine, json.dumps(config_record(config), sort_keys=True), episodes)
+def cache_key(src: Source, config: WorldConfig | dict[str, Any], episodes: int) -> tuple[str, str, int]:
+    """Who (source and engine), the world config (a WorldConfig or its recorded form) and the episodes."""
+    rec = config if isinstance(config, dict) else config_record(config)
+    return (src.key + "/" + src.engine, json.dumps(rec, sort_keys=True), episodes)
 
 
 def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[tuple[str, str, int], Record]:
@@ -318,6 +320,7 @@ def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[tuple[s
     episodes, world config, source and engine, and the policy file unchanged (sha256). Deterministic
     evaluation makes them the same numbers; each reused entry names the file and commit it came from."""
     want = {(src.key, src.engine): src for t in todo for src in t.sources}
+    now = {k: source_record(src) for k, src in want.items()}  # the files as they are (hashed once)
     cache: dict[tuple[str, str, int], Record] = {}
     for f in sorted((out / "ground").glob("table*.json")):
         rec = json.loads(f.read_text())
@@ -325,15 +328,13 @@ def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[tuple[s
             continue
         for r in rec["results"]:
             srec = rec["sources"].get(r["source"], {})
-            src = want.get((r["source"], srec.get("engine", "torch")))
-            if src is None or "metrics" not in r:
+            k = (r["source"], srec.get("engine", "torch"))
+            if k not in want or "metrics" not in r:
                 continue
-            if src.policy is not None and srec.get("policy_sha256") != prov.sha256_file(policy_path(src.policy)):
+            src = want[k]
+            if any(srec.get(h) != now[k].get(h) for h in ("policy_sha256", "header_sha256")):
                 continue
-            if src.engine == "c" and srec.get("header_sha256") != prov.sha256_file(
-                    REPO / "libuavjam" / "policies" / f"{src.policy}_d100.h"):
-                continue
-            ck = (src.key.removesuffix("_c") + "/" + src.engine, json.dumps(r["config"], sort_keys=True), rec["episodes"])
+            ck = cache_key(src, r["config"], rec["episodes"])
             cache.setdefault(ck, {"metrics": r["metrics"], "causes": r.get("causes"), "wall_s": r.get("wall_s"),
                                   "reused_from": {"file": f"results/ground/{f.name}",
                                                   "git": rec.get("git", {}).get("commit"),

@@ -163,6 +163,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     config = config_from_args(args)
     meta = None
+    onboard: str | None = None  # the committed header that flies, with --engine c
     if args.pilot:
         who = "scripted pilot"
         policy: Any = "pilot"
@@ -178,18 +179,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         who = f"policy {args.policy}"
         policy = net
         if args.engine == "c":
-            name = args.c_policy or c_policy_name(args.policy)
+            onboard = args.c_policy or c_policy_name(args.policy)
             try:
-                kind = check_c_policy(name, args.policy, args.lib)
+                kind = check_c_policy(onboard, args.policy, args.lib)
             except (KeyError, ValueError) as e:
                 p.error(str(e))
-            who += f" through libuavjam ({name}.h, {kind})"
+            who += f" through libuavjam ({onboard}.h, {kind})"
             policy = "onboard"
 
     t0 = time.perf_counter()
     rows = run_episodes(policy, args.episodes, args.seed, config, args.batch, args.scenario, args.lib,
                         progress=not args.no_progress,
-                        onboard=(args.c_policy or c_policy_name(args.policy)) if args.engine == "c" else None)
+                        onboard=onboard)
     wall = time.perf_counter() - t0
     m: Metrics = summarize(rows)
     print(f"{who}: {args.episodes} episodes 0..{args.episodes - 1} of seed {args.seed}, {describe(config)}")
@@ -215,7 +216,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                            "training": meta}
             rec["engine"] = args.engine
             if args.engine == "c":
-                rec["provenance"]["c_policy"] = args.c_policy or c_policy_name(args.policy)
+                rec["provenance"]["c_policy"] = onboard
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(rec, indent=2))
         print(f"  wrote {args.json}")

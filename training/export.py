@@ -39,10 +39,10 @@ libuavjam/src/policy.c:
   * Bound checked at export and by uavjam_model_check: per row |b_q| + sum_i |w_i| * QA <= 2^31 - 1,
     so no partial sum of the int32 accumulator of C can overflow.
 
-Why int16 activations and GPTQ (measured on the committed none_d100 policy, 30k rollout states of
-seed 1000): same greedy action as the float model 83% with int8 activations and nearest rounding,
-90.7% with int16 activations, 96.6% with int16 + GPTQ (mean regret 3.4e-5 in Q). The rest is the
-int8 weights themselves: the float top-2 Q gap has median 0.008 (0.1% of max|Q|); 12-bit weights
+Why int16 activations and GPTQ (measured on the committed none_d100 policy, 100k rollout states of
+seed 1000): same greedy action as the float model 83.3% with int8 activations and nearest rounding
+(85.2% with GPTQ), 90.7% with int16 activations, 96.7% with int16 + GPTQ (mean regret 4.6e-5 in Q).
+The rest is the int8 weights themselves: the float top-2 Q gap has median 0.008 (0.1% of max|Q|); 12-bit weights
 would be needed for 99.3%. Where the gap exceeds 1% of max|Q| the int path agrees in 100%.
 
 Calibration states: observations recorded from greedy rollouts of the float policy in the world
@@ -53,6 +53,7 @@ continuous ground jammer at (0, 0); a random subset of --calib-states of them.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import shlex
 import shutil
@@ -582,7 +583,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         ag = agreement(net, qm, xs)
         report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
         if args.agreement_json:
-            import json
             rec = {"policy": shown, "sha256": sha, "header": str(out.relative_to(REPO_ROOT)) if out.is_relative_to(REPO_ROOT) else str(out),
                    "kind": kind_name(qm), "rounding": args.rounding, "calib_states": int(calib.shape[0]),
                    "state_source": f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes "

@@ -3,6 +3,7 @@
 
 #include <string.h>
 
+#include "registry.h"
 #include "ujlcm_mission_t.h"
 #include "wire.h"
 
@@ -313,4 +314,16 @@ void ujn_status(const ujn_core_t *core, int64_t utime, int64_t seq, ujlcm_node_s
   st->refused = n->refused;
   st->seq_gap = n->seq_gap;
   st->publish_failed = n->publish_failed;
+}
+
+int ujn_options_from(ujn_options_t *opt, const char *policy, long max_age_ms, long pair_timeout_ms) {
+  memset(opt, 0, sizeof *opt);
+  if (strcmp(policy, "none") != 0) {
+    opt->model = uavjam_policy_find(policy);
+    if (!opt->model) return -1;
+    opt->policy_name = policy;
+  }
+  opt->max_age_us = (int64_t)max_age_ms * 1000;
+  opt->pair_timeout_us = (int64_t)pair_timeout_ms * 1000;
+  return 0;
 }

@@ -68,6 +68,12 @@ struct ujn_core {
 
 void ujn_init(ujn_core_t *core, const ujn_options_t *opt, ujn_emit_fn emit, void *user);
 
+/** Options from the command-line form uj_node and lcm_replay share, so that a replay configures
+ *  the core exactly as the node did: `policy` names a committed header in the policy registry
+ *  ("none": fly without a model; the string must outlive the options), times in milliseconds.
+ *  @return 0, or -1 if no policy of that name is registered (opt is then zeroed). */
+int ujn_options_from(ujn_options_t *opt, const char *policy, long max_age_ms, long pair_timeout_ms);
+
 /** One received message of the given kind; now_us is the reception time. */
 void ujn_handle(ujn_core_t *core, ujn_kind_t kind, const void *buf, size_t len, int64_t now_us);
 

@@ -94,17 +94,10 @@ int main(int argc, char **argv) {
     }
   }
   if (status_ms < 10) status_ms = 10;
-  memset(&opt, 0, sizeof opt);
-  if (strcmp(policy, "none") != 0) {
-    opt.model = uavjam_policy_find(policy);
-    if (!opt.model) {
-      fprintf(stderr, "uj_node: unknown policy '%s' (--list-policies)\n", policy);
-      return 2;
-    }
-    opt.policy_name = policy;
+  if (ujn_options_from(&opt, policy, max_age_ms, pair_ms) != 0) {
+    fprintf(stderr, "uj_node: unknown policy '%s' (--list-policies)\n", policy);
+    return 2;
   }
-  opt.max_age_us = (int64_t)max_age_ms * 1000;
-  opt.pair_timeout_us = (int64_t)pair_ms * 1000;
   ujn_init(&n.core, &opt, emit, &n);
 
   n.lcm = lcm_create(url);

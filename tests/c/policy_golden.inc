@@ -27,6 +27,13 @@ static int check(const uavjam_model_t *m) {
                             GOLDEN_N_ACT);
 }
 
+/* sum_i |w[o][i]| of one row: the bound uavjam_model_check multiplies by QA. */
+static int64_t row_abs_sum(const uavjam_layer_t *l, uint32_t o) {
+  int64_t row = 0;
+  for (uint32_t i = 0; i < l->n_in; ++i) row += abs(l->w_q8[o * l->n_in + i]);
+  return row;
+}
+
 /* A mutable copy of the fixture model (its hidden layers in g_hidden). */
 static uavjam_model_t copy_model(void) {
   uavjam_model_t m = M0;
@@ -177,8 +184,7 @@ static void test_malformed_refused(void **state) {
              {2, 0} /* set below: one past the overflow bound of the row */};
   for (size_t t = 0; t < sizeof bad / sizeof bad[0]; ++t) {
     const uint32_t o = 17u;
-    int64_t row = 0;
-    for (uint32_t i = 0; i < h1->n_in; ++i) row += abs(h1->w_q8[o * h1->n_in + i]);
+    const int64_t row = row_abs_sum(h1, o);
     m = copy_model();
     memcpy(g_mult, h1->mult, h1->n_out * sizeof g_mult[0]);
     memcpy(g_shift, h1->shift, h1->n_out * sizeof g_shift[0]);
@@ -197,8 +203,7 @@ static void test_malformed_refused(void **state) {
   /* the extremes of the valid ranges are accepted, the overflow bound included */
   {
     const uint32_t o = 17u;
-    int64_t row = 0;
-    for (uint32_t i = 0; i < h1->n_in; ++i) row += abs(h1->w_q8[o * h1->n_in + i]);
+    const int64_t row = row_abs_sum(h1, o);
     m = copy_model();
     memcpy(g_bias, h1->b_q32, h1->n_out * sizeof g_bias[0]);
     g_hidden[1].b_q32 = g_bias;
