@@ -54,7 +54,7 @@ TEST_EXTRA_BUILD :=  # targets that make test builds first
 TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ suites
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: paper export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: qat qat-all paper export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -214,14 +214,34 @@ train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3,
 	  --eps-decay-steps 400000 --eval-every 50000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625 \
 	  --out training/runs/fig9_$(ALGO)_s$(SEED)
 
-# Committed policy headers (Q16: int8 weights, int16 activations, GPTQ rounding) and the Q8 test fixture.
+# Quantisation-aware distillation (training/qat.py): training/policies/<name>/teacher.pt (the trained float
+# policy, kept) -> policy.pt (the committed policy: int8-grid weights) + the "qat" section of provenance.json.
+QAT_POLICIES ?= none_d100 vj_d100 hst_d100 none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
+qat: deps world-release ## int8-grid student policy.pt of committed policy NAME from its teacher.pt (about 3 min)
+	@test -f "training/policies/$(NAME)/teacher.pt" || \
+	  { echo "make qat: no training/policies/$(NAME)/teacher.pt (NAME=<one of $(QAT_POLICIES)>)"; exit 2; }
+	$(PY) -m training.qat --teacher training/policies/$(NAME)/teacher.pt --out training/policies/$(NAME)/policy.pt --no-progress
+
+qat-all: deps world-release ## make qat for every committed policy, two at a time
+	@printf '%s\n' $(QAT_POLICIES) | xargs -P 2 -I{} sh -c \
+	  '$(PY) -m training.qat --teacher training/policies/{}/teacher.pt --out training/policies/{}/policy.pt \
+	   --no-progress > $(BUILD)/qat_{}.log 2>&1 && echo "qat {}: done" || { echo "qat {}: FAILED, see $(BUILD)/qat_{}.log"; exit 255; }'
+
+# Committed policy headers (Q16: int8 weights, int16 activations; nearest rounding on the stored grid of an
+# int8-grid student, GPTQ otherwise) and the Q8 test fixture. The other committed policies (Table V) are
+# exported to $(BUILD)/export for their agreement figures only.
 EXPORT_POLICIES ?= none_d100 vj_d100 hst_d100
+AGREEMENT_POLICIES ?= none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
 export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)
 	@for n in $(EXPORT_POLICIES); do \
 	  g=""; [ $$n = none_d100 ] && g="--golden tests/data/golden_none_d100.h"; \
 	  echo "== export $$n"; \
 	  $(PY) -m training.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 $$g \
 	    --agreement 100000 --agreement-json results/export/$$n.json || exit 1; done
+	@for n in $(AGREEMENT_POLICIES); do \
+	  echo "== export $$n (agreement only)"; \
+	  $(PY) -m training.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 \
+	    --out $(BUILD)/export/$$n.h --agreement 100000 --agreement-json results/export/$$n.json || exit 1; done
 	$(PY) -m training.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 \
 	  --golden tests/data/golden_test_q8.h
 

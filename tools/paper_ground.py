@@ -291,6 +291,10 @@ def source_record(source: Source) -> dict[str, Any]:
                     "training": {k: meta.get(k) for k in ("command", "seed", "env_steps", "updates", "episodes",
                                                           "wall_s", "stop_reason", "policy_best", "final_validation")},
                     "training_world_config": meta.get("world_config")})
+        q = meta.get("qat")
+        if isinstance(q, dict):  # policy.pt is the int8-grid student of teacher.pt (training/qat.py)
+            rec["qat"] = {k: q.get(k) for k in ("teacher", "teacher_sha256", "command", "student_vs_teacher",
+                                                "int_vs_student", "check")}
         if source.engine == "c":
             h = REPO / "libuavjam" / "policies" / f"{source.policy}_d100.h"
             rec.update({"header": str(h.relative_to(REPO)), "header_sha256": prov.sha256_file(h)})
@@ -810,8 +814,9 @@ def training_lines(recs: Mapping[str, Record]) -> str:
         for s in rec["sources"].values():
             if "policy" in s:
                 seen[s["key"]] = s
-    out = ["| policy | file | sha256 | made by | run: env steps, updates, wall s, stop | policy.pt = checkpoint at "
-           "env steps (validation score) |", "| --- | --- | --- | --- | --- | --- |"]
+    out = ["| policy | file | sha256 | made by | run: env steps, updates, wall s, stop | teacher = checkpoint at "
+           "env steps (validation score) | policy.pt = int8-grid student (`make qat`): same action as the teacher, "
+           "int path as the student (held-out states) |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for s in seen.values():
         t = s["training"]
         args = t.get("command") or []
@@ -820,8 +825,12 @@ def training_lines(recs: Mapping[str, Record]) -> str:
         best = t.get("policy_best") or {}
         score = best.get("score")
         best_txt = f"{best.get('env_steps')}" + (f" ({score:.3f})" if score is not None else "")
+        q = s.get("qat")
+        q_txt = (f"{100 * q['student_vs_teacher']:.1f}%, {100 * q['int_vs_student']:.2f}%" if q else
+                 "no (policy.pt is the trained checkpoint itself)")
         out.append(f"| {s['label']} | `{s['policy']}` | {s['policy_sha256'][:16]}... | `make train-{d} SEED={seed}` | "
-                   f"{t.get('env_steps')}, {t.get('updates')}, {t.get('wall_s')}, {t.get('stop_reason')} | {best_txt} |")
+                   f"{t.get('env_steps')}, {t.get('updates')}, {t.get('wall_s')}, {t.get('stop_reason')} | {best_txt} | "
+                   f"{q_txt} |")
     return "\n".join(out) + "\n"
 
 

@@ -725,7 +725,8 @@ def fig9_markdown(rec: Record) -> str:
 
 # ---------------------------------------------------------------- committed files
 def install_policies(runs: Path, dest: Path) -> list[Path]:
-    """training/runs/<def>_<p>_d100_s1 -> training/policies/<def>_<p>_d100 (policy.pt = policy_best.pt) with a README."""
+    """training/runs/<def>_<p>_d100_s1 -> training/policies/<def>_<p>_d100 (teacher.pt = policy_best.pt) with a README;
+    then `make qat NAME=<def>_<p>_d100` makes policy.pt, the committed int8-grid student."""
     done = []
     for p in POWERS:
         for d in ("none", "hst"):
@@ -739,7 +740,7 @@ def install_policies(runs: Path, dest: Path) -> list[Path]:
                 raise RuntimeError(f"{run}/policy_best.pt does not match its provenance sha256")
             out = dest / f"{d}_{p.key}_d100"
             out.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(run / "policy_best.pt", out / "policy.pt")
+            shutil.copyfile(run / "policy_best.pt", out / "teacher.pt")
             for n in ("provenance.json", "progress.csv", "validation.csv", "curves.png"):
                 shutil.copyfile(run / n, out / n)
             log = runs / f"train_{d}_{p.key}.log"
@@ -775,13 +776,15 @@ def policy_readme(defence: str, p: PowerSetting, pv: Mapping[str, Any], name: st
         f"- Command: `{' '.join(['python', *pv['command'][1:]])}`",
         f"- Wall cap {cap:g} s (`--max-wall-s`); stopped by `{pv['stop_reason']}` after {pv['wall_s']:g} s: "
         f"{pv['env_steps']:,} env steps, {pv['updates']:,} gradient updates, {pv['episodes']:,} training episodes.",
-        f"- `policy.pt` is the run's `policy_best.pt` (sha256 {best['sha256'][:16]}...), saved at "
+        f"- `teacher.pt` is the run's `policy_best.pt` (sha256 {best['sha256'][:16]}...), saved at "
         f"{best['env_steps']:,} env steps ({best['updates']:,} updates): the best validation score, the mean of "
         f"success x data ratio over 256 greedy episodes of validation seed {pv['seeds']['valid_world_seed']:,} in the "
         f"training world. Score {best['score']:.3f}{': ' + best_txt if best_txt else ''}.",
         f"- Last validation ({fv['env_steps']:,} env steps): score {fv['score']:.3f}, SR {100 * fv['sr']:.1f}%, "
         f"DR {100 * fv['dr']:.1f}%.",
         *( [f"- Console log (training/runs/{log.name}, not committed) ends: `{done}`"] if done else []),
+        f"- `policy.pt`, the committed policy, is the teacher's int8-grid student: `make qat NAME={name}` "
+        "(training/qat.py; its figures are in the \"qat\" section of provenance.json).",
         "- One seed only (SEED=1); test episodes (seed 1000) played no part in any choice.",
         "- progress.csv, validation.csv and curves.png are the logs of that run; `make paper-power` evaluates it "
         "(paper Table V).", ""])

@@ -39,11 +39,18 @@ libuavjam/src/policy.c:
   * Bound checked at export and by uavjam_model_check: per row |b_q| + sum_i |w_i| * QA <= 2^31 - 1,
     so no partial sum of the int32 accumulator of C can overflow.
 
-Why int16 activations and GPTQ (measured on the committed none_d100 policy, 100k rollout states of
-seed 1000): same greedy action as the float model 83.3% with int8 activations and nearest rounding
-(85.2% with GPTQ), 90.7% with int16 activations, 96.7% with int16 + GPTQ (mean regret 4.6e-5 in Q).
-The rest is the int8 weights themselves: the float top-2 Q gap has median 0.008 (0.1% of max|Q|); 12-bit weights
-would be needed for 99.3%. Where the gap exceeds 1% of max|Q| the int path agrees in 100%.
+Why int16 activations, and why the committed policies are int8-grid students (measured on the
+trained no-defence policy, now training/policies/none_d100/teacher.pt, 100k rollout states of seed
+1000): same greedy action as the float model 83.3% with int8 activations and nearest rounding (85.2%
+with GPTQ), 90.7% with int16 activations, 96.7% with int16 + GPTQ (mean regret 4.6e-5 in Q). The rest
+is the int8 weights themselves: the float top-2 Q gap has median 0.008 (0.1% of max|Q|); 12-bit
+weights would be needed for 99.3%. So the committed policy.pt of each policy is made
+int8-representable by training/qat.py (quantisation-aware distillation of the trained teacher.pt);
+its provenance.json carries the input scale of its grid ("qat" section), and this exporter then uses
+that scale and nearest rounding (--rounding auto), which recover the student's int8 weights exactly
+(checked: max |w/step - w_int| < 1e-3 LSB, else the export stops). The int path then differs from
+the float model only by the int16 activations and the rounding of the biases; results/export/*.json
+has the agreement per committed policy. GPTQ stays for a policy that is not on a grid (and for Q8).
 
 Calibration states: observations recorded from greedy rollouts of the float policy in the world
 (training.evaluate.run_episodes), world seed CALIB_SEED (outside the training, validation and
@@ -184,12 +191,22 @@ def gptq_round(w: npt.NDArray[np.float64], sw: npt.NDArray[np.float64], x: npt.N
 
 
 def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 8,
-             bias_correction: bool = True, gptq: bool = False) -> dict[str, Any]:
-    """The integer model (numpy int arrays, scales) from the folded float model and the calibration states."""
+             bias_correction: bool = True, gptq: bool = False,
+             in_scale_inv: npt.NDArray[np.float32] | None = None) -> dict[str, Any]:
+    """The integer model (numpy int arrays, scales) from the folded float model and the calibration states.
+
+    in_scale_inv: the input scale to use instead of calibrating it (a student of training/qat.py, whose
+    first-layer weights lie on the grid of that scale). Each layer records round_err, the largest
+    |w / step - w_int| of its weights in LSB: 0 (to float rounding) for a model on the int8 grid."""
     qin = act_max(in_bits)
-    amax = np.abs(calib.astype(np.float64)).max(axis=0)
-    s_in = np.where(amax > 0, amax, 1.0) / qin  # a feature never seen non-zero: assume the range +-1
-    in_scale_inv = (1.0 / s_in).astype(np.float32)
+    if in_scale_inv is None:
+        amax = np.abs(calib.astype(np.float64)).max(axis=0)
+        s_in = np.where(amax > 0, amax, 1.0) / qin  # a feature never seen non-zero: assume the range +-1
+        in_scale_inv = (1.0 / s_in).astype(np.float32)
+    else:
+        in_scale_inv = np.asarray(in_scale_inv, dtype=np.float32)
+        if in_scale_inv.shape != (calib.shape[1],) or not np.all(np.isfinite(in_scale_inv) & (in_scale_inv > 0)):
+            raise ValueError(f"in_scale_inv must be {calib.shape[1]} positive finite values")
     s_in = 1.0 / in_scale_inv.astype(np.float64)  # the scale C applies, exactly
     hs, _, _ = float_forward(fm, calib)
 
@@ -237,7 +254,8 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
         bq = qbias(b, s_acc, wq, qx)
         ms = [quant_mult(float(sa / s_out)) for sa in s_acc]
         layers.append({"w": wq, "b": bq, "mult": np.array([m for m, _ in ms], np.int64),
-                       "shift": np.array([s for _, s in ms], np.int64), "s_out": s_out})
+                       "shift": np.array([s for _, s in ms], np.int64), "s_out": s_out,
+                       **rounding_record(w_eff, sw, wq)})
         s_prev, qx = s_out, qin
 
     def head(w: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> tuple[dict[str, Any], float]:
@@ -250,13 +268,34 @@ def quantise(fm: dict[str, Any], calib: npt.NDArray[np.float32], in_bits: int = 
         s_common = float(s_acc.min())
         ms = [quant_mult(float(sa / s_common)) for sa in s_acc]
         return ({"w": wq, "b": qbias(b, s_acc, wq, qin), "mult": np.array([m for m, _ in ms], np.int64),
-                 "shift": np.array([s for _, s in ms], np.int64), "s_out": s_common}, s_common)
+                 "shift": np.array([s for _, s in ms], np.int64), "s_out": s_common,
+                 **rounding_record(w * s_prev, sw, wq)}, s_common)
 
     adv, s_a = head(*fm["adv"])
     value, s_v = head(*fm["value"])
     return {"in_bits": in_bits, "qin": qin, "in_scale_inv": in_scale_inv, "hidden": layers,
             "adv": adv, "value": value, "adv_scale": np.float32(s_a), "value_scale": np.float32(s_v),
             "n_inputs": int(calib.shape[1]), "n_actions": int(fm["adv"][0].shape[0])}
+
+
+def rounding_record(w_eff: npt.NDArray[np.float64], sw: npt.NDArray[np.float64],
+                    wq: npt.NDArray[np.int64]) -> dict[str, Any]:
+    """round_err: the largest |w / step - w_int| in LSB over the rows whose step is max|row| / 127 (for an
+    int8-grid model: 0 to float rounding); floored_rows: rows whose step the bias or multiplier floor of
+    qweights raised above max|row| / 127 (near-zero weights: weight-decayed dead units), not counted."""
+    m = np.abs(w_eff).max(axis=1)
+    floored = sw > np.where(m > 0, m / Q8, 1.0) * (1 + 1e-12)
+    err = np.abs(w_eff / sw[:, None] - wq)[~floored]
+    return {"round_err": float(err.max()) if err.size else 0.0, "floored_rows": int(floored.sum())}
+
+
+def round_error(qm: dict[str, Any]) -> float:
+    """Largest round_err over the layers of an integer model, in LSB (0 for an int8-grid model)."""
+    return max(L["round_err"] for L in list(qm["hidden"]) + [qm["adv"], qm["value"]])
+
+
+def floored_rows(qm: dict[str, Any]) -> int:
+    return sum(L["floored_rows"] for L in list(qm["hidden"]) + [qm["adv"], qm["value"]])
 
 
 def int_matmul(h: npt.NDArray[np.int64], w: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
@@ -377,7 +416,7 @@ def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]
            f" * source policy: {info['policy']}\n * policy sha256: {info['sha256']}\n"
            f" * scenario: {info['scenario']['path']} (fnv1a32 {info['scenario']['fnv1a32']}, sha256 {info['scenario']['sha256']})\n"
            f" * feature layout: {info['layout']['name']} (hash {info['layout']['hash']}, size {info['layout']['size']})\n"
-           f" * calibration: {info['calib']}\n"
+           f" * calibration: {info['calib']}\n * weight rounding: {info['rounding']}\n"
            f" * command: {info['command']}\n"
            f" * kind {kind_name(qm)}: int8 weights per output channel, int{qm['in_bits']} inputs (per-feature scale) and\n"
            f" * hidden activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.\n */\n",
@@ -503,6 +542,38 @@ def load_meta(policy: Path) -> dict[str, Any]:
     return {"layout": "base", "deadline": 100.0, "scenario": str(DEFAULT_SCENARIO)}
 
 
+def teacher_comparison(policy: Path, student: QNetwork, qm: dict[str, Any],
+                       xs: npt.NDArray[np.float32]) -> dict[str, Any]:
+    """How the int8-grid student and the int path decide against the trained teacher (qat.teacher) on xs."""
+    q = json.loads((policy.parent / "provenance.json").read_text())["qat"]
+    tpath = REPO_ROOT / q["teacher"] if not Path(q["teacher"]).is_absolute() else Path(q["teacher"])
+    if prov.sha256_file(tpath) != q["teacher_sha256"]:
+        raise SystemExit(f"{tpath} is not the teacher recorded in {policy.parent / 'provenance.json'}")
+    teacher, _ = load_policy(tpath)
+    qt, qs = torch_q(teacher, xs), torch_q(student, xs)
+    at, as_, ai = qt.argmax(1), qs.argmax(1), int_forward(qm, xs)["action"]
+    rows = np.arange(len(at))
+    dis = at != as_
+    gap = (qt[rows, at] - qt[rows, as_])[dis] / np.abs(qt).max()
+    return {"teacher": q["teacher"], "teacher_sha256": q["teacher_sha256"],
+            "student_agree": float(np.mean(~dis)), "int_agree": float(np.mean(ai == at)),
+            "teacher_regret_student": float(np.mean(qt[rows, at] - qt[rows, as_])),
+            "disagree_median_gap_rel": float(np.median(gap)) if gap.size else 0.0,
+            "disagree_clear": float(np.mean(gap > 0.01)) if gap.size else 0.0}
+
+
+def qat_grid(policy: Path, sha: str) -> npt.NDArray[np.float32] | None:
+    """The stored input scale of a training/qat.py student, if provenance.json beside `policy` describes this
+    very file (its qat.policy_sha256 equals `sha`); None otherwise (e.g. for the teacher beside it)."""
+    pj = policy.parent / "provenance.json"
+    if not pj.is_file():
+        return None
+    q = json.loads(pj.read_text()).get("qat")
+    if not isinstance(q, dict) or q.get("policy_sha256") != sha:
+        return None
+    return np.asarray(q["in_scale_inv"], dtype=np.float32)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--policy", required=True, type=Path)
@@ -511,8 +582,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--calib-episodes", type=int, default=32, help="per jammer case")
     ap.add_argument("--in-bits", type=int, choices=(8, 16), default=16)
     ap.add_argument("--no-bias-correction", action="store_true")
-    ap.add_argument("--rounding", choices=("gptq", "nearest"), default="gptq",
-                    help="weight rounding: GPTQ error feedback on the calibration states, or nearest")
+    ap.add_argument("--rounding", choices=("auto", "gptq", "nearest"), default="auto",
+                    help="weight rounding: GPTQ error feedback on the calibration states, or nearest; auto: "
+                         "nearest on the stored grid for a training/qat.py student exported as Q16, else gptq")
     ap.add_argument("--out", type=Path, default=None, help="default libuavjam/policies/<name>.h")
     ap.add_argument("--golden", type=Path, default=None, help="write golden vectors here (C header)")
     ap.add_argument("--golden-n", type=int, default=40)
@@ -537,7 +609,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     cfgs = world_configs(meta, scenario)
     calib = sample_states(net, args.calib_states, CALIB_SEED, cfgs, scenario, args.calib_episodes)
     fm = fold(net)
-    qm = quantise(fm, calib, args.in_bits, not args.no_bias_correction, gptq=args.rounding == "gptq")
+    grid = qat_grid(args.policy, sha) if args.in_bits == 16 and args.rounding in ("auto", "nearest") else None
+    if grid is not None:  # an int8-grid student: its stored input scale, nearest rounding, no bias correction
+        args.rounding = "nearest"
+        qm = quantise(fm, calib, 16, bias_correction=False, gptq=False, in_scale_inv=grid)
+        if round_error(qm) > 1e-3:
+            raise SystemExit(f"{args.policy}: weights off the stored int8 grid by {round_error(qm):.3g} LSB")
+        print(f"int8-grid student (training/qat.py): stored input scale, nearest rounding, "
+              f"max |w/step - w_int| {round_error(qm):.2g} LSB ({floored_rows(qm)} near-zero rows on a floored step)")
+    else:
+        args.rounding = "gptq" if args.rounding == "auto" else args.rounding
+        qm = quantise(fm, calib, args.in_bits, not args.no_bias_correction, gptq=args.rounding == "gptq")
     try:
         shown = str(args.policy.resolve().relative_to(REPO_ROOT))
     except ValueError:
@@ -546,7 +628,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     info = {"policy": shown, "sha256": sha, "scenario": prov.scenario_record(scenario), "layout": layout,
             "command": cmd, "calib": f"{calib.shape[0]} states of greedy rollouts, world seed {CALIB_SEED}, "
             f"{args.calib_episodes} episodes without jammer + {args.calib_episodes} with a continuous jammer at (0,0), "
-            f"deadline {meta['deadline']} s"}
+            f"deadline {meta['deadline']} s",
+            "rounding": ("nearest, on the int8 grid of the training/qat.py student (stored input scale; max "
+                         f"|w/step - w_int| {round_error(qm):.2g} LSB)") if grid is not None else
+                        f"{args.rounding}{'' if args.no_bias_correction else ', bias correction'}"}
     out = args.out or (REPO_ROOT / "libuavjam" / "policies" / f"{args.name}.h")
     write_header(out, qm, args.name, info)
     print(f"wrote {out}")
@@ -582,6 +667,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         xs = sample_states(net, args.agreement, prov.EVAL_SEED_DEFAULT, cfgs, scenario, n_ep)
         ag = agreement(net, qm, xs)
         report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
+        if grid is not None:
+            ag["teacher"] = teacher_comparison(args.policy, net, qm, xs)
+            t = ag["teacher"]
+            print(f"the trained teacher ({t['teacher']}) on the same states: the student takes its action in "
+                  f"{100 * t['student_agree']:.2f}% (the int path {100 * t['int_agree']:.2f}%); where they differ the "
+                  f"teacher's own Q gap between the two actions has median {t['disagree_median_gap_rel']:.2g} of max|Q| "
+                  f"and exceeds 1% of max|Q| in {100 * t['disagree_clear']:.1f}% of those states")
         if args.agreement_json:
             rec = {"policy": shown, "sha256": sha, "header": str(out.relative_to(REPO_ROOT)) if out.is_relative_to(REPO_ROOT) else str(out),
                    "kind": kind_name(qm), "rounding": args.rounding, "calib_states": int(calib.shape[0]),
