@@ -805,7 +805,19 @@ def provenance_lines(rec: Record) -> str:
             f"{'; ' + rec['world_lib']['note'] if rec['world_lib'].get('note') else ''}); episodes 0..{rec['episodes'] - 1} of seed "
             f"{rec['seed']} ({rec['episodes']} per row); git {str(g.get('commit'))[:12]}"
             f"{' (dirty tree: ' + ', '.join(g.get('modified', [])) + ')' if g.get('dirty') else ''}; "
-            f"evaluation wall time {rec['wall_s']:.0f} s. JSON: `ground/table{rec['table']}.json`.\n")
+            f"{wall_text(rec)}. JSON: `ground/table{rec['table']}.json`.\n")
+
+
+def wall_text(rec: Record) -> str:
+    """Evaluation wall time of the rows (their own recorded times, also for rows reused from an earlier run)."""
+    res = rec.get("results", [])
+    rows_s = sum(float(r.get("wall_s") or 0.0) for r in res)
+    reused = sorted({str((r.get("reused_from") or {}).get("git"))[:12] for r in res if r.get("reused_from")})
+    n_re = sum(1 for r in res if r.get("reused_from"))
+    if not n_re:
+        return f"evaluation wall time {rows_s:.0f} s"
+    return (f"evaluation wall time {rows_s:.0f} s, summed over the rows ({n_re} of {len(res)} recorded by an earlier "
+            f"run at git {', '.join(reused)} with the same policy and header files and reused; this run {rec['wall_s']:.0f} s)")
 
 
 def training_lines(recs: Mapping[str, Record]) -> str:

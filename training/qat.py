@@ -16,12 +16,21 @@ levels, straight-through gradient; in the first layer in the export's units, i.e
 the per-feature input scale, which is fixed here and stored with the student). It is fitted to the
 teacher's Q-values (squared error on Q plus `gap_weight` x squared error on Q - max Q, the quantity
 the greedy action depends on) on states from greedy rollouts:
-  * round 0: the teacher's rollouts in the distillation worlds (no jammer, a continuous ground
-    jammer at (0, 0) and at `random_jammers` positions drawn from the seed, and a periodic jammer);
+  * round 0: the teacher's rollouts in the distillation worlds;
   * rounds 1..dagger_rounds: the student's own rollouts, labelled by the teacher (DAgger), so the
     student is fitted where it actually flies.
-World seeds QAT_SEED_BASE + seed + round are disjoint from training (1e6 + s), validation (2e6 + s),
-export calibration (3e6) and evaluation (1000) seeds. The teacher is never changed.
+The distillation worlds (--worlds): `training` (default), the teacher's own training world as its
+provenance records it (no jammer for the no-defence policy, the virtual jammer for VJ, threshold 3.9
+for HST), so that distillation shows the student nothing its teacher was not trained on: a
+no-defence student never sees a jammed state. `wide` is instead: no jammer, a continuous ground jammer at
+(0, 0) and at `random_jammers` positions drawn from the seed, and a periodic jammer at (0, 0)
+(measured on none_d100: that student did better under attack than its teacher, 70.6% against 67.3%
+SR at (0, 0) on the same 5000 test episodes of seed 1000; fitted on attacked states, it is no longer a
+clean no-defence policy, whatever the cause).
+
+World seeds QAT_SEED_BASE + 100 x seed + round (held-out states: + 99) are disjoint from training
+(1e6 + s), validation (2e6 + s; used here only for the reported SR/DR check), export calibration
+(3e6) and evaluation (1000) seeds. The teacher is never changed.
 
 Output. `policy.pt`: a state dict of the ordinary QNetwork (loads with training.evaluate.load_policy),
 with the snapped grid weights in the linear layers and identity batch-norms (mean 0, var 1 - eps,
@@ -35,9 +44,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import shlex
-import shutil
 import sys
 import time
 from dataclasses import dataclass, replace
@@ -71,8 +78,9 @@ class Args:
     batch: int = 1024
     lr: float = 3e-5
     gap_weight: float = 10.0
-    episodes: int = 160             # greedy rollouts per distillation world per round
-    random_jammers: int = 2         # continuous ground jammers at positions drawn in [-30, 30]^2
+    episodes: int = 800             # greedy rollouts per round, split evenly over the distillation worlds
+    worlds: str = "training"        # training: the teacher's training world only; wide: see the docstring
+    random_jammers: int = 2         # wide: continuous ground jammers at positions drawn in [-30, 30]^2
     holdout_states: int = 30000     # held-out teacher-rollout states for the agreement figures
     check_episodes: int = 500       # validation-seed SR/DR check of teacher and student (0: skip)
     threads: int = 1
@@ -91,14 +99,24 @@ def parse_args(argv: Sequence[str] | None = None) -> Args:
     a = Args(**vars(ap.parse_args(argv)))
     if a.steps < 1 or a.batch < 1 or a.episodes < 1 or a.dagger_rounds < 0 or not a.lr > 0:
         raise SystemExit("qat: steps, batch and episodes must be >= 1, dagger-rounds >= 0, lr > 0")
+    if a.worlds not in ("training", "wide"):
+        raise SystemExit(f"qat: --worlds must be training or wide, got {a.worlds!r}")
     if a.teacher.resolve() == a.out.resolve():
         raise SystemExit("qat: --out must differ from --teacher (the teacher is kept)")
     return a
 
 
 # ----------------------------------------------------------------------------- worlds and states
+def training_world(tmeta: dict[str, Any]) -> WorldConfig:
+    """The teacher's training world, from the world_config its provenance records (training.train)."""
+    wc = tmeta.get("world_config")
+    if not isinstance(wc, dict):
+        raise SystemExit("qat: the teacher's provenance.json has no world_config")
+    return WorldConfig(**wc)
+
+
 def distill_configs(meta: dict[str, Any], scenario: Path, seed: int, n_random: int) -> list[tuple[str, WorldConfig]]:
-    """The distillation worlds: no jammer, continuous at (0,0) and at n_random drawn positions, periodic."""
+    """The `wide` distillation worlds: no jammer, continuous at (0,0) and at n_random drawn positions, periodic."""
     base, jam00 = E.world_configs(meta, scenario)
     rng = np.random.default_rng(QAT_SEED_BASE + seed)
     out = [("no jammer", base), ("continuous (0,0)", jam00)]
@@ -111,15 +129,16 @@ def distill_configs(meta: dict[str, Any], scenario: Path, seed: int, n_random: i
 
 def rollout_states(policy: Any, cfgs: Sequence[tuple[str, WorldConfig]], episodes: int, seed: int,
                    scenario: Path) -> npt.NDArray[np.float32]:
-    """Observations of greedy rollouts of policy(obs) -> actions in every world."""
+    """Observations of greedy rollouts of policy(obs) -> actions: `episodes` split evenly over the worlds."""
     rec: list[npt.NDArray[np.float32]] = []
 
     def fn(obs: npt.NDArray[np.float32], world: Any) -> npt.NDArray[np.int64]:
         rec.append(np.array(obs, dtype=np.float32, copy=True))
         return policy(obs)
 
+    per_world = max(1, -(-episodes // len(cfgs)))
     for _, c in cfgs:
-        run_episodes(fn, episodes, seed, c, scenario=scenario)
+        run_episodes(fn, per_world, seed, c, scenario=scenario)
     return np.concatenate(rec, axis=0)
 
 
@@ -213,7 +232,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise SystemExit(f"qat: no provenance.json beside {a.teacher}")
     meta = E.load_meta(a.teacher)
     scenario = Path(meta["scenario"])
-    cfgs = distill_configs(meta, scenario, a.seed, a.random_jammers)
+    tw = training_world(tmeta)
+    cfgs = ([("training world", tw)] if a.worlds == "training"
+            else distill_configs(meta, scenario, a.seed, a.random_jammers))
     print(f"qat: teacher {a.teacher} ({prov.sha256_file(a.teacher)[:12]}), worlds: " + "; ".join(l for l, _ in cfgs))
 
     def teacher_q(x: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
@@ -282,7 +303,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     checks: dict[str, Any] = {}
     if a.check_episodes:
         vs = prov.VALID_SEED_BASE + a.seed
-        two = cfgs[:2]
+        two = E.world_configs(meta, scenario)
+        two = [("no jammer", two[0]), ("continuous (0,0)", two[1])]
         checks = {"seed": vs, "episodes": a.check_episodes,
                   "teacher": check_sr_dr(teacher, two, a.check_episodes, vs, scenario),
                   "student": check_sr_dr(net, two, a.check_episodes, vs, scenario)}
@@ -307,7 +329,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "generator": GENERATOR, "command": cmd, "teacher": rel(a.teacher), "teacher_sha256": prov.sha256_file(a.teacher),
         "policy_sha256": prov.sha256_file(a.out),
         "args": {k: (str(v) if isinstance(v, Path) else v) for k, v in dataclasses.asdict(a).items()},
-        "worlds": [lab for lab, _ in cfgs], "world_seeds": [seed0 + r for r in range(a.dagger_rounds + 1)],
+        "worlds": [lab for lab, _ in cfgs], "world_configs": [dataclasses.asdict(c) for _, c in cfgs], "world_seeds": [seed0 + r for r in range(a.dagger_rounds + 1)],
         "holdout_seed": seed0 + 99, "init_agree_teacher_holdout": init_agree, "rounds": history, **res,
         "in_scale_inv": [float(v) for v in inv], "check": checks,
         "wall_s": round(time.time() - t0, 1), "git": prov.git_record(), "software": prov.software_record()}
