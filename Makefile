@@ -159,7 +159,7 @@ else
 endif
 
 bench: deps all world-release $(BUILD)/release/bench_step ## One decision in C (int Q16/Q8, float; callgrind + ns) beside onnxruntime and PyTorch; LCM round trip; world env-steps/s vs numpy
-	@bash tools/bench.sh $(BUILD)/release/bench_step $(BUILD)/bench/c_policy.json
+	@bash tools/bench.sh $(BUILD)/release/bench_step $(BUILD)/bench/c_policy.json $(BENCH_V3)
 	@echo; echo "== one decision at batch 1 on one core: C paths beside onnxruntime and PyTorch (tools/bench_policy.py)"
 	@$(MAKE) --no-print-directory bench-policy C_JSON=$(BUILD)/bench/c_policy.json
 	@echo; echo "== LCM: host -> node -> host round trip per step over udpm loopback, beside the in-process C path"

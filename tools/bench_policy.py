@@ -239,7 +239,8 @@ def table(res: dict[str, Any], c: dict[str, Any] | None) -> tuple[str, list[dict
     """Markdown table and its rows; with C figures, a ratio column against the int C path."""
     rows: list[dict[str, Any]] = []
     if c is not None:
-        labels = {"int": "C int path", "int8": "C int8 path", "float": "C float32 path", "no_policy": "C, no policy"}
+        labels = {"int": "C int path", "int_v3": "C int path, x86-64-v3 build (AVX2 kernel)", "int8": "C int8 path",
+                  "float": "C float32 path", "no_policy": "C, no policy"}
         for k in [k for k in labels if isinstance(c.get(k), dict)]:
             e = c[k]
             rows.append({"key": f"c_{k}", "what": f"{labels[k]} ('{k}'), one decision (bench_step.c)",

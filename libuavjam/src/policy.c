@@ -3,6 +3,17 @@
 
 #include <stddef.h>
 
+/* The int path's dot products: portable C99 by default (GCC vectorises it to SSE2 pmaddwd on
+ * the x86-64 baseline); a library built for AVX2 (e.g. -march=x86-64-v3) uses an AVX2 kernel
+ * instead, unless UAVJAM_NO_SIMD is defined. Both compute the same exact integers: the
+ * results are bit-identical (tests/c/test_policy_q16.c runs in both builds, make test). */
+#if defined(__AVX2__) && !defined(UAVJAM_NO_SIMD)
+#define UAVJAM_DOT_AVX2 1
+#include <immintrin.h>
+#else
+#define UAVJAM_DOT_AVX2 0
+#endif
+
 static int layer_ok_f32(const uavjam_layer_t *l) {
   return l->w_f32 != NULL && l->b_f32 != NULL && l->n_in > 0u && l->n_out > 0u;
 }
@@ -153,12 +164,14 @@ static uint32_t qpad(uint32_t n) {
  * so reducing it mod 2^32 gives it back exactly. */
 #define UAVJAM_U8(p) ((int32_t)(uint8_t)((uint8_t)(p)[i] ^ 0x80u))
 
-/* The int32 whose value is u mod 2^32 (no implementation-defined conversion). */
-static int32_t u32_to_s32(uint32_t u) { return u <= (uint32_t)INT32_MAX ? (int32_t)u : -(int32_t)~u - 1; }
 
 /* acc[r] = b[r] + sum_{i < 16 nb} w[r s + i] x[i] for the UAVJAM_QROWS rows w, w + s,
  * ..., with c = 128 sum_{i < 16 nb} x[i] mod 2^32: one pass over x, the rows' reductions
  * vectorised together in one loop (zero extension, multiply-add pairs). */
+#if !UAVJAM_DOT_AVX2
+/* The int32 whose value is u mod 2^32 (no implementation-defined conversion). */
+static int32_t u32_to_s32(uint32_t u) { return u <= (uint32_t)INT32_MAX ? (int32_t)u : -(int32_t)~u - 1; }
+
 static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, const int32_t *b, uint32_t c,
                      int32_t *acc) {
   uint32_t a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
@@ -185,6 +198,51 @@ static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, c
   acc[6] = u32_to_s32((uint32_t)b[6] - c + a6);
   acc[7] = u32_to_s32((uint32_t)b[7] - c + a7);
 }
+#endif
+
+#if UAVJAM_DOT_AVX2
+/* Sum of the 8 int32 lanes. Every lane holds a partial sum of one row's products, bounded
+ * by the row's |b| + sum |w| QA <= 2^31 - 1 (uavjam_model_check), so the adds are exact. */
+static int32_t hsum_avx2(__m256i v) {
+  __m128i s = _mm_add_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0x4e));
+  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xb1));
+  return _mm_cvtsi128_si32(s);
+}
+
+/* AVX2 kernel with dotr_blk's contract (c, the offset-binary term, is not needed): per
+ * UAVJAM_QBLK = 16 inputs and row, one sign extension of 16 int8 weights to int16
+ * (vpmovsxbw), one multiply-add of pairs into 8 int32 lanes (vpmaddwd), one add. */
+#define UAVJAM_MADD16(a, p) \
+  a = _mm256_add_epi32(a, _mm256_madd_epi16(_mm256_cvtepi8_epi16(_mm_loadu_si128((const __m128i *)(const void *)((p) + i))), xv))
+static void dotr_blk(const int8_t *w, size_t s, const int16_t *x, uint32_t nb, const int32_t *b, uint32_t c,
+                     int32_t *acc) {
+  __m256i a0 = _mm256_setzero_si256(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
+  const int8_t *w1 = w + s, *w2 = w1 + s, *w3 = w2 + s, *w4 = w3 + s, *w5 = w4 + s, *w6 = w5 + s,
+               *w7 = w6 + s;
+  uint32_t i, n = nb * UAVJAM_QBLK;
+  (void)c;
+  for (i = 0; i < n; i += UAVJAM_QBLK) {
+    const __m256i xv = _mm256_loadu_si256((const __m256i *)(const void *)(x + i));
+    UAVJAM_MADD16(a0, w);
+    UAVJAM_MADD16(a1, w1);
+    UAVJAM_MADD16(a2, w2);
+    UAVJAM_MADD16(a3, w3);
+    UAVJAM_MADD16(a4, w4);
+    UAVJAM_MADD16(a5, w5);
+    UAVJAM_MADD16(a6, w6);
+    UAVJAM_MADD16(a7, w7);
+  }
+  acc[0] = b[0] + hsum_avx2(a0);
+  acc[1] = b[1] + hsum_avx2(a1);
+  acc[2] = b[2] + hsum_avx2(a2);
+  acc[3] = b[3] + hsum_avx2(a3);
+  acc[4] = b[4] + hsum_avx2(a4);
+  acc[5] = b[5] + hsum_avx2(a5);
+  acc[6] = b[6] + hsum_avx2(a6);
+  acc[7] = b[7] + hsum_avx2(a7);
+}
+#endif
 
 /* One row, nb blocks, and the scalar tail [from, n): plain int32 partial sums of a row,
  * bounded by uavjam_model_check in any order of summation. */
@@ -244,7 +302,8 @@ static void dense_q(const uavjam_layer_t *l, const int16_t *x, int32_t qa, int16
   const int32_t *b = l->b_q32, *mult = l->mult;
   const int8_t *shift = l->shift;
   /* 128 sum x over the unpadded blocks, and over all of x (= the padded blocks) */
-  const uint32_t sx0 = 128u * sum_x(x, done), sx1 = sx0 + 128u * sum_x(x + done, n_in - done);
+  const uint32_t sx0 = UAVJAM_DOT_AVX2 ? 0u : 128u * sum_x(x, done),
+                 sx1 = UAVJAM_DOT_AVX2 ? 0u : sx0 + 128u * sum_x(x + done, n_in - done);
   int32_t acc[UAVJAM_QROWS];
   uint32_t o, r;
   for (o = 0; o < n_out; o += UAVJAM_QROWS) {
