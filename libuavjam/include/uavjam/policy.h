@@ -107,7 +107,10 @@ uint32_t uavjam_policy_scratch_bytes(void);
 /**
  * @brief Run the model on x (model->n_inputs floats). The model must have
  * passed uavjam_model_check (only NULLs and the kind are re-checked).
- * Deterministic; no heap; the scratch is overwritten.
+ * Deterministic; no heap; the scratch is overwritten. Integer models give the
+ * same bits whatever the build: a library compiled with AVX2 enabled (e.g.
+ * -march=x86-64-v3) uses an AVX2 dot-product kernel, otherwise portable C
+ * (define UAVJAM_NO_SIMD to force the portable code); both are exact.
  * @param adv_out if not NULL, receives the n_actions advantages.
  * @return UAVJAM_OK, UAVJAM_EINVAL (a NULL argument), UAVJAM_EMODEL (kind).
  */
