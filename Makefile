@@ -100,9 +100,10 @@ tests-$(1): $(addprefix $(BUILD)/$(1)/tests/,$(TEST_NAMES) $(WTEST_NAMES))
 endef
 $(foreach v,release asan,$(eval $(call VARIANT_RULES,$(v))))
 
-# The integer-path tests include generated models and their golden vectors (make export).
-$(BUILD)/release/tests/test_policy_q8 $(BUILD)/asan/tests/test_policy_q8: libuavjam/policies/test_q8.h tests/data/golden_test_q8.h tests/c/policy_golden.inc
-$(BUILD)/release/tests/test_policy_q16 $(BUILD)/asan/tests/test_policy_q16: libuavjam/policies/none_d100.h tests/data/golden_none_d100.h tests/c/policy_golden.inc
+# The integer-path tests include generated models and their golden vectors (make export); v3 is the
+# x86-64-v3 build of mk/simd.mk.
+$(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_policy_q8): libuavjam/policies/test_q8.h tests/data/golden_test_q8.h tests/c/policy_golden.inc
+$(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_policy_q16): libuavjam/policies/none_d100.h tests/data/golden_none_d100.h tests/c/policy_golden.inc
 
 check-symbols: $(BUILD)/release/libuavjam.a ## Fail if the library needs anything but memcpy/memset/memmove (no heap, no stdio, no libm)
 	@bash tools/check_symbols.sh $< $(ALLOWED_UNDEF)

@@ -7,8 +7,6 @@ OPT_v3 := -O2 -march=x86-64-v3
 LIB_VEC_v3 := -fvect-cost-model=dynamic
 LDFLAGS_v3 :=
 $(eval $(call VARIANT_RULES,v3))
-$(BUILD)/v3/tests/test_policy_q8: libuavjam/policies/test_q8.h tests/data/golden_test_q8.h tests/c/policy_golden.inc
-$(BUILD)/v3/tests/test_policy_q16: libuavjam/policies/none_d100.h tests/data/golden_none_d100.h tests/c/policy_golden.inc
 
 HAVE_AVX2 := $(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo 1)
 ifeq ($(HAVE_AVX2),1)

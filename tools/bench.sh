@@ -13,24 +13,24 @@ mkdir -p "$(dirname "$json")"
 echo "== one decision: uavjam_step (features + scheduling + ledger + filter + forward pass + action), 10 nodes, 2 neighbours, 2 no-fly zones"
 echo "   release flags: gcc -O2 -ffp-contract=off -fno-math-errno (no -march: x86-64 baseline, SSE2)"
 declare -A instr fwd
+# count KEY BINARY LAYOUT POLICY: instructions per decision of uavjam_step (instr[KEY]) and, with a
+# policy, of uavjam_policy_forward (fwd[KEY]), over the program's 1000 steps.
+count() {
+  local key=$1 b=$2 layout=$3 pol=$4 fn total
+  for fn in uavjam_step uavjam_policy_forward; do
+    [ "$pol" = none ] && [ "$fn" = uavjam_policy_forward ] && continue
+    valgrind --tool=callgrind --callgrind-out-file="$out/o" --toggle-collect=$fn "$b" count "$layout" "$pol" >/dev/null 2>"$out/log"
+    total=$(grep -E '^(summary|totals):' "$out/o" | tail -1 | awk '{print $2}')
+    if [ $fn = uavjam_step ]; then instr["$key"]=$((total / 1000)); else fwd["$key"]=$((total / 1000)); fi
+  done
+}
 if command -v valgrind >/dev/null; then
   out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
   for c in "base none" "ijdef none" "base q16" "base q8" "base f32"; do
     set -- $c
-    for fn in uavjam_step uavjam_policy_forward; do
-      [ "$2" = none ] && [ "$fn" = uavjam_policy_forward ] && continue
-      valgrind --tool=callgrind --callgrind-out-file="$out/o" --toggle-collect=$fn "$bin" count "$1" "$2" >/dev/null 2>"$out/log"
-      total=$(grep -E '^(summary|totals):' "$out/o" | tail -1 | awk '{print $2}')
-      if [ $fn = uavjam_step ]; then instr["$1 $2"]=$((total / 1000)); else fwd["$1 $2"]=$((total / 1000)); fi
-    done
+    count "$c" "$bin" "$1" "$2"
   done
-  if [ -n "$v3" ]; then
-    for fn in uavjam_step uavjam_policy_forward; do
-      valgrind --tool=callgrind --callgrind-out-file="$out/o" --toggle-collect=$fn "$v3" count base q16 >/dev/null 2>"$out/log"
-      total=$(grep -E '^(summary|totals):' "$out/o" | tail -1 | awk '{print $2}')
-      if [ $fn = uavjam_step ]; then instr["v3 q16"]=$((total / 1000)); else fwd["v3 q16"]=$((total / 1000)); fi
-    done
-  fi
+  [ -n "$v3" ] && count "v3 q16" "$v3" base q16
 else
   echo "valgrind not installed: run make deps"; exit 1
 fi

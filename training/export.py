@@ -366,15 +366,18 @@ def torch_q(net: QNetwork, x: npt.NDArray[np.float32]) -> npt.NDArray[np.float64
 
 
 def agreement(net: QNetwork, qm: dict[str, Any], x: npt.NDArray[np.float32]) -> dict[str, float]:
-    qf = torch_q(net, x)
-    io = int_forward(qm, x)
+    return agreement_of(torch_q(net, x), int_forward(qm, x))
+
+
+def agreement_of(qf: npt.NDArray[np.float64], io: dict[str, Any]) -> dict[str, float]:
+    """Agreement figures of the int path's outputs io (int_forward) against the float Q-values qf."""
     fa = qf.argmax(axis=1)
     ia = io["action"]
     rows = np.arange(len(fa))
     srt = np.sort(qf, axis=1)
     gap = srt[:, -1] - srt[:, -2]
     big = gap > 0.01 * np.abs(qf).max()
-    return {"states": int(x.shape[0]), "agree": float(np.mean(fa == ia)),
+    return {"states": int(qf.shape[0]), "agree": float(np.mean(fa == ia)),
             "regret": float(np.mean(qf[rows, fa] - qf[rows, ia])),
             "median_gap": float(np.median(gap)),
             "agree_clear": float(np.mean(fa[big] == ia[big])) if big.any() else float("nan"),
@@ -542,16 +545,17 @@ def load_meta(policy: Path) -> dict[str, Any]:
     return {"layout": "base", "deadline": 100.0, "scenario": str(DEFAULT_SCENARIO)}
 
 
-def teacher_comparison(policy: Path, student: QNetwork, qm: dict[str, Any],
+def teacher_comparison(policy: Path, qs: npt.NDArray[np.float64], ai: npt.NDArray[np.int64],
                        xs: npt.NDArray[np.float32]) -> dict[str, Any]:
-    """How the int8-grid student and the int path decide against the trained teacher (qat.teacher) on xs."""
+    """How the int8-grid student (Q-values qs on xs) and the int path (actions ai) decide against the
+    trained teacher (qat.teacher) on xs."""
     q = json.loads((policy.parent / "provenance.json").read_text())["qat"]
     tpath = REPO_ROOT / q["teacher"] if not Path(q["teacher"]).is_absolute() else Path(q["teacher"])
     if prov.sha256_file(tpath) != q["teacher_sha256"]:
         raise SystemExit(f"{tpath} is not the teacher recorded in {policy.parent / 'provenance.json'}")
     teacher, _ = load_policy(tpath)
-    qt, qs = torch_q(teacher, xs), torch_q(student, xs)
-    at, as_, ai = qt.argmax(1), qs.argmax(1), int_forward(qm, xs)["action"]
+    qt = torch_q(teacher, xs)
+    at, as_ = qt.argmax(1), qs.argmax(1)
     rows = np.arange(len(at))
     dis = at != as_
     gap = (qt[rows, at] - qt[rows, as_])[dis] / np.abs(qt).max()
@@ -665,10 +669,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.agreement:
         n_ep = max(8, args.agreement // 150)
         xs = sample_states(net, args.agreement, prov.EVAL_SEED_DEFAULT, cfgs, scenario, n_ep)
-        ag = agreement(net, qm, xs)
+        qf, io = torch_q(net, xs), int_forward(qm, xs)
+        ag = agreement_of(qf, io)
         report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
         if grid is not None:
-            ag["teacher"] = teacher_comparison(args.policy, net, qm, xs)
+            ag["teacher"] = teacher_comparison(args.policy, qf, io["action"], xs)
             t = ag["teacher"]
             print(f"the trained teacher ({t['teacher']}) on the same states: the student takes its action in "
                   f"{100 * t['student_agree']:.2f}% (the int path {100 * t['int_agree']:.2f}%); where they differ the "
