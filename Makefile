@@ -21,8 +21,8 @@ TEST_NAMES := $(patsubst tests/c/%.c,%,$(TEST_SRCS))
 POLICY_HDRS := $(filter-out libuavjam/policies/registry.h,$(sort $(wildcard libuavjam/policies/*.h)))
 WORLD_SRCS := $(sort $(wildcard firmware_sim/world/*.cpp))
 WORLD_HDRS := $(sort $(wildcard firmware_sim/world/*.h firmware_sim/world/*.hpp)) libuavjam/policies/registry.h
-WTEST_SRCS := $(sort $(wildcard firmware_sim/world/tests/test_*.cpp))
-WTEST_NAMES := $(patsubst firmware_sim/world/tests/%.cpp,%,$(WTEST_SRCS))
+WTEST_SRCS := $(sort $(wildcard tests/world/test_*.cpp))
+WTEST_NAMES := $(patsubst tests/world/%.cpp,%,$(WTEST_SRCS))
 CXX     := g++
 
 # Determinism: float32 only, no contraction into FMA, no fast-math. -fno-math-errno
@@ -75,8 +75,8 @@ $(BUILD)/$(1)/tests/%: tests/c/%.c tests/c/test_util.h $(BUILD)/$(1)/libuavjam.a
 $(BUILD)/$(1)/world/%.o: firmware_sim/world/%.cpp $(WORLD_HDRS) $(LIB_HDRS) | $(BUILD)/$(1)/world
 	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) -fPIC $(INC_WORLD) -c $$< -o $$@
 
-$(BUILD)/$(1)/policies/registry.c: $(POLICY_HDRS) tools/gen_registry.sh | $(BUILD)/$(1)/policies
-	bash tools/gen_registry.sh $(POLICY_HDRS) > $$@
+$(BUILD)/$(1)/policies/registry.c: $(POLICY_HDRS) tools/build/gen_registry.sh | $(BUILD)/$(1)/policies
+	bash tools/build/gen_registry.sh $(POLICY_HDRS) > $$@
 
 $(BUILD)/$(1)/policies/registry.o: $(BUILD)/$(1)/policies/registry.c libuavjam/policies/registry.h $(LIB_HDRS)
 	$(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_$(1)) -fPIC $(INC) -Ilibuavjam/policies -c $$< -o $$@
@@ -87,7 +87,7 @@ $(BUILD)/$(1)/libujpolicies.a: $(BUILD)/$(1)/policies/registry.o
 $(BUILD)/$(1)/libujworld.so: $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a
 	$(CXX) -shared $(LDFLAGS_$(1)) -o $$@ $$^
 
-$(BUILD)/$(1)/tests/%: firmware_sim/world/tests/%.cpp firmware_sim/world/tests/tap.hpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
+$(BUILD)/$(1)/tests/%: tests/world/%.cpp tests/world/tap.hpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
 	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) $(INC_WORLD) $$< $$(filter %.o %.a,$$^) $(LDFLAGS_$(1)) -o $$@
 
 $(BUILD)/$(1)/obj $(BUILD)/$(1)/tests $(BUILD)/$(1)/world $(BUILD)/$(1)/policies:
@@ -102,11 +102,11 @@ $(foreach v,release asan,$(eval $(call VARIANT_RULES,$(v))))
 
 # The integer-path tests include generated models and their golden vectors (make export); v3 is the
 # x86-64-v3 build of mk/simd.mk.
-$(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_policy_q8): libuavjam/policies/test_q8.h tests/data/golden_test_q8.h tests/c/policy_golden.inc
+$(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_policy_q8): tests/data/test_q8.h tests/data/golden_test_q8.h tests/c/policy_golden.inc
 $(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_policy_q16): libuavjam/policies/none_d100.h tests/data/golden_none_d100.h tests/c/policy_golden.inc
 
 check-symbols: $(BUILD)/release/libuavjam.a ## Fail if the library needs anything but memcpy/memset/memmove (no heap, no stdio, no libm)
-	@bash tools/check_symbols.sh $< $(ALLOWED_UNDEF)
+	@bash tools/build/check_symbols.sh $< $(ALLOWED_UNDEF)
 
 check-source: ## Fail if libuavjam/ sources mention heap or stdio calls or include stdio/stdlib/math
 	@if grep -nE '\b(malloc|calloc|realloc|free|printf|fprintf|sprintf|snprintf|puts)\s*\(' -r libuavjam --include='*.c' --include='*.h'; then \
@@ -126,12 +126,12 @@ size: $(BUILD)/release/libuavjam.a ## Code/data/bss of libuavjam.a and of one li
 	@$(CC) $(INC) $(BUILD)/size/sizeof.c -o $(BUILD)/size/sizeof && $(BUILD)/size/sizeof
 	@rm -rf $(BUILD)/size/su && mkdir -p $(BUILD)/size/su
 	@cd $(BUILD)/size/su && for f in $(abspath $(LIB_SRCS)); do $(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_release) $(LIB_VEC_release) -I$(abspath libuavjam/include) -fstack-usage -fcallgraph-info=su -c $$f -o $$(basename $$f .c).o || exit 1; done
-	@$(PY) -m tools.stack_usage $(BUILD)/size/su uavjam_step uavjam_init
+	@$(PY) -m tools.build.stack_usage $(BUILD)/size/su uavjam_step uavjam_init
 
 ##@ Set-up
 deps: $(VENV)/.deps-stamp ## Install Debian packages (root) and the Python venv from requirements.txt (idempotent)
 
-$(VENV)/.deps-stamp: requirements.txt $(wildcard mk/*.mk)
+$(VENV)/.deps-stamp: requirements.txt pyproject.toml $(wildcard mk/*.mk)
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "deps: installing Debian packages:$$missing"; \
@@ -141,52 +141,53 @@ $(VENV)/.deps-stamp: requirements.txt $(wildcard mk/*.mk)
 	@test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -r requirements.txt
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .  # the uavjam_rl package (training/uavjam_rl), editable
 	$(PY) -m pip install -q --no-deps pyrvo==0.4.3  # RVO2 as the ORCA test oracle only (its ir-sim dependency is not needed)
 	@touch $@
 
 ##@ Test
 test: deps ## Set up, build both variants, run every CMocka and C++ suite (release + ASan/UBSan) and pytest; prints 'N passed, N failed'
 	@$(MAKE) --no-print-directory all lib-asan world-release tests-release tests-asan $(TEST_EXTRA_BUILD)
-	@bash tools/run_tests.sh $(BUILD) $(PY) $(foreach v,release asan,$(addprefix $(BUILD)/$(v)/tests/,$(TEST_NAMES) $(WTEST_NAMES))) $(TEST_EXTRA_BINS)
+	@bash tools/build/run_tests.sh $(BUILD) $(PY) $(foreach v,release asan,$(addprefix $(BUILD)/$(v)/tests/,$(TEST_NAMES) $(WTEST_NAMES))) $(TEST_EXTRA_BINS)
 
 ##@ Run
 LCM ?=
 demo: deps all world-release ## The mission through libuavjam's C path: committed policies, no jammer / jammer (0,0), 1000 episodes each; LCM=1 over LCM
 ifeq ($(LCM),)
 	$(PY) -m tools.demo --lib $(BUILD)/release/libujworld.so --channel-lib $(BUILD)/release/libuavjam.so --out results/demo
-	$(PY) -m tools.region_map --lib $(BUILD)/release/libuavjam.so --out results/demo
+	$(PY) -m tools.paper.region_map --lib $(BUILD)/release/libuavjam.so --out results/demo
 else
 	$(MAKE) --no-print-directory demo-lcm
 endif
 
 bench: deps all world-release $(BUILD)/release/bench_step ## One decision in C (int Q16/Q8, float; callgrind + ns) beside onnxruntime and PyTorch; LCM round trip; world env-steps/s vs numpy
-	@bash tools/bench.sh $(BUILD)/release/bench_step $(BUILD)/bench/c_policy.json $(BENCH_V3)
-	@echo; echo "== one decision at batch 1 on one core: C paths beside onnxruntime and PyTorch (tools/bench_policy.py)"
+	@bash tools/bench/bench.sh $(BUILD)/release/bench_step $(BUILD)/bench/c_policy.json $(BENCH_V3)
+	@echo; echo "== one decision at batch 1 on one core: C paths beside onnxruntime and PyTorch (tools/bench/policy.py)"
 	@$(MAKE) --no-print-directory bench-policy C_JSON=$(BUILD)/bench/c_policy.json
 	@echo; echo "== LCM: host -> node -> host round trip per step over udpm loopback, beside the in-process C path"
 	@$(MAKE) --no-print-directory bench-lcm
-	@echo; echo "== world: env-steps/s with random actions on one core, C world vs numpy baseline (tools/numpy_world.py)"
-	@$(PY) -m tools.bench_env --lib $(BUILD)/release/libujworld.so
+	@echo; echo "== world: env-steps/s with random actions on one core, C world vs numpy baseline (tools/bench/numpy_baseline.py)"
+	@$(PY) -m tools.bench.env --lib $(BUILD)/release/libujworld.so
 	@echo; $(MAKE) --no-print-directory size
 
 # The float32 C reference of the committed policy (folded batch-norm), for the benchmark only.
-$(BUILD)/bench/none_d100_f32.h: training/policies/none_d100/policy.pt training/export.py | deps
-	$(PY) -m training.export --policy $< --name none_d100 --out $(BUILD)/bench/none_d100_q16_copy.h --float-header $@
+$(BUILD)/bench/none_d100_f32.h: training/policies/none_d100/policy.pt training/uavjam_rl/export.py | deps
+	$(PY) -m uavjam_rl.export --policy $< --name none_d100 --out $(BUILD)/bench/none_d100_q16_copy.h --float-header $@
 
-$(BUILD)/release/bench_step: tools/bench_step.c $(BUILD)/release/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
-	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -I$(BUILD)/bench $< $(BUILD)/release/libuavjam.a -o $@
+$(BUILD)/release/bench_step: tools/bench/step.c $(BUILD)/release/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data -I$(BUILD)/bench $< $(BUILD)/release/libuavjam.a -o $@
 
 paper: paper-ground paper-power ## Every paper table and figure from the committed policies and logs (5000 episodes per row)
 
 paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000)
-	$(PY) -m tools.paper_ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES))
+	$(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES))
 
 policy-record: deps all world-release ## Per-episode records of each committed policy (none, vj, hst) on 200 episodes (tests/data), checked by make test
 	@set -e; for p in none vj hst; do \
 	  echo "policy-record: $$p"; \
-	  $(PY) -m training.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
+	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
 	    --per-episode tests/data/policy_$${p}_d100_seed1000_200.csv; \
-	  $(PY) -m training.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
+	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
 	    --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_$${p}_d100_jam00_seed1000_200.csv; \
 	done
 
@@ -195,37 +196,37 @@ TRAIN_COMMON = --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s 
   --eps-decay-steps 400000 --eval-every 100000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625
 TRAIN_WALL_S ?= 1800
 train-none: deps world-release ## Train the no-defence D3QN policy (30 min, one core) into training/runs/none_d100_s$(SEED)
-	$(PY) -m training.train --defence none $(TRAIN_COMMON) --out training/runs/none_d100_s$(SEED)
+	$(PY) -m uavjam_rl.train --defence none $(TRAIN_COMMON) --out training/runs/none_d100_s$(SEED)
 
 train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W jammer at (0,0) in training; 30 min) into training/runs/vj_d100_s$(SEED)
-	$(PY) -m training.train --defence vj $(TRAIN_COMMON) --out training/runs/vj_d100_s$(SEED)
+	$(PY) -m uavjam_rl.train --defence vj $(TRAIN_COMMON) --out training/runs/vj_d100_s$(SEED)
 
 train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; 30 min) into training/runs/hst_d100_s$(SEED)
-	$(PY) -m training.train --defence hst $(TRAIN_COMMON) --out training/runs/hst_d100_s$(SEED)
+	$(PY) -m uavjam_rl.train --defence hst $(TRAIN_COMMON) --out training/runs/hst_d100_s$(SEED)
 
 # Paper Table V (issue 6): node power 10^-1.8 / 10^-1.6 W, no defence and HST, 20 min each.
 train-power: deps world-release ## Table V policies: no defence and HST for node power 10^-1.8 and 10^-1.6 W (P=p18|p16, DEF=none|hst; 20 min)
-	$(PY) -m training.train --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P).json \
+	$(PY) -m uavjam_rl.train --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P).json \
 	  $(subst --max-wall-s $(TRAIN_WALL_S),--max-wall-s 1200,$(TRAIN_COMMON)) --out training/runs/$(DEF)_$(P)_d100_s$(SEED)
 
 # Paper Fig. 9 counterpart (issue 6): DQN / DDQN / D3QN in the HST setting, the same 500k env-step budget.
 FIG9_STEPS ?= 500000
 train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3, HST setting, $(FIG9_STEPS) env steps
-	$(PY) -m training.train --defence hst --algo $(ALGO) --deadline 100 --seed $(SEED) --total-steps $(FIG9_STEPS) \
+	$(PY) -m uavjam_rl.train --defence hst --algo $(ALGO) --deadline 100 --seed $(SEED) --total-steps $(FIG9_STEPS) \
 	  --eps-decay-steps 400000 --eval-every 50000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625 \
 	  --out training/runs/fig9_$(ALGO)_s$(SEED)
 
-# Quantisation-aware distillation (training/qat.py): training/policies/<name>/teacher.pt (the trained float
+# Quantisation-aware distillation (training/uavjam_rl/qat.py): training/policies/<name>/teacher.pt (the trained float
 # policy, kept) -> policy.pt (the committed policy: int8-grid weights) + the "qat" section of provenance.json.
 QAT_POLICIES ?= none_d100 vj_d100 hst_d100 none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
 qat: deps world-release ## int8-grid student policy.pt of committed policy NAME from its teacher.pt (about 3 min)
 	@test -f "training/policies/$(NAME)/teacher.pt" || \
 	  { echo "make qat: no training/policies/$(NAME)/teacher.pt (NAME=<one of $(QAT_POLICIES)>)"; exit 2; }
-	$(PY) -m training.qat --teacher training/policies/$(NAME)/teacher.pt --out training/policies/$(NAME)/policy.pt --no-progress
+	$(PY) -m uavjam_rl.qat --teacher training/policies/$(NAME)/teacher.pt --out training/policies/$(NAME)/policy.pt --no-progress
 
 qat-all: deps world-release ## make qat for every committed policy, two at a time
 	@printf '%s\n' $(QAT_POLICIES) | xargs -P 2 -I{} sh -c \
-	  '$(PY) -m training.qat --teacher training/policies/{}/teacher.pt --out training/policies/{}/policy.pt \
+	  '$(PY) -m uavjam_rl.qat --teacher training/policies/{}/teacher.pt --out training/policies/{}/policy.pt \
 	   --no-progress > $(BUILD)/qat_{}.log 2>&1 && echo "qat {}: done" || { echo "qat {}: FAILED, see $(BUILD)/qat_{}.log"; exit 255; }'
 
 # Committed policy headers (Q16: int8 weights, int16 activations; nearest rounding on the stored grid of an
@@ -237,20 +238,20 @@ export: deps all world-release ## Regenerate every committed policy header, gold
 	@for n in $(EXPORT_POLICIES); do \
 	  g=""; [ $$n = none_d100 ] && g="--golden tests/data/golden_none_d100.h"; \
 	  echo "== export $$n"; \
-	  $(PY) -m training.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 $$g \
+	  $(PY) -m uavjam_rl.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 $$g \
 	    --agreement 100000 --agreement-json results/export/$$n.json || exit 1; done
 	@for n in $(AGREEMENT_POLICIES); do \
 	  echo "== export $$n (agreement only)"; \
-	  $(PY) -m training.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 \
+	  $(PY) -m uavjam_rl.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 \
 	    --out $(BUILD)/export/$$n.h --agreement 100000 --agreement-json results/export/$$n.json || exit 1; done
-	$(PY) -m training.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 \
+	$(PY) -m uavjam_rl.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 \
 	  --golden tests/data/golden_test_q8.h
 
 POLICY ?= training/policies/none_d100/policy.pt
 NAME ?= custom
 BITS ?= 16
 export-one: deps all world-release ## One header libuavjam/policies/$(NAME).h from POLICY (BITS=16|8)
-	$(PY) -m training.export --policy $(POLICY) --name $(NAME) --in-bits $(BITS) --agreement 100000 \
+	$(PY) -m uavjam_rl.export --policy $(POLICY) --name $(NAME) --in-bits $(BITS) --agreement 100000 \
 	  --agreement-json results/export/$(NAME).json
 
 ##@ Install

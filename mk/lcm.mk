@@ -15,9 +15,9 @@ LCM_C_SRCS := $(addprefix $(LCM_GEN_DIR)/c/,$(addsuffix .c,$(LCM_C_NAMES)))
 LCM_STAMP := $(LCM_GEN_DIR)/.gen-stamp
 # C99 for the code that uses the C API of LCM; generated code gets no -Werror (not ours).
 WARN_LCM_C := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -Wshadow
-INC_LCM := $(INC) -Ilibuavjam/policies -I$(LCM_GEN_DIR)/c -Ifirmware_sim/node
-NODE_CORE_SRCS := firmware_sim/node/node_core.c firmware_sim/node/wire.c
-NODE_HDRS := $(wildcard firmware_sim/node/*.h)
+INC_LCM := $(INC) -Ilibuavjam/policies -I$(LCM_GEN_DIR)/c -Ifirmware_sim/lcm -Ifirmware_sim/node
+NODE_CORE_SRCS := firmware_sim/node/node_core.c firmware_sim/lcm/wire.c
+NODE_HDRS := $(wildcard firmware_sim/node/*.h firmware_sim/lcm/*.h)
 LCM_URL_TEST ?= udpm://239.255.76.67:7667?ttl=0
 
 .PHONY: lcm-gen lcm-release lcm-asan spy spy-jar demo-lcm bench-lcm lcm-record lcm-test
@@ -38,7 +38,7 @@ $(BUILD)/$(1)/lcm/ujlcm_%.o: $(LCM_GEN_DIR)/c/ujlcm_%.c $(LCM_STAMP) | $(BUILD)/
 $(BUILD)/$(1)/lcm/node_%.o: firmware_sim/node/node_%.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
 	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) -c $$< -o $$@
 
-$(BUILD)/$(1)/lcm/wire.o: firmware_sim/node/wire.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
+$(BUILD)/$(1)/lcm/wire.o: firmware_sim/lcm/wire.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
 	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) -c $$< -o $$@
 
 $(BUILD)/$(1)/lcm/libujlcm.a: $(addprefix $(BUILD)/$(1)/lcm/,$(addsuffix .o,$(LCM_C_NAMES))) $(BUILD)/$(1)/lcm/node_core.o $(BUILD)/$(1)/lcm/wire.o
@@ -57,11 +57,11 @@ lcm-asan: $(BUILD)/asan/uj_node
 
 WORLD_OBJS_release = $(patsubst firmware_sim/world/%.cpp,$(BUILD)/release/world/%.o,$(WORLD_SRCS))
 $(BUILD)/release/uj_host: firmware_sim/host/host.cpp $(NODE_HDRS) $(WORLD_OBJS_release) $(BUILD)/release/lcm/libujlcm.a $(BUILD)/release/libujpolicies.a $(BUILD)/release/libuavjam.a
-	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_release) $(INC_WORLD) $(LCM_INC) -I$(LCM_GEN_DIR)/c -Ifirmware_sim/node $< \
+	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_release) $(INC_WORLD) $(LCM_INC) -I$(LCM_GEN_DIR)/c -Ifirmware_sim/lcm -Ifirmware_sim/node $< \
 	  $(filter %.o %.a,$^) $(LCM_LIBS) -o $@
 lcm-release: $(BUILD)/release/uj_host
 
-$(BUILD)/release/lcm_replay: tools/lcm_replay.c $(NODE_HDRS) $(BUILD)/release/lcm/libujlcm.a $(BUILD)/release/libujpolicies.a $(BUILD)/release/libuavjam.a
+$(BUILD)/release/lcm_replay: firmware_sim/node/replay.c $(NODE_HDRS) $(BUILD)/release/lcm/libujlcm.a $(BUILD)/release/libujpolicies.a $(BUILD)/release/libuavjam.a
 	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_release) $(LCM_INC) $(INC_LCM) $< $(filter %.a,$^) $(LCM_LIBS) -o $@
 lcm-release: $(BUILD)/release/lcm_replay
 
@@ -76,7 +76,7 @@ $(foreach v,release asan,$(eval $(call LCM_TEST_RULES,$(v))))
 lcm-test-build: $(BUILD)/release/uj_node $(BUILD)/release/uj_host $(BUILD)/release/lcm_replay $(BUILD)/asan/uj_node \
   $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core $(BUILD)/release/tests/lcm_net
 
-# The network suite as one TAP executable for tools/run_tests.sh, with this build's paths.
+# The network suite as one TAP executable for tools/build/run_tests.sh, with this build's paths.
 $(BUILD)/release/tests/lcm_net: tests/lcm/run_net.sh mk/lcm.mk | $(BUILD)/release/tests
 	printf '#!/bin/sh\nexec bash tests/lcm/run_net.sh "%s" "%s"\n' '$(BUILD)' '$(PY)' > $@ && chmod +x $@
 .PHONY: lcm-test-build
@@ -88,26 +88,26 @@ lcm-test: deps lcm-test-build ## LCM suites only: node logic (release, ASan) and
 	$(BUILD)/release/tests/lcm_net
 
 lcm-record: deps lcm-release ## Re-record the committed log tests/data/lcm_run.lcmlog (after a policy or library change)
-	bash tools/lcm_record.sh $(BUILD) tests/data/lcm_run.lcmlog --episodes 1 --first-episode 3 --jammer continuous --run-id 1
+	bash tools/lcm/record.sh $(BUILD) tests/data/lcm_run.lcmlog --episodes 1 --first-episode 3 --jammer continuous --run-id 1
 
 LCM_EPISODES ?= 20
 LCM_SEED ?= 1000
 LCM_JAMMER ?= none
 LCM_HOST_ARGS ?= --episodes $(LCM_EPISODES) --seed $(LCM_SEED) --jammer $(LCM_JAMMER)
 demo-lcm: deps lcm-release ## Node and host as two processes over LCM (loopback): SR/DR/TR/CR beside the in-process C path (LCM_EPISODES, LCM_SEED, LCM_JAMMER)
-	@bash tools/lcm_run.sh demo $(BUILD) $(LCM_HOST_ARGS)
+	@bash tools/lcm/run.sh demo $(BUILD) $(LCM_HOST_ARGS)
 
 bench-lcm: deps lcm-release ## Round trip host->node->host per step over udpm loopback (median, p99) and steps/s, beside the in-process C path
-	@bash tools/lcm_run.sh bench $(BUILD) --episodes 50 --seed $(LCM_SEED)
+	@bash tools/lcm/run.sh bench $(BUILD) --episodes 50 --seed $(LCM_SEED)
 
 spy-jar: lcm-gen ## Java LCM types for lcm-spy: build/lcm/ujlcm_types.jar
-	@bash tools/lcm_spy.sh jar $(BUILD)
+	@bash tools/lcm/spy.sh jar $(BUILD)
 
 spy: deps spy-jar ## Start lcm-spy with the project's types (LCM_URL=udpm://...; start node and host with the same URL)
-	@bash tools/lcm_spy.sh spy $(BUILD) $(LCM_URL)
+	@bash tools/lcm/spy.sh spy $(BUILD) $(LCM_URL)
 
 spy-screenshot: deps spy-jar lcm-release ## Headless lcm-spy screenshots (Xvfb) into firmware_sim/host/doc/
 	@command -v xvfb-run >/dev/null || { [ "$$(id -u)" = 0 ] && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb; }
 	@mkdir -p firmware_sim/host/doc
-	UJ_SPY_CLICK_X=700 UJ_SPY_CLICK_Y=500 bash tools/lcm_spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_channels.png
-	bash tools/lcm_spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_radio.png
+	UJ_SPY_CLICK_X=700 UJ_SPY_CLICK_Y=500 bash tools/lcm/spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_channels.png
+	bash tools/lcm/spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_radio.png

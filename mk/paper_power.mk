@@ -11,4 +11,4 @@
 .PHONY: paper-power
 
 paper-power: deps all world-release ## Paper Table V, radii and Fig. 9 (DQN/DDQN/D3QN) from committed policies and logs (PARTS=table5,radii,fig9 EPISODES=5000)
-	$(PY) -m tools.paper_power --episodes $(or $(EPISODES),5000) $(if $(PARTS),--parts $(PARTS))
+	$(PY) -m tools.paper.power --episodes $(or $(EPISODES),5000) $(if $(PARTS),--parts $(PARTS))

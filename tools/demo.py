@@ -17,12 +17,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, Sequence
 
-from tools.draw_episode import draw, episode_title, run_episode
-from tools.pilot_eval import evaluate, onboard_policy
-from tools.region_map import load_scenario
-from tools.uavjam_ctypes import load
-from training.metrics import summarize
-from training.world import DEFAULT_SCENARIO, JammerKind, WorldConfig, policy_info, policy_names
+from tools.paper.draw_episode import draw, episode_title, run_episode
+from uavjam_rl.rollout import evaluate, onboard_policy
+from tools.paper.region_map import load_scenario
+from uavjam_rl.libuavjam import load
+from uavjam_rl.metrics import summarize
+from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, WorldConfig, policy_info, policy_names
 
 POLICIES = [("none_d100", "no defence"), ("hst_d100", "HST defence")]
 CASES = [("no jammer", JammerKind.NONE, (0.0, 0.0)), ("jammer (0, 0)", JammerKind.CONTINUOUS, (0.0, 0.0))]

@@ -144,7 +144,7 @@ uj_config_t make_config(const Options& o) {
   return c;
 }
 
-// Outcomes and the metrics of training/metrics.py (SR, DR over SR episodes, TR, CR, NR).
+// Outcomes and the metrics of training/uavjam_rl/metrics.py (SR, DR over SR episodes, TR, CR, NR).
 struct Tally {
   std::vector<uj_info_t> eps;
   int64_t timeouts = 0, mismatch = 0;

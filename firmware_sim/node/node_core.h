@@ -3,7 +3,7 @@
  * @brief The onboard node's logic, without I/O: LCM bytes in, commands and status out.
  *
  * The node process (node_main.c) feeds it what it receives, with the reception
- * time; the replay tool (tools/lcm_replay.c) feeds it a log's events with the
+ * time; the replay tool (firmware_sim/node/replay.c) feeds it a log's events with the
  * log's timestamps. Both therefore take the same decisions on the same input.
  * Every faulty input has one defined outcome and one counter (firmware_sim/README.md):
  * nothing is ever stepped twice, out of order, or for another episode.

@@ -4,7 +4,7 @@
  *
  * Not part of libuavjam itself (the library never holds weights): the build
  * generates build/<variant>/policies/registry.c from the headers in this folder
- * (tools/gen_registry.sh) and archives it as build/<variant>/libujpolicies.a.
+ * (tools/build/gen_registry.sh) and archives it as build/<variant>/libujpolicies.a.
  * The world simulator, the onboard LCM node and the tools use it to pick a
  * policy at run time; an autopilot includes the one header it flies instead.
  * A policy header `<name>.h` defines `uavjam_policy_<name>`.

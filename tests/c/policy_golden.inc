@@ -2,7 +2,7 @@
  * CMocka tests of the integer forward pass (policy.h, kinds UAVJAM_MODEL_Q8 and
  * UAVJAM_MODEL_Q16) against a generated model and its golden vectors. Included by
  * test_policy_q8.c and test_policy_q16.c, which define:
- *   M0       the model (from a header in libuavjam/policies/, training/export.py)
+ *   M0       the model (from a header in libuavjam/policies/, training/uavjam_rl/export.py)
  *   M0_KIND  its kind; QA its largest activation (127 or 32767)
  * and include the golden vectors (tests/data/golden_<name>.h: inputs and every
  * layer's integer outputs from the Python reference int_forward, and the float

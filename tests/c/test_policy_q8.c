@@ -1,8 +1,8 @@
-/* Golden-vector tests of the Q8 integer path on libuavjam/policies/test_q8.h
+/* Golden-vector tests of the Q8 integer path on tests/data/test_q8.h
  * (generated with tests/data/golden_test_q8.h by `make export`; see policy_golden.inc). */
 #include "test_util.h"
 
-#include "../../libuavjam/policies/test_q8.h"
+#include "../data/test_q8.h"
 #include "../data/golden_test_q8.h"
 
 #define M0 uavjam_policy_test_q8

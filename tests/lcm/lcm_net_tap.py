@@ -6,7 +6,7 @@ Node and host run as separate processes over udpm on loopback (ttl=0):
      uavjam_step (--check), node counters clean; the run's log replays bit-identical.
   2. the committed log (tests/data/lcm_run.lcmlog) replays bit-identical; a tampered copy
      reports its first difference.
-  3. faulty messages (tools/lcm_testpub.py) to the ASan/UBSan node: it keeps running, answers
+  3. faulty messages (tools/lcm/testpub.py) to the ASan/UBSan node: it keeps running, answers
      the valid pairs and counts every fault as firmware_sim/README.md says.
   4. host killed mid-episode: the node waits without spinning (CPU time over 1 s ~ 0), and a
      restarted host completes its episodes with the same outcomes as the C path.
@@ -24,8 +24,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-import lcm_testpub  # noqa: E402
+sys.path.insert(0, ROOT)
+from tools.lcm import testpub as lcm_testpub  # noqa: E402
 
 BUILD, URL = sys.argv[1], sys.argv[2]
 POLICY = os.environ.get("UJ_LCM_POLICY", "none_d100")

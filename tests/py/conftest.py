@@ -11,7 +11,7 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 if str(REPO_ROOT) not in sys.path:
     sys.path.insert(0, str(REPO_ROOT))
 
-from tools.uavjam_ctypes import UavJam, load  # noqa: E402
+from uavjam_rl.libuavjam import UavJam, load  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 import pytest
 
-from tools.uavjam_ctypes import LibraryNotFoundError, UavJam, load
+from uavjam_rl.libuavjam import LibraryNotFoundError, UavJam, load
 
 F = npt.NDArray[np.float64]
 N = 4000

@@ -1,4 +1,4 @@
-"""The world binding (training.world), the Gymnasium envs (training.env) and metrics."""
+"""The world binding (uavjam_rl.world), the Gymnasium envs (uavjam_rl.env) and metrics."""
 from __future__ import annotations
 
 import json
@@ -12,11 +12,11 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 from gymnasium.vector import AutoresetMode
 
-from training.env import UavJamEnv, UavJamVectorEnv
-from training.metrics import mean_ci, summarize, wilson
-from training.world import (DEFAULT_SCENARIO, INFO_DTYPE, JammerKind, Layout, World, WorldConfig,
+from uavjam_rl.env import UavJamEnv, UavJamVectorEnv
+from uavjam_rl.metrics import mean_ci, summarize, wilson
+from uavjam_rl.world import (DEFAULT_SCENARIO, INFO_DTYPE, JammerKind, Layout, World, WorldConfig,
                             WorldError, load_library)
-from tools.pilot_eval import evaluate
+from uavjam_rl.rollout import evaluate
 
 SEED = 20240
 

@@ -1,4 +1,4 @@
-"""training.export: the integer helpers (Q31 multiplier, rounding on the magnitude, input
+"""uavjam_rl.export: the integer helpers (Q31 multiplier, rounding on the magnitude, input
 quantisation) and the Python integer reference on a small random network."""
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import torch
 
-from training.d3qn import QNetwork
-from training.export import fold, float_forward, int_forward, quant_mult, quantise, quantise_input, requant
+from uavjam_rl.d3qn import QNetwork
+from uavjam_rl.export import fold, float_forward, int_forward, quant_mult, quantise, quantise_input, requant
 
 
 def test_quant_mult_range_and_value() -> None:

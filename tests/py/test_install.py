@@ -21,7 +21,7 @@ def test_install_and_link_with_pkg_config(tmp_path: Path) -> None:
     exe = tmp_path / "autopilot"
     # link the static library explicitly so the test does not depend on the loader path
     flags = [f for f in flags if f != "-luavjam"] + [str(prefix / "lib/libuavjam.a")]
-    subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", str(ROOT / "tools/example_autopilot.c"),
+    subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", str(ROOT / "tools/examples/autopilot.c"),
                     *flags, "-o", str(exe)], check=True)
     out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.splitlines()
     assert len(out) == 5

@@ -1,6 +1,6 @@
-"""The numpy baseline of `make bench` (tools/numpy_world.py) computes the C world's physics.
+"""The numpy baseline of `make bench` (tools/bench/numpy_baseline.py) computes the C world's physics.
 
-Where the comparison is well defined it is made against the C world (training.world)
+Where the comparison is well defined it is made against the C world (uavjam_rl.world)
 or libuavjam: the same episodes bit for bit (same counter-based RNG), the channel
 functions, and, from the same state, the observation and a step's data amount,
 ledger and reward; ORCA against the RVO2 oracle data and the world's other UAVs.
@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tools.numpy_world import OBS_SIZE, NumpyWorld, Scenario, orca_velocities, rate_eff, rx_power_w
-from training.world import DEFAULT_SCENARIO, World, WorldConfig
+from tools.bench.numpy_baseline import OBS_SIZE, NumpyWorld, Scenario, orca_velocities, rate_eff, rx_power_w
+from uavjam_rl.world import DEFAULT_SCENARIO, World, WorldConfig
 
 SEED = 20240
 ORCA_DATA = Path(__file__).resolve().parents[1] / "data" / "orca"

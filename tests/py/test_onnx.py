@@ -1,4 +1,4 @@
-"""training.onnx_export: the committed policy exported to ONNX decides like PyTorch under
+"""uavjam_rl.onnx_export: the committed policy exported to ONNX decides like PyTorch under
 onnxruntime (issue 7 tolerances), carries its provenance, and a tampered file is caught."""
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import onnx
 import pytest
 from onnx import numpy_helper
 
-from training import provenance as prov
-from training.onnx_export import OUTPUTS, check_onnx, check_states, export_policy, metadata, ort_session
+from uavjam_rl import provenance as prov
+from uavjam_rl.onnx_export import OUTPUTS, check_onnx, check_states, export_policy, metadata, ort_session
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 POLICY = REPO_ROOT / "training" / "policies" / "none_d100" / "policy.pt"
@@ -50,7 +50,7 @@ def test_dynamic_batch_and_outputs(exported: Path, states: npt.NDArray[np.float3
 
 def test_provenance_metadata(exported: Path) -> None:
     md = metadata(exported)
-    assert md["generator"] == "training/onnx_export.py"
+    assert md["generator"] == "training/uavjam_rl/onnx_export.py"
     assert md["source_policy"] == "training/policies/none_d100/policy.pt"
     assert md["source_policy_sha256"] == prov.sha256_file(POLICY)
     assert md["layout_name"] == "base" and md["layout_hash"] == prov.layout_record("base")["hash"]
@@ -90,7 +90,7 @@ def test_folded_export_matches_and_has_no_batchnorm(states: npt.NDArray[np.float
 
 
 def test_bench_helpers_identity_model_and_c_table(states: npt.NDArray[np.float32]) -> None:
-    from tools.bench_policy import ROWS, identity_model, parse_profile, table
+    from tools.bench.policy import ROWS, identity_model, parse_profile, table
     sess = ort_session(identity_model(149, 37).SerializeToString())
     q, v = sess.run(None, {"obs": states[:3]})
     assert np.array_equal(q, states[:3, :37]) and np.array_equal(v, states[:3, 0])

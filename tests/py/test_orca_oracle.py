@@ -9,7 +9,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_oracle_files_regenerate_identically() -> None:
-    out = subprocess.run([sys.executable, str(ROOT / "tools/gen_orca_oracle.py"), "--check"], cwd=ROOT,
+    out = subprocess.run([sys.executable, str(ROOT / "tools/build/gen_orca_oracle.py"), "--check"], cwd=ROOT,
                          capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "identical" in out.stdout

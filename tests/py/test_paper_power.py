@@ -1,4 +1,4 @@
-"""tools.paper_power on tiny inputs: Table V rows on 20 episodes, radii, Fig. 9 from synthetic logs, report markers."""
+"""tools.paper.power on tiny inputs: Table V rows on 20 episodes, radii, Fig. 9 from synthetic logs, report markers."""
 from __future__ import annotations
 
 import csv
@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from tools import paper_ground as pg
-from tools import paper_power as pp
+from tools.paper import ground as pg
+from tools.paper import power as pp
 
 POLICIES = Path(__file__).resolve().parents[2] / "training" / "policies"
 

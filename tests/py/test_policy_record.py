@@ -13,8 +13,8 @@ from typing import Any
 
 import pytest
 
-from training.evaluate import PER_EPISODE_FIELDS, load_policy, per_episode_rows, run_episodes
-from training.world import JammerKind, WorldConfig
+from uavjam_rl.evaluate import PER_EPISODE_FIELDS, load_policy, per_episode_rows, run_episodes
+from uavjam_rl.world import JammerKind, WorldConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 POLICIES = ("none", "vj", "hst")
@@ -75,10 +75,10 @@ def test_committed_policy_reproduces_record(name: str, case: str) -> None:
 
 
 def test_paper_ground_smoke(tmp_path: Path) -> None:
-    """tools.paper_ground on a few episodes of two tables (CI never runs the 5000-episode tables)."""
+    """tools.paper.ground on a few episodes of two tables (CI never runs the 5000-episode tables)."""
     import json
 
-    from tools import paper_ground
+    from tools.paper import ground as paper_ground
 
     assert paper_ground.main(["--tables", "3,6", "--episodes", "12", "--no-figures", "--out", str(tmp_path)]) == 0
     rec = json.loads((tmp_path / "ground" / "table3.json").read_text())

@@ -1,4 +1,4 @@
-"""training.qat: the int8-grid student, its hand-over to training.export, and the committed policies."""
+"""uavjam_rl.qat: the int8-grid student, its hand-over to uavjam_rl.export, and the committed policies."""
 from __future__ import annotations
 
 import json
@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import torch
 
-from training import export as E
-from training import provenance as prov
-from training import qat as Q
-from training.d3qn import QNetwork
-from training.evaluate import load_policy
-from training.world import REPO_ROOT
+from uavjam_rl import export as E
+from uavjam_rl import provenance as prov
+from uavjam_rl import qat as Q
+from uavjam_rl.d3qn import QNetwork
+from uavjam_rl.evaluate import load_policy
+from uavjam_rl.world import REPO_ROOT
 
 POLICIES = REPO_ROOT / "training" / "policies"
 COMMITTED = sorted(p.parent.name for p in POLICIES.glob("*/teacher.pt"))

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tools import region_map as rm
-from tools.uavjam_ctypes import UavJam
+from tools.paper import region_map as rm
+from uavjam_rl.libuavjam import UavJam
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

@@ -10,9 +10,9 @@ import pytest
 import torch
 from torch import nn
 
-from training import evaluate as ev
-from training import train as tr
-from training.d3qn import Agent, AgentConfig, QNetwork, ReplayBuffer, greedy_actions, td_target
+from uavjam_rl import evaluate as ev
+from uavjam_rl import train as tr
+from uavjam_rl.d3qn import Agent, AgentConfig, QNetwork, ReplayBuffer, greedy_actions, td_target
 
 OBS, NA = 149, 37
 
@@ -157,7 +157,7 @@ def test_evaluation_is_deterministic(smoke_run: Path, tmp_path: Path) -> None:
 
 
 def test_evaluate_pilot_matches_pilot_eval(tmp_path: Path) -> None:
-    from tools import pilot_eval
+    from uavjam_rl import rollout as pilot_eval
     assert ev.main(["--pilot", "--episodes", "64", "--seed", "1000", "--jammer", "continuous",
                     "--json", str(tmp_path / "a.json"), "--no-progress"]) == 0
     assert pilot_eval.main(["--episodes", "64", "--seed", "1000", "--jammer", "continuous",
@@ -173,7 +173,7 @@ def test_evaluate_refuses_training_seeds() -> None:
 
 
 def test_n_step_collector_matches_a_direct_computation() -> None:
-    from training.d3qn import NStepCollector
+    from uavjam_rl.d3qn import NStepCollector
     n, gamma, E, T = 3, 0.5, 3, 12
     g = np.random.default_rng(3)
     rew = g.normal(size=(T, E))

@@ -1,0 +1,179 @@
+"""Draw one episode of the world: area, no-fly zones, nodes and their reliable discs, paths.
+
+Usage: python -m tools.paper.draw_episode --seed 0 --episode 0 [--jammer continuous --jammer-pos 0 0]
+       [--pilot scripted] [--out results/episode.png]
+
+The episode is flown by the world's scripted pilot, or by any
+policy(obs, world) -> actions given to `run_episode` from Python. Positions
+come from uj_world_positions after every step. A node's reliable-transmission
+disc (yellow) is where a UAV at the scenario altitude would see SINR >= the
+threshold in force, with noise plus the jammer's interference evaluated over
+the node (a periodic jammer drawn as on), from libuavjam's channel model
+(uavjam_rl.libuavjam, uavjam_reliable_radius_m); a node without a disc cannot
+be served even from overhead.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from pathlib import Path
+from typing import Any, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import numpy.typing as npt  # noqa: E402
+from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+from uavjam_rl.rollout import Policy, add_world_args, config_from_args, scripted_pilot  # noqa: E402
+from tools.paper.region_map import Rect, Scenario, load_scenario  # noqa: E402
+from uavjam_rl.libuavjam import UavJam, load  # noqa: E402
+from uavjam_rl.env import outcome_arrays  # noqa: E402
+from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, NodeLayout, World, WorldConfig  # noqa: E402
+
+F32 = npt.NDArray[np.float32]
+
+
+@dataclasses.dataclass
+class Trajectory:
+    """One recorded episode: positions at t = 0, 1, ..., T (steps + 1 rows)."""
+
+    uav: F32          # (T + 1, 2)
+    other: F32        # (T + 1, n_other, 2)
+    jammer: F32       # (T + 1, 2)
+    nodes: NodeLayout  # layout at the start (remaining = initial data)
+    remaining_end: F32
+    outcome: dict[str, Any]
+
+
+def run_episode(seed: int, episode: int, config: WorldConfig, scenario: str | Path = DEFAULT_SCENARIO,
+                lib: str | Path | None = None, policy: Policy = scripted_pilot,
+                onboard: str | None = None) -> Trajectory:
+    """Fly episode `episode` of `seed` with `policy`, recording positions each step.
+
+    onboard: a committed policy header's name: libuavjam decides (policy = uavjam_rl.rollout.onboard_policy)."""
+    with World(1, config, scenario, lib, onboard=onboard) as world:
+        obs = world.reset(seed, episode)
+        layout = world.nodes(0)
+        uav, other, jam = [], [], []
+
+        def record() -> None:
+            pos = world.positions()
+            uav.append(pos.uav[0].copy())
+            other.append(pos.other[0].copy())
+            jam.append(pos.jammer[0].copy())
+
+        record()
+        while True:
+            obs, _, _, _, info = world.step(np.asarray(policy(obs, world)).reshape(1))
+            record()
+            if info["done"][0]:
+                break
+        outcome = {k: v[0].item() for k, v in outcome_arrays(info).items()}
+        end = world.nodes(0).remaining
+    return Trajectory(np.array(uav), np.array(other), np.array(jam), layout, end, outcome)
+
+
+def reliable_radii(ch: UavJam, scn: Scenario, config: WorldConfig, nodes_xy: F32) -> list[float]:
+    """Reliable-transmission radius per node (-1: not even overhead), from libuavjam."""
+    radii = []
+    for p in nodes_xy:
+        in_w = scn.noise_w
+        if config.jammer is not JammerKind.NONE:
+            h_jam = config.jammer_altitude_m if config.jammer is JammerKind.UAV else 0.0
+            d = float(np.hypot(*(p - np.asarray(config.jammer_pos))))
+            in_w += ch.jammer_interference_w(config.jammer_power_w, scn.alpha, d, scn.uav_altitude_m, h_jam)
+        if config.vj_enabled and not config.vj_random_pos:
+            d = float(np.hypot(*(p - np.asarray(config.vj_pos))))
+            in_w += ch.jammer_interference_w(config.vj_power_w, scn.alpha, d, scn.uav_altitude_m, 0.0)
+        radii.append(ch.reliable_radius_m(scn.node_power_w, scn.alpha, scn.uav_altitude_m,
+                                          config.sinr_threshold, in_w))
+    return radii
+
+
+def _rect(r: Rect, **kw: Any) -> Rectangle:
+    return Rectangle(r.lo, r.hi[0] - r.lo[0], r.hi[1] - r.lo[1], **kw)
+
+
+def draw(path: Path, traj: Trajectory, scn: Scenario, config: WorldConfig, ch: UavJam,
+         title: str = "") -> None:
+    fig, ax = plt.subplots(figsize=(7, 7))
+    ax.add_patch(_rect(scn.area, fill=False, ec="k", lw=1.0))
+    for i, z in enumerate(scn.no_fly_zones):
+        ax.add_patch(_rect(z, fc="0.6", ec="0.4", alpha=0.8, label="no-fly zone" if i == 0 else None))
+    ax.add_patch(_rect(scn.start_area, fc="tab:blue", alpha=0.2, label="start area"))
+    ax.add_patch(_rect(scn.goal_area, fc="tab:green", alpha=0.25, label="goal area"))
+    xy = traj.nodes.xy
+    for i, (p, r) in enumerate(zip(xy, reliable_radii(ch, scn, config, xy))):
+        if r > 0:
+            ax.add_patch(Circle(tuple(p), r, fc="gold", ec="goldenrod", alpha=0.35, lw=0.8,
+                                label="reliable transmission" if i == 0 else None))
+        done = traj.nodes.remaining[i] - traj.remaining_end[i]
+        ax.annotate(f"{done:.1f}/{traj.nodes.remaining[i]:.0f}", p, xytext=(4, -10),
+                    textcoords="offset points", fontsize=7, color="navy")
+    ax.plot(xy[:, 0], xy[:, 1], "^", color="tab:blue", ms=8, ls="none", label="node (collected/data)")
+    for k in range(traj.other.shape[1]):
+        o = traj.other[:, k]
+        ax.plot(o[:, 0], o[:, 1], ":", color="tab:red", lw=1.2, label="other UAVs" if k == 0 else None)
+        ax.plot(*o[0], "o", color="tab:red", ms=3)
+    u = traj.uav
+    ax.plot(u[:, 0], u[:, 1], ":", color="k", lw=1.6, label="typical UAV")
+    ax.plot(*u[0], "ko", ms=4)
+    ax.plot(*u[-1], "kx", ms=7, mew=1.5, label="typical UAV at the end")
+    ax.plot(*traj.nodes.goal, "*", color="tab:green", ms=12, mec="k", label="goal")
+    if config.jammer is not JammerKind.NONE:
+        j = traj.jammer
+        if config.jammer is JammerKind.UAV:
+            ax.plot(j[:, 0], j[:, 1], "-", color="tab:red", lw=0.8)
+        ax.plot(*j[-1], "^", color="red", ms=12, mec="k", label=f"{config.jammer.value} jammer")
+    ax.set_xlim(scn.area.lo[0] - 2, scn.area.hi[0] + 2)
+    ax.set_ylim(scn.area.lo[1] - 2, scn.area.hi[1] + 2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+
+
+def episode_title(seed: int, episode: int, who: str, config: WorldConfig, traj: Trajectory) -> str:
+    o = traj.outcome
+    return (f"seed {seed}, episode {episode}, {who}, jammer {config.jammer.value}:\n"
+            f"{'arrived' if o['arrived'] else 'did not arrive'} at {o['t_s']:.0f} s "
+            f"({'on time' if o['on_time'] else 'late'}), data {o['collected']:.1f}/{o['total']:.0f}, "
+            f"{o['n_collisions']} collision steps, {o['n_nfz']} NFZ steps, return {o['return']:.1f}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m tools.paper.draw_episode", description=__doc__.splitlines()[0])
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--episode", type=int, default=0)
+    p.add_argument("--pilot", choices=["scripted"], default="scripted")
+    p.add_argument("--policy", type=Path, default=None, help="a trained policy.pt (greedy); overrides --pilot")
+    p.add_argument("--channel-lib", type=Path, default=None, help="libuavjam.so (channel model)")
+    p.add_argument("--out", type=Path, default=Path("results/episode.png"))
+    add_world_args(p)
+    args = p.parse_args(argv)
+    config = config_from_args(args)
+    scn = load_scenario(args.scenario)
+    ch = load(args.channel_lib)
+    policy: Policy = scripted_pilot
+    who = f"{args.pilot} pilot"
+    if args.policy is not None:
+        from uavjam_rl.evaluate import load_policy, network_policy  # torch only when needed
+        policy = network_policy(load_policy(args.policy)[0])
+        who = f"policy {args.policy.parent.name}"
+    traj = run_episode(args.seed, args.episode, config, args.scenario, args.lib, policy=policy)
+    title = episode_title(args.seed, args.episode, who, config, traj)
+    draw(args.out, traj, scn, config, ch, title)
+    print(title.replace("\n", " "))
+    print(args.out.resolve())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

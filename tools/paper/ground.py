@@ -1,0 +1,1003 @@
+"""Paper Tables II, III, IV and VI (ground jamming and its defences) from committed policies.
+
+Usage: python -m tools.paper.ground [--tables 2,3,4,6,gen,nodes] [--episodes 5000] [--seed 1000]
+       [--gen-episodes 1000] [--no-figures] [--report-only] [--out results] [--policy-dir DIR]
+
+`make paper-ground` runs everything with 5000 episodes. Each table is evaluated on the same
+episodes (0..N-1 of world seed 1000, disjoint from the training seeds >= 1,000,000) and written
+to results/ground/table<key>.json with every figure and its provenance; the report
+(results/ground_jamming.md) is then rebuilt from whatever table JSON files are present, so each
+part can be re-run alone (`--tables 3`) and every number in the markdown comes from a JSON record.
+
+  2    no-defence policy and the scripted pilot: no jammer, continuous 1e-3/3 W jammer at the
+       paper's five positions (paper Table II)
+  3    VJ policy (virtual jammer at (0,0) in training only) on the same rows (paper Table III)
+  4    HST policy (threshold 3.9 in training, tested at 3.5) on the same rows (paper Table IV)
+  6    periodic jammer at (0,0), 1e-3/2 W on 40 s and 1e-3/2.5 W on 50 s per minute (phase from
+       the episode seed), against the no-defence, VJ and HST policies (paper Table VI), and the
+       scripted pilot for reference
+  gen  every policy under a continuous jammer at 8 positions that are not the paper's, drawn
+       once uniformly in [-30, 30]^2 from a fixed seed (a defence must not be tuned to the
+       table's positions), with fewer episodes (--gen-episodes)
+  nodes  per-node outcomes (closest approach of the UAV, data left) binned by the node's distance
+       from (0, 0), for every policy with no jammer, the continuous and a periodic jammer at (0, 0)
+       (--gen-episodes episodes)
+
+The report adds: the paper's numbers beside ours, a mechanical sentence on agreement per
+table, the failure causes of every row (collision / late arrival / no arrival / incomplete
+data), the quality bar of issue 5 (pass/fail per item with the numbers), reliable-transmission
+radii from libuavjam's channel model, and a hand-written discussion from
+results/ground_jamming.notes.md (text before the first `<!-- notes: KEY -->` marker follows
+Table II; a section after `<!-- notes: 3 -->` follows Table III, and so on for 4, 6, gen,
+quality, nodes, channel, figures). Figures: paper Fig. 3 a-d (results/fig3{a,b,c,d}_*.png) and Fig. 4
+(results/fig4_periodic.png).
+
+Extending: a table is a list of jammer rows x a list of sources (who plays: a policy through an
+engine, or the scripted pilot) x a list of metric columns (COLUMNS). An engine is one entry in
+ENGINES: "c" (libuavjam's uavjam_step with the committed header libuavjam/policies/<policy>_d100.h,
+as uavjam_rl.evaluate --engine c) is there already, so a C line in a table is one more source, e.g.
+Source("none_c", "D3QN, no defence, C fixed point", "none", "c") in `tables()`. Headers exist
+only for the policies exported with `make export` (none_d100 so far).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import re
+import sys
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from uavjam_rl import provenance as prov
+from uavjam_rl.env import outcome_arrays
+from uavjam_rl.metrics import data_ratio, summarize
+from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, WorldConfig, load_library
+
+REPO = Path(__file__).resolve().parents[2]
+POLICY_DIR = REPO / "training/policies"
+POSITIONS: list[tuple[float, float]] = [(0.0, 0.0), (20.0, 20.0), (-20.0, 30.0), (-20.0, -10.0), (10.0, -10.0)]
+GEN_SEED = 5          # numpy default_rng seed of the generalisation positions (issue 5)
+GEN_COUNT = 8
+GEN_BOX = (-30.0, 30.0)
+ALL_TABLES = ("2", "3", "4", "6", "c", "gen", "nodes")
+ROMAN = {"2": "II", "3": "III", "4": "IV", "6": "VI"}
+
+Record = dict[str, Any]
+
+# ---------------------------------------------------------------- paper numbers
+# Paper values per metric (percent; reward as printed); missing metrics are absent.
+PaperRow = Mapping[str, float]
+
+
+def _p(sr: float, dr: float, tr: float, cr: float | None, reward: float) -> dict[str, float]:
+    out = {"sr": sr, "dr": dr, "tr": tr, "reward": reward}
+    if cr is not None:
+        out["cr"] = cr
+    return out
+
+
+PAPER_NOJAM = _p(99.4, 100.0, 100.0, 0.6, 81.9)
+PAPER: dict[str, dict[str, dict[str, float]]] = {
+    # Table II: no defence, continuous 1e-3/3 W jammer
+    "2": {"no jammer": PAPER_NOJAM,
+          "(0, 0)": _p(84.8, 98.1, 85.3, 0.5, 18.66), "(20, 20)": _p(95.1, 98.7, 96.0, 0.9, 41.89),
+          "(-20, 30)": _p(97.2, 99.2, 97.7, 0.5, 53.44), "(-20, -10)": _p(90.8, 99.8, 91.2, 0.4, 7.61),
+          "(10, -10)": _p(87.2, 96.1, 87.8, 0.6, 24.83)},
+    # Table III: VJ defence (the paper's no-jammer row repeats Table II's)
+    "3": {"no jammer": PAPER_NOJAM,
+          "(0, 0)": _p(98.8, 99.8, 99.0, 0.3, 68.69), "(20, 20)": _p(98.6, 99.9, 98.8, 0.1, 58.58),
+          "(-20, 30)": _p(99.1, 100.0, 99.6, 0.5, 73.84), "(-20, -10)": _p(98.7, 99.8, 99.1, 0.4, 66.8),
+          "(10, -10)": _p(98.8, 99.9, 99.3, 0.5, 66.18)},
+    # Table IV: HST defence (the paper's no-jammer row repeats Table II's)
+    "4": {"no jammer": PAPER_NOJAM,
+          "(0, 0)": _p(97.7, 100.0, 99.5, 0.8, 67.46), "(20, 20)": _p(98.2, 99.8, 98.5, 0.3, 49.49),
+          "(-20, 30)": _p(98.8, 99.9, 99.3, 0.4, 65.0), "(-20, -10)": _p(98.8, 99.9, 99.1, 0.3, 64.83),
+          "(10, -10)": _p(98.8, 99.9, 99.3, 0.4, 61.34)},
+}
+# Table VI: no CR column (the paper says CR < 0.6%); its "Defense" rows do not say which
+# defence, so they are shown beside both the VJ and the HST policy.
+PAPER6_ATTACK = {"no jammer": _p(99.4, 100.0, 100.0, None, 81.904),
+                 "periodic 1e-3/2 W, 40 s/min": _p(99.1, 99.3, 99.5, None, 72.355),
+                 "periodic 1e-3/2.5 W, 50 s/min": _p(96.9, 99.3, 97.3, None, 50.257)}
+PAPER6_DEFENCE = {"periodic 1e-3/2 W, 40 s/min": _p(99.6, 100.0, 99.9, None, 74.269),
+                  "periodic 1e-3/2.5 W, 50 s/min": _p(99.1, 100.0, 99.8, None, 63.151)}
+
+
+# ---------------------------------------------------------------- specs
+@dataclass(frozen=True)
+class Source:
+    """Who plays a row: `policy` (a committed policy name) through `engine`, or the scripted pilot."""
+
+    key: str
+    label: str
+    policy: str | None = None       # none | vj | hst (training/policies/<name>_d100/policy.pt)
+    engine: str = "torch"
+
+
+@dataclass(frozen=True)
+class Row:
+    label: str
+    config: WorldConfig
+
+
+@dataclass(frozen=True)
+class Column:
+    header: str
+    key: str                        # metric key in Metrics.as_dict()
+    percent: bool
+
+
+COLUMNS: list[Column] = [Column("SR %", "sr", True), Column("DR %", "dr", True), Column("TR %", "tr", True),
+                         Column("CR %", "cr", True), Column("NR %", "nr", True), Column("reward", "reward", False)]
+
+
+@dataclass(frozen=True)
+class Table:
+    key: str
+    title: str
+    rows: list[Row]
+    sources: list[Source]
+    episodes: int
+    what: str                       # one sentence on what is evaluated
+
+
+SOURCES = {
+    "none": Source("none", "D3QN, no defence", "none"),
+    "vj": Source("vj", "D3QN, VJ defence", "vj"),
+    "hst": Source("hst", "D3QN, HST defence", "hst"),
+    "pilot": Source("pilot", "scripted pilot", None, "pilot"),
+    # the same policies flown by libuavjam itself (uavjam_step, committed Q16 header): the flight path
+    "none_c": Source("none_c", "no defence, C fixed point", "none", "c"),
+    "vj_c": Source("vj_c", "VJ defence, C fixed point", "vj", "c"),
+    "hst_c": Source("hst_c", "HST defence, C fixed point", "hst", "c"),
+}
+
+
+def policy_path(name: str) -> Path:
+    return POLICY_DIR / f"{name}_d100" / "policy.pt"
+
+
+def base_config() -> WorldConfig:
+    """The test world: deadline 100 s, the scenario's threshold (3.5), no virtual jammer."""
+    cfg = WorldConfig.from_scenario(DEFAULT_SCENARIO, deadline_s=100.0, vj_enabled=False)
+    scn = json.loads(Path(DEFAULT_SCENARIO).read_text())
+    if abs(cfg.sinr_threshold - float(scn["channel"]["sinr_threshold"])) > 1e-6:
+        raise RuntimeError(f"test threshold {cfg.sinr_threshold} is not the scenario's")
+    return cfg
+
+
+def continuous_rows(base: WorldConfig, positions: Sequence[tuple[float, float]], nojam: bool = True) -> list[Row]:
+    out = [Row("no jammer", replace(base, jammer=JammerKind.NONE))] if nojam else []
+    for x, y in positions:
+        out.append(Row(f"({x:g}, {y:g})", replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=(x, y))))
+    return out
+
+
+def periodic_label(power_w: float, on_s: float) -> str:
+    return f"periodic 1e-3/{1e-3 / power_w:.2g} W, {on_s:g} s/min"
+
+
+def periodic_rows(base: WorldConfig) -> list[Row]:
+    scn = json.loads(Path(DEFAULT_SCENARIO).read_text())
+    per = sorted(scn["jammers"]["periodic"], key=lambda p: p["power_w"], reverse=True)  # 1e-3/2 first, as the paper
+    out = [Row("no jammer", replace(base, jammer=JammerKind.NONE))]
+    for p in per:
+        out.append(Row(periodic_label(p["power_w"], p["on_s_per_min"]),
+                       replace(base, jammer=JammerKind.PERIODIC, jammer_pos=(0.0, 0.0),
+                               jammer_power_w=float(p["power_w"]), jammer_on_s=float(p["on_s_per_min"]))))
+    return out
+
+
+def gen_positions() -> list[tuple[float, float]]:
+    rng = np.random.default_rng(GEN_SEED)
+    xy = rng.uniform(GEN_BOX[0], GEN_BOX[1], size=(GEN_COUNT, 2))
+    return [(round(float(x), 1), round(float(y), 1)) for x, y in xy]
+
+
+def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
+    base = base_config()
+    paper_rows = continuous_rows(base, POSITIONS)
+    s = SOURCES
+    return {
+        "2": Table("2", "Table II: no defence under a continuous jammer", paper_rows, [s["none"], s["pilot"]],
+                   episodes, "the no-defence policy and the scripted pilot"),
+        "3": Table("3", "Table III: defence with a virtual jammer (VJ)", paper_rows, [s["vj"]], episodes,
+                   "the VJ policy (virtual 1e-3/3 W jammer at (0,0) in training only; none in the test)"),
+        "4": Table("4", "Table IV: defence with a higher SINR threshold (HST)", paper_rows, [s["hst"]], episodes,
+                   "the HST policy (threshold 3.9 in training, tested at 3.5)"),
+        "6": Table("6", "Table VI: periodic jammer at (0, 0)", periodic_rows(base),
+                   [s["none"], s["vj"], s["hst"], s["pilot"]], episodes,
+                   "the no-defence, VJ and HST policies, and the scripted pilot (which hovers until a node is done, "
+                   "so it waits out the jammer)"),
+        "c": Table("c", "The mission through libuavjam's fixed-point path beside PyTorch",
+                   [paper_rows[0], paper_rows[1]],
+                   [s["none"], s["none_c"], s["vj"], s["vj_c"], s["hst"], s["hst_c"]], episodes,
+                   "each committed policy flown by PyTorch (float32, batch forward) and by libuavjam's uavjam_step "
+                   "with its committed header (int8 weights, int16 activations) on the same episodes"),
+        "gen": Table("gen", "Generalisation: continuous jammer at positions that are not the paper's",
+                     continuous_rows(base, gen_positions(), nojam=False), [s["none"], s["vj"], s["hst"]],
+                     min(gen_episodes, episodes), "every policy"),
+        "nodes": Table("nodes", "Where the data is left: per-node outcomes", node_rows(base),
+                       [s["none"], s["vj"], s["hst"]], min(gen_episodes, episodes),
+                       "every policy, per node: closest approach of the typical UAV and data left at the end"),
+    }
+
+
+# ---------------------------------------------------------------- evaluation
+def _torch_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
+    from uavjam_rl.evaluate import load_policy, run_episodes
+    assert source.policy is not None
+    net, meta = load_policy(policy_path(source.policy))
+    layout = (meta or {}).get("feature_layout", {}).get("name", "base")
+    return run_episodes(net, episodes, seed, replace(config, layout=Layout(layout)))
+
+
+def _pilot_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
+    from uavjam_rl.evaluate import run_episodes
+    return run_episodes("pilot", episodes, seed, config)
+
+
+def _c_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
+    """Decisions by libuavjam (uavjam_step) with the committed policy header <policy>_d100 (uavjam_rl.evaluate --engine c)."""
+    from uavjam_rl.evaluate import run_episodes
+    assert source.policy is not None
+    return run_episodes("onboard", episodes, seed, config, onboard=f"{source.policy}_d100")
+
+
+Engine = Callable[[Source, WorldConfig, int, int], npt.NDArray[Any]]
+ENGINES: dict[str, Engine] = {"torch": _torch_engine, "pilot": _pilot_engine, "c": _c_engine}
+
+
+def failure_causes(rows: npt.NDArray[Any]) -> dict[str, Any]:
+    """Mutually exclusive episode outcomes (fractions) and the data shortfall of successes."""
+    o = outcome_arrays(rows)
+    n = max(1, int(o["on_time"].size))
+    success, col, arrived, on_time = o["success"], o["collided"], o["arrived"], o["on_time"]
+    ratio = data_ratio(o["collected"], o["total"])
+    full = ratio >= 0.999
+    late = ~col & arrived & ~on_time
+    never = ~col & ~arrived
+    t_arr = o["t_s"][arrived & ~col]
+    return {
+        "success": float(success.sum() / n),
+        "collision": float(col.sum() / n),
+        "late_arrival": float(late.sum() / n),
+        "no_arrival": float(never.sum() / n),
+        "success_full_data": float((success & full).sum() / n),
+        "success_incomplete_data": float((success & ~full).sum() / n),
+        "mean_data_ratio_all": float(ratio.mean()),
+        "mean_arrival_s": float(t_arr.mean()) if t_arr.size else math.nan,
+        "late_mean_data_ratio": float(ratio[late].mean()) if late.any() else math.nan,
+    }
+
+
+def config_record(cfg: WorldConfig) -> dict[str, Any]:
+    return json.loads(json.dumps(dataclasses.asdict(cfg), default=lambda v: getattr(v, "value", str(v))))
+
+
+def source_record(source: Source) -> dict[str, Any]:
+    rec: dict[str, Any] = {"key": source.key, "label": source.label, "engine": source.engine}
+    if source.policy is not None:
+        p = policy_path(source.policy)
+        meta = json.loads((p.parent / "provenance.json").read_text()) if (p.parent / "provenance.json").is_file() else {}
+        rec.update({"policy": str(p.relative_to(REPO)) if p.is_relative_to(REPO) else str(p), "policy_sha256": prov.sha256_file(p),
+                    "training": {k: meta.get(k) for k in ("command", "seed", "env_steps", "updates", "episodes",
+                                                          "wall_s", "stop_reason", "policy_best", "final_validation")},
+                    "training_world_config": meta.get("world_config")})
+        q = meta.get("qat")
+        if isinstance(q, dict):  # policy.pt is the int8-grid student of teacher.pt (training/uavjam_rl/qat.py)
+            rec["qat"] = {k: q.get(k) for k in ("teacher", "teacher_sha256", "command", "student_vs_teacher",
+                                                "int_vs_student", "check")}
+        if source.engine == "c":
+            h = REPO / "libuavjam" / "policies" / f"{source.policy}_d100.h"
+            rec.update({"header": str(h.relative_to(REPO)), "header_sha256": prov.sha256_file(h)})
+    return rec
+
+
+WORLD_LIB_NOTE: list[str] = []   # --world-lib-note: how the world library was built, if not by this tree
+
+
+def world_lib_record() -> dict[str, Any]:
+    lib = Path(load_library()._name)
+    rec = {"path": str(lib.relative_to(REPO)) if lib.is_relative_to(REPO) else str(lib),
+           "sha256": prov.sha256_file(lib)}
+    if WORLD_LIB_NOTE:
+        rec["note"] = WORLD_LIB_NOTE[0]
+    return rec
+
+
+def cache_key(src: Source, config: WorldConfig | dict[str, Any], episodes: int) -> tuple[str, str, int]:
+    """Who (source and engine), the world config (a WorldConfig or its recorded form) and the episodes."""
+    rec = config if isinstance(config, dict) else config_record(config)
+    return (src.key + "/" + src.engine, json.dumps(rec, sort_keys=True), episodes)
+
+
+def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[tuple[str, str, int], Record]:
+    """Evaluations already recorded in results/ground/table*.json that this run would repeat: same seed,
+    episodes, world config, source and engine, and the policy file unchanged (sha256). Deterministic
+    evaluation makes them the same numbers; each reused entry names the file and commit it came from."""
+    want = {(src.key, src.engine): src for t in todo for src in t.sources}
+    now = {k: source_record(src) for k, src in want.items()}  # the files as they are (hashed once)
+    cache: dict[tuple[str, str, int], Record] = {}
+    for f in sorted((out / "ground").glob("table*.json")):
+        rec = json.loads(f.read_text())
+        if rec.get("seed") != seed or "results" not in rec:
+            continue
+        for r in rec["results"]:
+            srec = rec["sources"].get(r["source"], {})
+            k = (r["source"], srec.get("engine", "torch"))
+            if k not in want or "metrics" not in r:
+                continue
+            src = want[k]
+            if any(srec.get(h) != now[k].get(h) for h in ("policy_sha256", "header_sha256")):
+                continue
+            ck = cache_key(src, r["config"], rec["episodes"])
+            cache.setdefault(ck, {"metrics": r["metrics"], "causes": r.get("causes"), "wall_s": r.get("wall_s"),
+                                  "reused_from": {"file": f"results/ground/{f.name}",
+                                                  "git": rec.get("git", {}).get("commit"),
+                                                  "world_lib": rec.get("world_lib")}})
+    return cache
+
+
+def evaluate_table(tab: Table, seed: int, cache: dict[tuple[str, str, int], Record], bar: Any) -> Record:
+    t0 = time.perf_counter()
+    results: list[Record] = []
+    for src in tab.sources:
+        for row in tab.rows:
+            ck = cache_key(src, row.config, tab.episodes)
+            if ck not in cache:
+                bar.set_postfix_str(f"table {tab.key}: {src.key} {row.label}")
+                t1 = time.perf_counter()
+                eps = ENGINES[src.engine](src, row.config, tab.episodes, seed)
+                m = summarize(eps).as_dict()
+                cache[ck] = {"metrics": m, "causes": failure_causes(eps), "wall_s": round(time.perf_counter() - t1, 2)}
+                bar.update(tab.episodes)
+                bar.write(f"  table {tab.key} {src.key:>5} {row.label:>30}: " + line(m)
+                          + f"  ({cache[ck]['wall_s']:.1f} s)")
+            elif not cache[ck].get("reused_from"):
+                bar.update(tab.episodes)  # the same evaluation in an earlier table
+            results.append({"row": row.label, "source": src.key, "config": config_record(row.config), **cache[ck]})
+    return {
+        "table": tab.key, "title": tab.title, "what": tab.what, "episodes": tab.episodes, "seed": seed,
+        "episode_indices": [0, tab.episodes - 1],
+        "rows": [r.label for r in tab.rows], "sources": {s.key: source_record(s) for s in tab.sources},
+        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": world_lib_record(),
+        "git": prov.git_record(), "software": prov.software_record(),
+        "command": [sys.executable, "-m", "tools.paper.ground", *sys.argv[1:]],
+        "results": results, "wall_s": round(time.perf_counter() - t0, 1),
+        **({"positions": gen_positions(), "positions_rule":
+            f"numpy.random.default_rng({GEN_SEED}).uniform({GEN_BOX[0]:g}, {GEN_BOX[1]:g}, size=({GEN_COUNT}, 2)), "
+            "rounded to 0.1 m"} if tab.key == "gen" else {}),
+    }
+
+
+# ---------------------------------------------------------------- per-node analysis
+NODE_BINS = (0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0)   # node distance from the jammer position (0, 0), m
+
+
+def _policy_fn(source: Source) -> Any:
+    from uavjam_rl.rollout import scripted_pilot
+    from uavjam_rl.evaluate import load_policy, network_policy
+    if source.policy is None:
+        return scripted_pilot
+    return network_policy(load_policy(policy_path(source.policy))[0])
+
+
+def node_outcomes(source: Source, config: WorldConfig, episodes: int, seed: int) -> dict[str, Any]:
+    """Per node of episodes 0..n-1: distance from (0, 0), closest approach of the typical UAV (at the
+    ends of each 1 s step), and the fraction of its data left at the end; per episode: success."""
+    from uavjam_rl.world import World
+    if source.engine not in ("torch", "pilot"):
+        raise ValueError(f"node analysis supports the torch and pilot engines, not {source.engine}")
+    policy = _policy_fn(source)
+    with World(episodes, config, DEFAULT_SCENARIO) as world:
+        n = world.n_envs
+        obs = world.reset(seed, np.arange(n, dtype=np.int64))
+        lay = [world.nodes(i) for i in range(n)]
+        k = max(len(nl.remaining) for nl in lay)
+        xy = np.full((n, k, 2), np.nan, np.float64)
+        init = np.zeros((n, k), np.float64)
+        for i, nl in enumerate(lay):
+            xy[i, :len(nl.remaining)] = nl.xy
+            init[i, :len(nl.remaining)] = nl.remaining
+        min_d = np.full((n, k), np.inf)
+        left = np.full((n, k), np.nan)
+        success = np.zeros(n, np.bool_)
+        running = np.ones(n, np.bool_)
+
+        def approach() -> None:
+            uav = world.positions().uav.astype(np.float64)
+            d = np.hypot(*(uav[:, None, :] - xy).transpose(2, 0, 1))
+            np.minimum(min_d, np.where(running[:, None], d, np.inf), out=min_d)
+
+        approach()
+        while running.any():
+            _, _, _, _, info = world.step(np.asarray(policy(obs, world)).reshape(n))
+            approach()
+            done = np.flatnonzero(info["done"] != 0)
+            for i in done[running[done]]:
+                rem = world.nodes(int(i)).remaining
+                left[i, :len(rem)] = rem
+            if done.size:
+                out = outcome_arrays(info)
+                fresh = done[running[done]]
+                success[fresh] = out["success"][fresh]
+                running[fresh] = False
+                mask = np.zeros(n, np.bool_)
+                mask[done] = True
+                obs = world.reset(seed, np.arange(n, dtype=np.int64), mask)  # fillers, not counted
+    valid = init > 0
+    dist = np.hypot(xy[..., 0], xy[..., 1])
+    frac_left = np.where(valid, left / np.where(valid, init, 1.0), np.nan)
+    return {"dist": dist[valid], "min_d": min_d[valid], "frac_left": frac_left[valid],
+            "success": np.broadcast_to(success[:, None], valid.shape)[valid]}
+
+
+def node_summary(o: Mapping[str, Any]) -> list[dict[str, Any]]:
+    out = []
+    for lo, hi in zip(NODE_BINS[:-1], NODE_BINS[1:]):
+        sel = (o["dist"] >= lo) & (o["dist"] < hi)
+        m = int(sel.sum())
+        if m == 0:
+            continue
+        fl, md = o["frac_left"][sel], o["min_d"][sel]
+        out.append({"bin_m": [lo, hi], "nodes": m, "mean_closest_approach_m": float(md.mean()),
+                    "median_closest_approach_m": float(np.median(md)),
+                    "fully_collected": float((fl <= 1e-3).mean()), "mean_fraction_left": float(fl.mean()),
+                    "never_within_5m": float((md > 5.0).mean())})
+    return out
+
+
+def node_rows(base: WorldConfig) -> list[Row]:
+    per = periodic_rows(base)
+    return [Row("no jammer", replace(base, jammer=JammerKind.NONE)),
+            Row("(0, 0)", replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))), per[1]]
+
+
+def evaluate_nodes(tab: Table, seed: int, bar: Any) -> Record:
+    t0 = time.perf_counter()
+    results = []
+    for src in tab.sources:
+        for row in tab.rows:
+            bar.set_postfix_str(f"nodes: {src.key} {row.label}")
+            t1 = time.perf_counter()
+            o = node_outcomes(src, row.config, tab.episodes, seed)
+            results.append({"row": row.label, "source": src.key, "config": config_record(row.config),
+                            "bins": node_summary(o), "wall_s": round(time.perf_counter() - t1, 2)})
+            bar.update(tab.episodes)
+    return {
+        "table": tab.key, "title": tab.title, "what": tab.what, "episodes": tab.episodes, "seed": seed,
+        "episode_indices": [0, tab.episodes - 1], "rows": [r.label for r in tab.rows],
+        "sources": {s.key: source_record(s) for s in tab.sources},
+        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": world_lib_record(),
+        "git": prov.git_record(), "command": [sys.executable, "-m", "tools.paper.ground", *sys.argv[1:]],
+        "results": results, "wall_s": round(time.perf_counter() - t0, 1),
+        "bins_rule": "nodes binned by their distance from (0, 0), where the jammer of these rows is; closest "
+                     "approach = least horizontal UAV-node distance at the ends of the 1 s steps",
+    }
+
+
+def nodes_markdown(rec: Record, facts: Mapping[str, Any] | None) -> str:
+    head = ("| who | jammer | node distance from (0, 0) m | nodes | mean closest approach m | fully collected % | "
+            "mean data left % | never within 5 m % |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n")
+    lines = []
+    for key, src in rec["sources"].items():
+        for row in rec["rows"]:
+            r = pick(rec, row, key)
+            for b in r["bins"]:
+                lines.append(f"| {src['label']} | {row} | {b['bin_m'][0]:g}-{b['bin_m'][1]:g} | {b['nodes']} | "
+                             f"{b['mean_closest_approach_m']:.1f} | {100 * b['fully_collected']:.1f} | "
+                             f"{100 * b['mean_fraction_left']:.1f} | {100 * b['never_within_5m']:.1f} |")
+    return head + "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------- formatting
+def fmt(m: Mapping[str, Any], percent: bool) -> str:
+    if m["n"] == 0 or m["value"] != m["value"]:
+        return "-"
+    s = 100.0 if percent else 1.0
+    return f"{s * m['value']:.1f} [{s * m['lo']:.1f}, {s * m['hi']:.1f}]"
+
+
+def line(m: Mapping[str, Any]) -> str:
+    return "  ".join(f"{c.header.split()[0]} {fmt(m[c.key], c.percent)}" for c in COLUMNS)
+
+
+def paper_for(table: str, row: str, source: str) -> PaperRow | None:
+    if source == "pilot":
+        return None
+    if table in PAPER:
+        return PAPER[table].get(row)
+    if table == "6":
+        if source == "none" or row == "no jammer":
+            return PAPER6_ATTACK.get(row) if source == "none" else None
+        return PAPER6_DEFENCE.get(row)
+    return None
+
+
+def paper_label(table: str, row: str, source: str) -> str:
+    if table in ("3", "4") and row == "no jammer":
+        return "paper (Table II's no-jammer row, repeated)"
+    if table == "6" and source in ("vj", "hst"):
+        return "paper (\"Defense\", which one unstated)"
+    return "paper"
+
+
+def pick(rec: Record, row: str, source: str) -> Record:
+    for r in rec["results"]:
+        if r["row"] == row and r["source"] == source:
+            return r
+    raise KeyError(f"table {rec['table']}: no result for {source} / {row}")
+
+
+def markdown_table(rec: Record) -> str:
+    head = "| jammer | who | " + " | ".join(c.header for c in COLUMNS) + " |\n"
+    head += "| --- | --- | " + " | ".join("---" for _ in COLUMNS) + " |\n"
+    lines = []
+    for row in rec["rows"]:
+        for key, src in rec["sources"].items():
+            m = pick(rec, row, key)["metrics"]
+            lines.append(f"| {row} | {src['label']} | " + " | ".join(fmt(m[c.key], c.percent) for c in COLUMNS) + " |")
+            pp = paper_for(rec["table"], row, key)
+            if pp is not None:
+                lines.append(f"| {row} | {paper_label(rec['table'], row, key)} | "
+                             + " | ".join(f"{pp[c.key]:g}" if c.key in pp else "-" for c in COLUMNS) + " |")
+    return head + "\n".join(lines) + "\n"
+
+
+def c_vs_torch(rec: Record) -> str:
+    """Issue 7's check: SR and DR through the C path within 1 point of PyTorch on the same episodes."""
+    lines = ["| policy | jammer | SR torch / C | DR torch / C | within 1 point |", "| --- | --- | --- | --- | --- |"]
+    ok_all = True
+    for key in rec["sources"]:
+        if not key.endswith("_c"):
+            continue
+        base = key[:-2]
+        for row in rec["rows"]:
+            mt, mc = pick(rec, row, base)["metrics"], pick(rec, row, key)["metrics"]
+            d = [abs(_v(mc, k) - _v(mt, k)) for k in ("sr", "dr")]
+            ok = all(x <= 1.0 for x in d)
+            ok_all &= ok
+            lines.append(f"| {rec['sources'][base]['label']} | {row} | {_v(mt, 'sr'):.2f} / {_v(mc, 'sr'):.2f} | "
+                         f"{_v(mt, 'dr'):.2f} / {_v(mc, 'dr'):.2f} | {'yes' if ok else '**no**'} "
+                         f"(SR {d[0]:.2f}, DR {d[1]:.2f}) |")
+    head = ("C path against PyTorch (issue 7: SR and DR within 1 point on the same episodes): "
+            + ("every row within 1 point." if ok_all else "**not every row within 1 point**.") + "\n\n")
+    return head + "\n".join(lines) + "\n"
+
+
+def agreement_sentence(rec: Record) -> str:
+    """Mechanical comparison of SR, DR, TR with the paper over the rows that have paper numbers."""
+    parts = []
+    for key, src in rec["sources"].items():
+        diffs: dict[str, list[tuple[float, str]]] = {"sr": [], "dr": [], "tr": []}
+        inside = total = 0
+        for row in rec["rows"]:
+            pp = paper_for(rec["table"], row, key)
+            if pp is None or (rec["table"] in ("3", "4") and row == "no jammer"):
+                continue
+            m = pick(rec, row, key)["metrics"]
+            for k in diffs:
+                if m[k]["n"] == 0:
+                    continue
+                diffs[k].append((100 * m[k]["value"] - pp[k], row))
+                total += 1
+                inside += int(100 * m[k]["lo"] - 1e-9 <= pp[k] <= 100 * m[k]["hi"] + 1e-9)
+        if total == 0:
+            continue
+        txt = []
+        for k, d in diffs.items():
+            if not d:
+                continue
+            mean = sum(x for x, _ in d) / len(d)
+            worst = min(d, key=lambda t: t[0])
+            txt.append(f"{k.upper()} {mean:+.1f} points on average (most below the paper: {worst[0]:+.1f} at {worst[1]})")
+        parts.append(f"**{src['label']}** against the paper over {len(diffs['sr'])} rows: " + "; ".join(txt)
+                     + f". The paper's value lies inside our 95% interval for {inside} of {total} SR/DR/TR figures.")
+    if rec["table"] in ("3", "4"):
+        parts.append("The paper printed no no-jammer row for its defended policies (its first row repeats Table II's), "
+                     "so that row is left out of the comparison.")
+    return "\n".join(f"- {p}" for p in parts) + "\n"
+
+
+def causes_table(recs: Sequence[Record]) -> str:
+    head = ("| table | who | jammer | success % | collision % | late arrival % | no arrival % | "
+            "success, all data % | success, data missing % | mean arrival s |\n"
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
+    lines = []
+    for rec in recs:
+        for key, src in rec["sources"].items():
+            for row in rec["rows"]:
+                c = pick(rec, row, key)["causes"]
+                lines.append(f"| {rec['table']} | {src['label']} | {row} | {100 * c['success']:.1f} | "
+                             f"{100 * c['collision']:.1f} | {100 * c['late_arrival']:.1f} | {100 * c['no_arrival']:.1f} | "
+                             f"{100 * c['success_full_data']:.1f} | {100 * c['success_incomplete_data']:.1f} | "
+                             f"{c['mean_arrival_s']:.1f} |")
+    return head + "\n".join(lines) + "\n"
+
+
+def gen_summary(rec: Record, paper_recs: Mapping[str, Record]) -> str:
+    """Mean SR/DR/TR per policy over the 8 generalisation positions beside the paper's 5."""
+    head = ("| who | positions | episodes per position | mean SR % | min SR % (where) | mean DR % | mean TR % |\n"
+            "| --- | --- | --- | --- | --- | --- | --- |\n")
+    lines = []
+    for key, src in rec["sources"].items():
+        groups: list[tuple[str, Record, list[str]]] = [("8 others (this table)", rec, list(rec["rows"]))]
+        pr = next((r for r in paper_recs.values() if key in r["sources"] and r["table"] in ("2", "3", "4")), None)
+        if pr is not None:
+            groups.insert(0, (f"paper's 5 (Table {ROMAN[pr['table']]})", pr, [r for r in pr["rows"] if r != "no jammer"]))
+        for name, r, rows in groups:
+            ms = [pick(r, row, key)["metrics"] for row in rows]
+            sr = [100 * m["sr"]["value"] for m in ms]
+            dr = [100 * m["dr"]["value"] for m in ms if m["dr"]["n"]]
+            tr = [100 * m["tr"]["value"] for m in ms]
+            i = int(np.argmin(sr))
+            lines.append(f"| {src['label']} | {name} | {r['episodes']} | {np.mean(sr):.1f} | {sr[i]:.1f} {rows[i]} | "
+                         f"{np.mean(dr):.1f} | {np.mean(tr):.1f} |")
+    return head + "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------- quality bar (issue 5)
+@dataclass(frozen=True)
+class Check:
+    item: str
+    measured: str
+    required: str
+    ok: bool
+
+
+def _v(m: Mapping[str, Any], k: str) -> float:
+    return 100.0 * float(m[k]["value"])
+
+
+def quality_bar(recs: Mapping[str, Record]) -> tuple[list[Check], list[str]]:
+    """Issue 5's quality bar from tables 2, 3, 4 and 6 (all on the same episodes)."""
+    notes: list[str] = []
+    need = [k for k in ("2", "3", "4", "6") if k not in recs]
+    if need:
+        return [], [f"quality bar needs tables {', '.join(need)} (missing)"]
+    keys = {(recs[k]["episodes"], recs[k]["seed"], recs[k]["scenario"]["sha256"]) for k in ("2", "3", "4", "6")}
+    if len(keys) != 1:
+        notes.append("WARNING: tables 2, 3, 4, 6 were not evaluated on the same episodes/scenario: " + repr(sorted(keys)))
+    ref = pick(recs["2"], "no jammer", "none")["metrics"]
+    sr0, tr0 = _v(ref, "sr"), _v(ref, "tr")
+    checks: list[Check] = []
+    for key, tk in (("vj", "3"), ("hst", "4")):
+        lab = recs[tk]["sources"][key]["label"]
+        m = pick(recs[tk], "no jammer", key)["metrics"]
+        checks.append(Check(f"{lab}, no jammer: SR >= 97%", f"{_v(m, 'sr'):.1f}", ">= 97.0", _v(m, "sr") >= 97.0))
+        checks.append(Check(f"{lab}, no jammer: DR >= 97%", f"{_v(m, 'dr'):.1f}", ">= 97.0", _v(m, "dr") >= 97.0))
+        for row in recs[tk]["rows"]:
+            if row == "no jammer":
+                continue
+            m = pick(recs[tk], row, key)["metrics"]
+            checks.append(Check(f"{lab}, jammer {row}: SR within 2 points of no-defence no-jammer SR",
+                                f"{_v(m, 'sr'):.1f}", f">= {sr0 - 2:.1f} ({sr0:.1f} - 2)", _v(m, "sr") >= sr0 - 2))
+            checks.append(Check(f"{lab}, jammer {row}: TR within 2 points of no-defence no-jammer TR",
+                                f"{_v(m, 'tr'):.1f}", f">= {tr0 - 2:.1f} ({tr0:.1f} - 2)", _v(m, "tr") >= tr0 - 2))
+            checks.append(Check(f"{lab}, jammer {row}: DR >= 97%", f"{_v(m, 'dr'):.1f}", ">= 97.0", _v(m, "dr") >= 97.0))
+    cont = pick(recs["2"], "(0, 0)", "none")["metrics"]
+    for row in recs["6"]["rows"]:
+        if row == "no jammer":
+            continue
+        m = pick(recs["6"], row, "none")["metrics"]
+        for k in ("sr", "tr"):
+            checks.append(Check(f"no defence, {row} hurts less than continuous at (0, 0): {k.upper()}",
+                                f"{_v(m, k):.1f}", f"> {_v(cont, k):.1f} (continuous (0, 0))", _v(m, k) > _v(cont, k)))
+    notes.append("'Within 2 points' is read as not more than 2 points below the reference (a defended policy "
+                 "doing better than the no-defence policy's no-jammer figure passes). The reference is the "
+                 f"no-defence policy with no jammer in Table II: SR {sr0:.1f}%, TR {tr0:.1f}%. Point estimates "
+                 "are compared; the 95% intervals are in the tables.")
+    return checks, notes
+
+
+def quality_markdown(checks: Sequence[Check], notes: Sequence[str]) -> str:
+    if not checks:
+        return "\n".join(notes) + "\n"
+    npass = sum(c.ok for c in checks)
+    out = (f"{npass} of {len(checks)} items pass.\n\n| item | measured % | required % | result |\n"
+           "| --- | --- | --- | --- |\n")
+    out += "\n".join(f"| {c.item} | {c.measured} | {c.required} | {'pass' if c.ok else '**FAIL**'} |" for c in checks)
+    return out + "\n\n" + "\n".join(f"- {n}" for n in notes) + "\n"
+
+
+# ---------------------------------------------------------------- channel facts
+def channel_facts() -> dict[str, Any]:
+    """Reliable-transmission radii (libuavjam) that explain the defences' behaviour."""
+    from tools.paper.region_map import load_scenario
+    from uavjam_rl.libuavjam import load as load_channel
+
+    scn, ch = load_scenario(DEFAULT_SCENARIO), load_channel()
+    doc = json.loads(Path(DEFAULT_SCENARIO).read_text())
+    thr, thr_hst = scn.sinr_threshold, float(doc["channel"]["sinr_threshold_train_hst"])
+
+    def radius(threshold: float, p_jam: float = 0.0, d: float = 0.0) -> float:
+        i = scn.noise_w + (ch.jammer_interference_w(p_jam, scn.alpha, d, scn.uav_altitude_m, 0.0) if p_jam else 0.0)
+        return ch.reliable_radius_m(scn.node_power_w, scn.alpha, scn.uav_altitude_m, threshold, i)
+
+    pc = scn.ground_power_w
+    r_hst = radius(thr_hst)
+    rows = [{"case": f"no jammer, threshold {thr:g}", "radius_m": radius(thr)},
+            {"case": f"no jammer, threshold {thr_hst:g} (HST training)", "radius_m": r_hst}]
+    for d in (0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0):
+        rows.append({"case": f"continuous 1e-3/3 W jammer {d:g} m from the node, threshold {thr:g}",
+                     "radius_m": radius(thr, pc, d)})
+    for pw, on in sorted(scn.periodic, reverse=True):
+        for d in (0.0, 10.0, 20.0, 30.0):
+            rows.append({"case": f"periodic 1e-3/{1e-3 / pw:.2g} W jammer while on, {d:g} m from the node, "
+                                 f"threshold {thr:g}", "radius_m": radius(thr, pw, d)})
+    lo, hi = 0.0, 100.0  # distance beyond which the jammed radius at 3.5 is at least the HST training radius
+    if radius(thr, pc, 0.0) < r_hst:
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if radius(thr, pc, mid) < r_hst else (lo, mid)
+    return {"radii": rows, "hst_cover_distance_m": hi,
+            "hst_cover_rule": f"distance from a 1e-3/3 W jammer beyond which a node's reliable radius at threshold "
+                              f"{thr:g} is at least its radius at {thr_hst:g} without a jammer ({r_hst:.2f} m)"}
+
+
+def channel_markdown(facts: Mapping[str, Any]) -> str:
+    out = "| case | reliable radius m |\n| --- | --- |\n"
+    out += "\n".join(f"| {r['case']} | {r['radius_m']:.2f} |" if r["radius_m"] >= 0 else f"| {r['case']} | none |"
+                     for r in facts["radii"])
+    return out + f"\n\nThe {facts['hst_cover_rule']} is {facts['hst_cover_distance_m']:.1f} m.\n"
+
+
+# ---------------------------------------------------------------- figures
+FIG3 = {"none": [("fig3a_no_jammer.png", False), ("fig3b_jammer_0_0.png", True)],
+        "vj": [("fig3c_vj_jammer_0_0.png", True)], "hst": [("fig3d_hst_jammer_0_0.png", True)]}
+
+
+def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) -> list[Path]:
+    from tools.paper.draw_episode import draw, episode_title, run_episode  # matplotlib only when drawing
+    from tools.paper.region_map import draw_named_figure, load_scenario
+    from uavjam_rl.libuavjam import load as load_channel
+    from uavjam_rl.evaluate import load_policy, network_policy
+
+    scn, ch = load_scenario(DEFAULT_SCENARIO), load_channel()
+    base = base_config()
+    paths, recs = [], []
+    for name in policies:
+        net, _ = load_policy(policy_path(name))
+        for fname, jam in FIG3[name]:
+            cfg = replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0)) if jam else base
+            traj = run_episode(seed, episode, cfg, policy=network_policy(net))
+            p = out / fname
+            draw(p, traj, scn, cfg, ch, episode_title(seed, episode, SOURCES[name].label, cfg, traj))
+            paths.append(p)
+            recs.append({"file": fname, "source": source_record(SOURCES[name]), "seed": seed, "episode": episode,
+                         "config": config_record(cfg),
+                         "outcome": {k: (v.item() if hasattr(v, "item") else v) for k, v in traj.outcome.items()}})
+    p4 = out / "fig4_periodic.png"
+    draw_named_figure("fig4_periodic.png", p4, ch, scn, seed=0)
+    paths.append(p4)
+    (out / "ground" / "figures.json").write_text(json.dumps(
+        {"fig3": recs, "fig4": {"file": p4.name, "node_layout_seed": 0, "scenario": prov.scenario_record(DEFAULT_SCENARIO)},
+         "world_lib": world_lib_record(), "git": prov.git_record()}, indent=2, default=str))
+    return paths
+
+
+# ---------------------------------------------------------------- report
+def read_notes(path: Path) -> dict[str, str]:
+    """Hand-written discussion: text before the first `<!-- notes: KEY -->` is KEY '2'."""
+    if not path.is_file():
+        return {}
+    parts = re.split(r"^<!--\s*notes:\s*(\S+)\s*-->\s*$", path.read_text(), flags=re.M)
+    out = {"2": parts[0].strip()}
+    for k, v in zip(parts[1::2], parts[2::2]):
+        out[k] = v.strip()
+    return {k: v for k, v in out.items() if v}
+
+
+def provenance_lines(rec: Record) -> str:
+    srcs = "; ".join(f"{s['label']}: `{s['policy']}` (sha256 {s['policy_sha256'][:16]}...)" if "policy" in s
+                     else f"{s['label']}: the world's scripted pilot" for s in rec["sources"].values())
+    g = rec["git"]
+    return (f"Provenance: {srcs}; scenario `{rec['scenario']['path']}` (hash {rec['scenario']['fnv1a32']}); "
+            f"world library `{rec['world_lib']['path']}` (sha256 {rec['world_lib']['sha256'][:16]}..."
+            f"{'; ' + rec['world_lib']['note'] if rec['world_lib'].get('note') else ''}); episodes 0..{rec['episodes'] - 1} of seed "
+            f"{rec['seed']} ({rec['episodes']} per row); git {str(g.get('commit'))[:12]}"
+            f"{' (dirty tree: ' + ', '.join(g.get('modified', [])) + ')' if g.get('dirty') else ''}; "
+            f"{wall_text(rec)}. JSON: `ground/table{rec['table']}.json`.\n")
+
+
+def wall_text(rec: Record) -> str:
+    """Evaluation wall time of the rows (their own recorded times, also for rows reused from an earlier run)."""
+    res = rec.get("results", [])
+    rows_s = sum(float(r.get("wall_s") or 0.0) for r in res)
+    reused = sorted({str((r.get("reused_from") or {}).get("git"))[:12] for r in res if r.get("reused_from")})
+    n_re = sum(1 for r in res if r.get("reused_from"))
+    if not n_re:
+        return f"evaluation wall time {rows_s:.0f} s"
+    return (f"evaluation wall time {rows_s:.0f} s, summed over the rows ({n_re} of {len(res)} recorded by an earlier "
+            f"run at git {', '.join(reused)} with the same policy and header files and reused; this run {rec['wall_s']:.0f} s)")
+
+
+def training_lines(recs: Mapping[str, Record]) -> str:
+    seen: dict[str, Any] = {}
+    for rec in recs.values():
+        for s in rec["sources"].values():
+            if "policy" in s:
+                seen[s["key"]] = s
+    out = ["| policy | file | sha256 | made by | run: env steps, updates, wall s, stop | teacher = checkpoint at "
+           "env steps (validation score) | policy.pt = int8-grid student (`make qat`): same action as the teacher, "
+           "int path as the student (held-out states) |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for s in seen.values():
+        t = s["training"]
+        args = t.get("command") or []
+        d = args[args.index("--defence") + 1] if "--defence" in args else "?"
+        seed = args[args.index("--seed") + 1] if "--seed" in args else "?"
+        best = t.get("policy_best") or {}
+        score = best.get("score")
+        best_txt = f"{best.get('env_steps')}" + (f" ({score:.3f})" if score is not None else "")
+        q = s.get("qat")
+        q_txt = (f"{100 * q['student_vs_teacher']:.1f}%, {100 * q['int_vs_student']:.2f}%" if q else
+                 "no (policy.pt is the trained checkpoint itself)")
+        out.append(f"| {s['label']} | `{s['policy']}` | {s['policy_sha256'][:16]}... | `make train-{d} SEED={seed}` | "
+                   f"{t.get('env_steps')}, {t.get('updates')}, {t.get('wall_s')}, {t.get('stop_reason')} | {best_txt} | "
+                   f"{q_txt} |")
+    return "\n".join(out) + "\n"
+
+
+def write_report(out: Path) -> Path:
+    recs = {k: json.loads((out / "ground" / f"table{k}.json").read_text())
+            for k in ALL_TABLES if (out / "ground" / f"table{k}.json").is_file()}
+    notes = read_notes(out / "ground_jamming.notes.md")
+    facts_path = out / "ground" / "channel.json"
+    facts = json.loads(facts_path.read_text()) if facts_path.is_file() else None
+    checks, qnotes = quality_bar(recs)
+    (out / "ground" / "quality_bar.json").write_text(json.dumps(
+        {"checks": [dataclasses.asdict(c) for c in checks], "notes": qnotes,
+         "from": {k: {"episodes": r["episodes"], "seed": r["seed"], "git": r["git"].get("commit")}
+                  for k, r in recs.items() if k in ("2", "3", "4", "6")}}, indent=2))
+    parts = ["# Ground jamming and its defences: paper Tables II, III, IV and VI (deadline 100 s)\n",
+             "Generated by `make paper-ground` (tools/paper/ground.py) from the committed policies in "
+             "`training/policies/`. Every figure below is in `results/ground/*.json` with its provenance. Test "
+             "threshold 3.5 for every policy (the HST policy was trained at 3.9); the virtual jammer of the VJ "
+             "policy is absent in every test. Figures are percentages with 95% intervals (Wilson for rates, normal "
+             "for DR and reward); DR is over successful episodes; NR (no-fly-zone entries) is ours and has no paper "
+             "column. Rows labelled paper are the paper's printed numbers.\n"]
+    for k in ALL_TABLES:
+        if k not in recs or k == "nodes":
+            continue
+        rec = recs[k]
+        parts.append(f"## {rec['title']}\n\n{rec['episodes']} episodes per row; {rec['what']}.\n"
+                     + (f"Positions: {', '.join(f'({x:g}, {y:g})' for x, y in rec['positions'])}; drawn once by "
+                        f"`{rec['positions_rule']}`, not chosen.\n" if k == "gen" else "")
+                     + "\n" + markdown_table(rec) + "\n" + provenance_lines(rec) + "\n")
+        if k == "c":
+            parts.append(c_vs_torch(rec) + "\n")
+        elif k != "gen":
+            parts.append(agreement_sentence(rec) + "\n")
+        else:
+            parts.append(gen_summary(rec, recs) + "\n")
+        if k in notes:
+            parts.append(notes[k] + "\n")
+    parts.append("## Quality bar (issue 5)\n\n" + quality_markdown(checks, qnotes) + "\n")
+    if "quality" in notes:
+        parts.append(notes["quality"] + "\n")
+    if "nodes" in recs:
+        rec = recs["nodes"]
+        parts.append(f"## {rec['title']}\n\n{rec['episodes']} episodes per row; {rec['what']}; {rec['bins_rule']}. "
+                     "A node counts as fully collected when less than 0.1% of its data is left.\n\n"
+                     + nodes_markdown(rec, facts) + "\n" + provenance_lines(rec) + "\n")
+        if "nodes" in notes:
+            parts.append(notes["nodes"] + "\n")
+    main = [r for k, r in recs.items() if k not in ("gen", "nodes")]
+    if main:
+        parts.append("## Failure causes\n\nMutually exclusive outcomes of every episode: success (on time, no "
+                     "collision), collision (any), late arrival (no collision, arrived after the deadline), no "
+                     "arrival (no collision, not at the goal at the 150 s horizon); successes split by whether all "
+                     "data was collected (ratio >= 0.999). Mean arrival time over arrivals without collision.\n\n"
+                     + causes_table(main) + "\n")
+    if facts is not None:
+        parts.append("## Reliable-transmission radii (libuavjam channel model)\n\nRadius of the disc, at the UAV "
+                     "altitude, over which a node is served (SINR >= threshold), with noise plus the jammer's "
+                     "interference evaluated over the node. JSON: `ground/channel.json`.\n\n"
+                     + channel_markdown(facts) + "\n")
+    if "channel" in notes:
+        parts.append(notes["channel"] + "\n")
+    figs = [f for f in ("fig3a_no_jammer.png", "fig3b_jammer_0_0.png", "fig3c_vj_jammer_0_0.png",
+                        "fig3d_hst_jammer_0_0.png", "fig4_periodic.png") if (out / f).is_file()]
+    if figs:
+        parts.append("## Figures\n\nTrajectories of one test episode (paper Fig. 3 a-d: no jammer; jammer at (0, 0) "
+                     "with no defence, VJ, HST) and the reliable regions of the periodic powers while on (paper Fig. "
+                     "4): " + ", ".join(f"`{f}`" for f in figs) + ".\n")
+        fj = out / "ground" / "figures.json"
+        if fj.is_file():
+            fr = json.loads(fj.read_text())["fig3"]
+            if fr:
+                parts.append(f"The episode (episode {fr[0]['episode']} of seed {fr[0]['seed']}, fixed by `--fig-episode`, "
+                             "not selected) ends as follows (JSON: `ground/figures.json`):\n\n"
+                             "| figure | who | jammer | arrived at s | on time | data collected | collision steps | "
+                             "return |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n"
+                             + "\n".join(f"| `{r['file']}` | {r['source']['label']} | {r['config']['jammer']} | "
+                                         f"{r['outcome']['t_s']:.0f} | {'yes' if r['outcome']['on_time'] else 'no'} | "
+                                         f"{r['outcome']['collected']:.1f}/{r['outcome']['total']:.0f} | "
+                                         f"{r['outcome']['n_collisions']} | {r['outcome']['return']:.1f} |" for r in fr)
+                             + "\n")
+        if "figures" in notes:
+            parts.append(notes["figures"] + "\n")
+    if recs:
+        parts.append("## Policies\n\n" + training_lines(recs))
+    md = out / "ground_jamming.md"
+    # keep the section that tools/paper/power.py writes between its markers (Table V, Fig. 9)
+    kept = re.search(r"<!-- power-study:begin -->.*?<!-- power-study:end -->\n?", md.read_text(), re.S) if md.is_file() else None
+    md.write_text("\n".join(parts) + ("\n" + kept.group(0) if kept else ""))
+    return md
+
+
+# ---------------------------------------------------------------- main
+def main(argv: Sequence[str] | None = None) -> int:
+    global POLICY_DIR
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tables", default=",".join(ALL_TABLES), help=f"comma list of {', '.join(ALL_TABLES)}")
+    ap.add_argument("--episodes", type=int, default=5000, help="episodes per row (tables 2, 3, 4, 6)")
+    ap.add_argument("--gen-episodes", type=int, default=1000, help="episodes per row of the generalisation table")
+    ap.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT)
+    ap.add_argument("--out", default=str(REPO / "results"))
+    ap.add_argument("--fig-episode", type=int, default=3, help="episode of --seed drawn in Fig. 3")
+    ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--figures-only", action="store_true", help="draw Figs. 3 a-d and 4, then rebuild the report")
+    ap.add_argument("--report-only", action="store_true", help="rebuild the markdown from results/ground/*.json")
+    ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
+    ap.add_argument("--no-reuse", action="store_true",
+                    help="evaluate again even what results/ground/*.json already records for the same policy file")
+    ap.add_argument("--policy-dir", default=str(POLICY_DIR), help="holds <name>_d100/policy.pt (none, vj, hst)")
+    ap.add_argument("--world-lib-note", default="", help="recorded beside the world library's path and sha256 "
+                    "(e.g. how a UJWORLD_LIB build was made)")
+    a = ap.parse_args(argv)
+    if a.world_lib_note:
+        WORLD_LIB_NOTE[:] = [a.world_lib_note]
+    POLICY_DIR = Path(a.policy_dir).resolve()
+    if a.seed >= prov.TRAIN_SEED_BASE:
+        ap.error(f"--seed {a.seed} is in the training/validation range")
+    keys = [k.strip() for k in a.tables.split(",") if k.strip()]
+    bad = [k for k in keys if k not in ALL_TABLES]
+    if bad:
+        ap.error(f"unknown tables {bad}; choose from {ALL_TABLES}")
+    out = Path(a.out)
+    (out / "ground").mkdir(parents=True, exist_ok=True)
+    if a.figures_only:
+        for p in draw_figures(out, a.seed, a.fig_episode, ["none", "vj", "hst"]):
+            print(f"wrote {p}")
+    elif not a.report_only:
+        import torch
+        from tqdm import tqdm
+
+        torch.set_num_threads(a.threads)
+        specs = tables(a.episodes, a.gen_episodes)
+        todo = [specs[k] for k in keys]
+        total = sum(t.episodes * len(t.rows) * len(t.sources) for t in todo)
+        cache: dict[tuple[str, str, int], Record] = {} if a.no_reuse else earlier_results(out, a.seed, todo)
+        if cache:
+            print(f"reusing {len(cache)} evaluations recorded in results/ground/*.json (same seed, episodes, config "
+                  "and policy sha256; --no-reuse to evaluate again)", file=sys.stderr)
+        total -= sum(t.episodes for t in todo if t.key != "nodes" for src in t.sources for row in t.rows
+                     if cache_key(src, row.config, t.episodes) in cache)
+        t0 = time.perf_counter()
+        with tqdm(total=total, unit="ep", file=sys.stderr, smoothing=0.1) as bar:
+            for tab in todo:
+                rec = evaluate_nodes(tab, a.seed, bar) if tab.key == "nodes" else evaluate_table(tab, a.seed, cache, bar)
+                (out / "ground" / f"table{tab.key}.json").write_text(json.dumps(rec, indent=2))
+                bar.write(f"table {tab.key}: {rec['wall_s']:.0f} s -> {out / 'ground' / f'table{tab.key}.json'}")
+        (out / "ground" / "channel.json").write_text(json.dumps(channel_facts(), indent=2))
+        print(f"evaluations: {time.perf_counter() - t0:.0f} s")
+        if not a.no_figures:
+            pols = [p for p in ("none", "vj", "hst") if any(src.policy == p for k in keys for src in specs[k].sources)]
+            for p in draw_figures(out, a.seed, a.fig_episode, pols):
+                print(f"wrote {p}")
+    md = write_report(out)
+    print(f"wrote {md}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

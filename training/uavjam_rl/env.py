@@ -1,0 +1,209 @@
+"""Gymnasium environments over the batched world (uavjam_rl.world.World).
+
+Seeding and episode numbering
+-----------------------------
+An episode is a pure function of (seed, episode index, actions). `reset(seed=s)`
+selects seed s and restarts the numbering: in `UavJamVectorEnv` slot i plays
+episodes i, i + n, i + 2n, ... of seed s (n = num_envs), so episode k is the
+same whatever the batch size or the slot it lands in. `reset()` without a seed
+keeps the seed and starts each slot's next episode (before any seed was given,
+a seed is drawn from `np_random`). `UavJamEnv` plays episode 0 after
+`reset(seed=s)`, the next one after each `reset()`, and episode k after
+`reset(options={"episode": k})` (with or without a seed).
+
+Autoreset (UavJamVectorEnv): AutoresetMode.SAME_STEP
+----------------------------------------------------
+uj_world_step steps every slot, so a slot whose episode ended must be reset
+before the next step: the vector env resets it in the step where it ends.
+For that step:
+  * obs[i] is the first observation of slot i's next episode;
+  * reward[i], terminated[i] (arrival), truncated[i] (horizon) belong to the
+    step that ended the old episode;
+  * info["final_obs"] is a float32 (num_envs, obs_size) array holding the true
+    next observation of every slot: the final observation where
+    info["_final_obs"] is True and the same row as obs elsewhere, so a DQN
+    replay buffer can store (obs, action, reward, info["final_obs"], terminated)
+    directly;
+  * info["final_info"] holds the outcome of the ended episodes (arrays of
+    length num_envs, valid where info["_final_info"] is True): arrived, on_time,
+    success (on time, no collision), collided, n_collisions, nfz, n_nfz,
+    collected, total, return, t_s, steps, seed, episode_index.
+info["episode_index"] is always the episode index each slot plays after the call.
+(The key "episode" is left to gymnasium's RecordEpisodeStatistics wrappers.)
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+import numpy.typing as npt
+from gymnasium import spaces
+from gymnasium.envs.registration import EnvSpec
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from uavjam_rl.world import DEFAULT_SCENARIO, World, WorldConfig
+
+ENV_ID = "UavJam-v0"
+OBS_BOUND = 4.0  # every feature is clipped to [-4, 4] (uavjam/features.h)
+OUTCOME_FIELDS = ("arrived", "on_time", "success", "collided", "n_collisions", "nfz", "n_nfz",
+                  "collected", "total", "return", "t_s", "steps", "seed", "episode_index")
+
+F32 = npt.NDArray[np.float32]
+
+
+def outcome_arrays(info: npt.NDArray[Any]) -> dict[str, npt.NDArray[Any]]:
+    """Episode outcomes from a structured array of uj_info_t (uavjam_rl.world.INFO_DTYPE)."""
+    collided = info["n_collisions"] > 0
+    on_time = info["on_time"] != 0
+    return {
+        "arrived": info["arrived"] != 0,
+        "on_time": on_time,
+        "success": on_time & ~collided,
+        "collided": collided,
+        "n_collisions": info["n_collisions"].astype(np.int32),
+        "nfz": info["n_nfz"] > 0,
+        "n_nfz": info["n_nfz"].astype(np.int32),
+        "collected": info["collected"].astype(np.float32),
+        "total": info["total"].astype(np.float32),
+        "return": info["ret"].astype(np.float32),
+        "t_s": info["t_s"].astype(np.float32),
+        "steps": info["steps"].astype(np.int32),
+        "seed": info["seed"].astype(np.uint64),
+        "episode_index": info["episode"].astype(np.uint64),
+    }
+
+
+def _observation_space(obs_size: int) -> spaces.Box:
+    return spaces.Box(-OBS_BOUND, OBS_BOUND, shape=(obs_size,), dtype=np.float32)
+
+
+def _check_seed(seed: int) -> int:
+    seed = int(seed)
+    if not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
+    return seed
+
+
+class UavJamVectorEnv(VectorEnv):
+    """num_envs episodes of the world, batched in one C call (SAME_STEP autoreset)."""
+
+    metadata: dict[str, Any] = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
+
+    def __init__(self, num_envs: int, config: WorldConfig | None = None,
+                 scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None) -> None:
+        self.world = World(num_envs, config, scenario, lib)
+        self.num_envs = self.world.n_envs
+        self.single_observation_space = _observation_space(self.world.obs_size)
+        self.single_action_space = spaces.Discrete(self.world.n_actions)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._seed: int | None = None
+        self._episode = np.zeros(self.num_envs, np.uint64)       # playing now, per slot
+        self._next_episode = np.arange(self.num_envs, dtype=np.uint64)
+
+    @property
+    def seed_value(self) -> int | None:
+        """The world seed of the episodes being played (None before the first reset)."""
+        return self._seed
+
+    def reset(self, *, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[F32, dict[str, Any]]:
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"UavJamVectorEnv.reset: unknown options {sorted(options)}")
+        if seed is not None or self._seed is None:
+            self._seed = _check_seed(seed) if seed is not None else int(self.np_random.integers(0, 2**63))
+            self._next_episode = np.arange(self.num_envs, dtype=np.uint64)
+        obs = self.world.reset(self._seed, self._next_episode)
+        self._episode[:] = self._next_episode
+        self._next_episode += np.uint64(self.num_envs)
+        return obs.copy(), {"episode_index": self._episode.copy()}
+
+    def step(self, actions: npt.ArrayLike, jammer_vel: npt.ArrayLike | None = None
+             ) -> tuple[F32, F32, npt.NDArray[np.bool_], npt.NDArray[np.bool_], dict[str, Any]]:
+        """Step all slots; `jammer_vel` (num_envs, 2) flies a UAV jammer (UJ_JAMMER_UAV only)."""
+        if self._seed is None:
+            raise RuntimeError("UavJamVectorEnv.step before reset")
+        obs, reward, term, trunc, winfo = self.world.step(actions, jammer_vel)
+        done = term | trunc
+        reward, term, trunc = reward.copy(), term.copy(), trunc.copy()
+        infos: dict[str, Any] = {}
+        if done.any():
+            final = outcome_arrays(winfo)
+            infos["final_obs"] = obs.copy()
+            infos["_final_obs"] = done.copy()
+            infos["final_info"] = {**final, **{f"_{k}": done.copy() for k in final}}
+            infos["_final_info"] = done.copy()
+            obs = self.world.reset(self._seed, self._next_episode, mask=done)
+            self._episode[done] = self._next_episode[done]
+            self._next_episode[done] += np.uint64(self.num_envs)
+        infos["episode_index"] = self._episode.copy()
+        return obs.copy(), reward, term, trunc, infos
+
+    def close_extras(self, **kwargs: Any) -> None:
+        self.world.close()
+
+
+class UavJamEnv(gym.Env[np.ndarray, np.int64]):
+    """One episode at a time (a world of one slot)."""
+
+    metadata: dict[str, Any] = {"render_modes": []}
+
+    def __init__(self, config: WorldConfig | None = None, scenario: str | Path = DEFAULT_SCENARIO,
+                 lib: str | Path | None = None) -> None:
+        self.world = World(1, config, scenario, lib)
+        self.observation_space = _observation_space(self.world.obs_size)
+        self.action_space = spaces.Discrete(self.world.n_actions)
+        self._seed: int | None = None
+        self._episode = -1
+        if self.spec is None:  # constructed directly: a spec that rebuilds it (gym.make sets its own)
+            self.spec = EnvSpec(ENV_ID, entry_point="uavjam_rl.env:UavJamEnv",
+                                kwargs={"config": config, "scenario": scenario, "lib": lib})
+
+    @property
+    def episode(self) -> int:
+        """Index of the episode being played (-1 before the first reset)."""
+        return self._episode
+
+    def reset(self, *, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        episode = options.pop("episode", None)
+        if options:
+            raise ValueError(f"UavJamEnv.reset: unknown options {sorted(options)}")
+        if seed is not None or self._seed is None:
+            self._seed = _check_seed(seed) if seed is not None else int(self.np_random.integers(0, 2**63))
+            self._episode = -1
+        self._episode = int(episode) if episode is not None else self._episode + 1
+        if self._episode < 0:
+            raise ValueError(f"episode must be >= 0, got {self._episode}")
+        obs = self.world.reset(self._seed, self._episode)
+        return obs[0].copy(), {"seed": self._seed, "episode_index": self._episode}
+
+    def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
+        obs, reward, term, trunc, winfo = self.world.step(np.asarray([action]))
+        info: dict[str, Any] = {}
+        if winfo["done"][0]:
+            info = {k: v[0].item() for k, v in outcome_arrays(winfo).items()}
+        return obs[0].copy(), float(reward[0]), bool(term[0]), bool(trunc[0]), info
+
+    def pilot_action(self) -> int:
+        """The world's scripted pilot's action for the current state."""
+        return int(self.world.pilot_actions()[0])
+
+    def close(self) -> None:
+        self.world.close()
+
+
+def register() -> None:
+    """Register UavJam-v0 (gymnasium.make / make_vec with vector_entry_point)."""
+    if ENV_ID not in gym.registry:
+        gym.register(ENV_ID, entry_point="uavjam_rl.env:UavJamEnv",
+                     vector_entry_point="uavjam_rl.env:UavJamVectorEnv")
+
+
+register()

@@ -1,0 +1,230 @@
+"""Greedy evaluation of a trained policy (or the scripted pilot) over a fixed list of episodes.
+
+Usage:
+  python -m uavjam_rl.evaluate --policy training/runs/x/policy.pt --episodes 5000 --seed 1000 \
+      --jammer none|continuous|periodic [--jammer-pos X Y] [--jammer-power W] [--jammer-on S] \
+      [--threshold 3.5] [--deadline 100] [--json out.json] [--per-episode out.csv] [--pilot]
+      [--engine torch|c [--c-policy NAME]]
+
+Episodes 0..N-1 of world seed `--seed` (default 1000; training uses seeds >= 1_000_000,
+see uavjam_rl.provenance) are played in a world of `--batch` slots (default: all episodes
+at once, up to 5000) by uavjam_rl.rollout.evaluate, the same loop that evaluates the
+scripted pilot: each step, the observations of every slot go through one forward pass of
+the Q-network with batch-norm in eval mode, and the action is argmax Q. `--pilot` plays the
+world's scripted pilot through the same loop instead of a network.
+
+`--engine c` is the flight path: the decisions come from libuavjam itself (uavjam_step in each
+slot's onboard context, with the committed policy header libuavjam/policies/<NAME>.h, fixed
+point), not from PyTorch. NAME defaults to the name of the policy's folder (e.g.
+training/policies/none_d100/policy.pt -> none_d100); the header must have been exported from
+that very file (its source sha256 is checked).
+
+Deterministic: the world is a pure function of (seed, episode, actions), the network is in
+eval mode, and torch runs on a fixed number of threads (`--threads`, default 1) with a
+batch of fixed size (finished slots are refilled, slots past the end play uncounted
+fillers), so the same command gives the same per-episode outcomes.
+
+Prints SR, DR, TR, CR, NR and mean reward with 95% intervals (uavjam_rl.metrics) and writes
+them with provenance (policy file sha256, its training provenance if beside it, scenario
+hash, seeds, git commit) to `--json`; `--per-episode` writes one CSV row per episode.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+import numpy.typing as npt
+import torch
+
+from uavjam_rl.rollout import add_world_args, config_from_args, evaluate as play, onboard_policy, scripted_pilot
+from uavjam_rl import provenance as prov
+from uavjam_rl.d3qn import QNetwork, greedy_actions
+from uavjam_rl.env import outcome_arrays
+from uavjam_rl.metrics import Metrics, summarize
+from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, World, WorldConfig, policy_info
+
+PER_EPISODE_FIELDS = ("episode_index", "seed", "success", "on_time", "arrived", "collided",
+                      "n_collisions", "nfz", "n_nfz", "collected", "total", "return", "t_s", "steps")
+
+
+def load_policy(path: str | Path) -> tuple[QNetwork, dict[str, Any] | None]:
+    """The Q-network of a policy.pt (a state dict), in eval mode, and the provenance.json beside it."""
+    p = Path(path)
+    sd = torch.load(p, map_location="cpu", weights_only=True)
+    if isinstance(sd, dict) and "q" in sd and isinstance(sd["q"], dict):  # a training checkpoint
+        sd = sd["q"]
+    net = QNetwork.from_state_dict(sd)
+    net.eval()
+    meta = None
+    pj = p.parent / "provenance.json"
+    if pj.is_file():
+        meta = json.loads(pj.read_text())
+    return net, meta
+
+
+def network_policy(net: QNetwork):
+    """policy(obs, world) -> greedy actions, all slots in one forward pass (BN eval mode)."""
+    net.eval()
+
+    def policy(obs: npt.NDArray[np.float32], world: World) -> npt.NDArray[np.int64]:
+        return greedy_actions(net, obs)
+    return policy
+
+
+def run_episodes(policy: Any, n_episodes: int, seed: int, config: WorldConfig, batch: int | None = None,
+                 scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
+                 progress: bool = False, onboard: str | None = None) -> npt.NDArray[Any]:
+    """Episodes 0..n-1 of `seed` under `policy` (a QNetwork, 'pilot', 'onboard', or f(obs, world)); uj_info_t rows.
+
+    policy 'onboard' with onboard=NAME: decisions by libuavjam with the committed header NAME."""
+    if isinstance(policy, str) and policy == "onboard":
+        if not onboard:
+            raise ValueError("policy 'onboard' needs onboard=<policy header name>")
+        fn = onboard_policy
+    elif isinstance(policy, QNetwork):
+        fn = network_policy(policy)
+    elif isinstance(policy, str) and policy == "pilot":
+        fn = scripted_pilot
+    else:
+        fn = policy
+    batch = min(n_episodes, 5000) if batch is None else batch
+    return play(n_episodes, seed, config, batch, scenario, lib, policy=fn, progress=progress, onboard=onboard)
+
+
+def c_policy_name(policy_path: Path) -> str:
+    """Default header name of a committed policy: its folder's name (training/policies/<name>/policy.pt)."""
+    return Path(policy_path).resolve().parent.name
+
+
+def check_c_policy(name: str, policy_path: Path, lib: str | Path | None = None) -> str:
+    """The header's kind, after checking it was exported from policy_path (sha256); ValueError otherwise."""
+    kind, src = policy_info(name, lib)
+    sha = prov.sha256_file(policy_path)
+    if src != sha:
+        raise ValueError(f"libuavjam/policies/{name}.h was exported from sha256 {src or '?'}, but {policy_path} "
+                         f"has {sha}: run `make export` to regenerate it")
+    return kind
+
+
+def per_episode_rows(rows: npt.NDArray[Any]) -> list[dict[str, Any]]:
+    out = outcome_arrays(rows)
+    cols = {k: out[k].tolist() for k in PER_EPISODE_FIELDS}
+    return [{k: cols[k][i] for k in PER_EPISODE_FIELDS} for i in range(rows.shape[0])]
+
+
+def write_per_episode(path: Path, rows: npt.NDArray[Any]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=PER_EPISODE_FIELDS)
+        w.writeheader()
+        for r in per_episode_rows(rows):
+            r = {k: (int(v) if isinstance(v, bool) else v) for k, v in r.items()}
+            w.writerow(r)
+
+
+def describe(config: WorldConfig) -> str:
+    jam = config.jammer.value
+    if config.jammer is not JammerKind.NONE:
+        jam += f" at ({config.jammer_pos[0]:g}, {config.jammer_pos[1]:g}), {config.jammer_power_w:.4g} W"
+        if config.jammer is JammerKind.PERIODIC:
+            jam += f", on {config.jammer_on_s:g} s/min"
+    return f"jammer {jam}, deadline {config.deadline_s:g} s, threshold {config.sinr_threshold:g}"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m uavjam_rl.evaluate", description=__doc__.splitlines()[0])
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--policy", type=Path, help="policy.pt (state dict) or a training checkpoint")
+    src.add_argument("--pilot", action="store_true", help="evaluate the world's scripted pilot")
+    p.add_argument("--episodes", type=int, default=5000)
+    p.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT,
+                   help=f"world seed of the episode list (training uses >= {prov.TRAIN_SEED_BASE})")
+    p.add_argument("--batch", type=int, default=None, help="world slots (default: min(episodes, 5000))")
+    p.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
+    p.add_argument("--json", type=Path, default=None)
+    p.add_argument("--per-episode", type=Path, default=None, help="CSV, one row per episode")
+    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--engine", choices=["torch", "c"], default="torch",
+                   help="torch: PyTorch float decisions; c: libuavjam's uavjam_step with the committed header")
+    p.add_argument("--c-policy", default=None, help="header name for --engine c (default: the policy's folder)")
+    p.add_argument("--allow-train-seeds", action="store_true",
+                   help=f"permit --seed >= {prov.TRAIN_SEED_BASE} (those are training/validation seeds)")
+    add_world_args(p)
+    args = p.parse_args(argv)
+    if args.seed >= prov.TRAIN_SEED_BASE and not args.allow_train_seeds:
+        p.error(f"--seed {args.seed} is in the training/validation range (>= {prov.TRAIN_SEED_BASE})")
+    torch.set_num_threads(args.threads)
+
+    config = config_from_args(args)
+    meta = None
+    onboard: str | None = None  # the committed header that flies, with --engine c
+    if args.pilot:
+        who = "scripted pilot"
+        policy: Any = "pilot"
+    else:
+        net, meta = load_policy(args.policy)
+        if meta is not None:
+            layout = meta.get("feature_layout", {}).get("name", "base")
+            config = WorldConfig(**{**vars(config), "layout": Layout(layout)})
+            trained_deadline = meta.get("world_config", {}).get("deadline_s")
+            if trained_deadline is not None and float(trained_deadline) != float(config.deadline_s):
+                print(f"note: policy trained with deadline {trained_deadline:g} s, evaluated with "
+                      f"{config.deadline_s:g} s", file=sys.stderr)
+        who = f"policy {args.policy}"
+        policy = net
+        if args.engine == "c":
+            onboard = args.c_policy or c_policy_name(args.policy)
+            try:
+                kind = check_c_policy(onboard, args.policy, args.lib)
+            except (KeyError, ValueError) as e:
+                p.error(str(e))
+            who += f" through libuavjam ({onboard}.h, {kind})"
+            policy = "onboard"
+
+    t0 = time.perf_counter()
+    rows = run_episodes(policy, args.episodes, args.seed, config, args.batch, args.scenario, args.lib,
+                        progress=not args.no_progress,
+                        onboard=onboard)
+    wall = time.perf_counter() - t0
+    m: Metrics = summarize(rows)
+    print(f"{who}: {args.episodes} episodes 0..{args.episodes - 1} of seed {args.seed}, {describe(config)}")
+    for line in m.lines():
+        print("  " + line)
+    print(f"  wall {wall:.2f} s")
+
+    if args.json is not None:
+        rec: dict[str, Any] = {
+            "what": "pilot" if args.pilot else "policy",
+            "episodes": args.episodes, "seed": args.seed, "episode_indices": [0, args.episodes - 1],
+            "world_config": {k: (v.value if hasattr(v, "value") else v) for k, v in vars(config).items()},
+            "metrics": m.as_dict(),
+            "provenance": {
+                "command": [sys.executable, "-m", "uavjam_rl.evaluate", *(sys.argv[1:] if argv is None else argv)],
+                "scenario": prov.scenario_record(args.scenario),
+                "feature_layout": prov.layout_record(config.layout, args.lib),
+                "git": prov.git_record(), "software": prov.software_record(), "wall_s": wall,
+            },
+        }
+        if not args.pilot:
+            rec["provenance"]["policy"] = {"path": str(args.policy), "sha256": prov.sha256_file(args.policy),
+                                           "training": meta}
+            rec["engine"] = args.engine
+            if args.engine == "c":
+                rec["provenance"]["c_policy"] = onboard
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(rec, indent=2))
+        print(f"  wrote {args.json}")
+    if args.per_episode is not None:
+        write_per_episode(args.per_episode, rows)
+        print(f"  wrote {args.per_episode}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
