@@ -318,9 +318,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                           "warmup": args.warmup, "profile_runs": args.profile_runs, "cpu": args.cpu,
                           "torch": torch.__version__, "onnxruntime": ort.__version__,
                           "platform": platform.platform(), "torch_threads": torch.get_num_threads()},
-               "command": [sys.executable, "-m", "tools.bench.policy", *(sys.argv[1:] if argv is None else argv)]}
+               "command": prov.command("tools.bench.policy", (sys.argv[1:] if argv is None else argv))}
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(rec, indent=2))
+        args.json.write_text(json.dumps(prov.portable(rec), indent=2))
         print(f"wrote {args.json}")
     return 0
 

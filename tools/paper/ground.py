@@ -370,7 +370,7 @@ def evaluate_table(tab: Table, seed: int, cache: dict[tuple[str, str, int], Reco
         "rows": [r.label for r in tab.rows], "sources": {s.key: source_record(s) for s in tab.sources},
         "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": world_lib_record(),
         "git": prov.git_record(), "software": prov.software_record(),
-        "command": [sys.executable, "-m", "tools.paper.ground", *sys.argv[1:]],
+        "command": prov.command("tools.paper.ground", sys.argv[1:]),
         "results": results, "wall_s": round(time.perf_counter() - t0, 1),
         **({"positions": gen_positions(), "positions_rule":
             f"numpy.random.default_rng({GEN_SEED}).uniform({GEN_BOX[0]:g}, {GEN_BOX[1]:g}, size=({GEN_COUNT}, 2)), "
@@ -477,7 +477,7 @@ def evaluate_nodes(tab: Table, seed: int, bar: Any) -> Record:
         "episode_indices": [0, tab.episodes - 1], "rows": [r.label for r in tab.rows],
         "sources": {s.key: source_record(s) for s in tab.sources},
         "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": world_lib_record(),
-        "git": prov.git_record(), "command": [sys.executable, "-m", "tools.paper.ground", *sys.argv[1:]],
+        "git": prov.git_record(), "command": prov.command("tools.paper.ground", sys.argv[1:]),
         "results": results, "wall_s": round(time.perf_counter() - t0, 1),
         "bins_rule": "nodes binned by their distance from (0, 0), where the jammer of these rows is; closest "
                      "approach = least horizontal UAV-node distance at the ends of the 1 s steps",
@@ -986,7 +986,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         with tqdm(total=total, unit="ep", file=sys.stderr, smoothing=0.1) as bar:
             for tab in todo:
                 rec = evaluate_nodes(tab, a.seed, bar) if tab.key == "nodes" else evaluate_table(tab, a.seed, cache, bar)
-                (out / "ground" / f"table{tab.key}.json").write_text(json.dumps(rec, indent=2))
+                (out / "ground" / f"table{tab.key}.json").write_text(json.dumps(prov.portable(rec), indent=2))
                 bar.write(f"table {tab.key}: {rec['wall_s']:.0f} s -> {out / 'ground' / f'table{tab.key}.json'}")
         (out / "ground" / "channel.json").write_text(json.dumps(channel_facts(), indent=2))
         print(f"evaluations: {time.perf_counter() - t0:.0f} s")

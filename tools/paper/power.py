@@ -163,7 +163,7 @@ def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str
             "sources": {k: pg.source_record(s) for k, s in srcs.items()},
             "scenario": prov.scenario_record(p.scenario), "world_lib": pg.world_lib_record(),
             "git": prov.git_record(), "software": prov.software_record(),
-            "command": [sys.executable, "-m", "tools.paper.power", *argv],
+            "command": prov.command("tools.paper.power", argv),
             "results": results, "wall_s": round(time.perf_counter() - t0, 1)}
 
 
@@ -911,16 +911,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             for p in POWERS:
                 if p.key in keys:
                     rec = evaluate_power(p, a.episodes, a.seed, list(sys.argv[1:] if argv is None else argv))
-                    (out / "power" / f"table5_{p.key}.json").write_text(json.dumps(rec, indent=2))
+                    (out / "power" / f"table5_{p.key}.json").write_text(json.dumps(prov.portable(rec), indent=2))
                     print(f"table V {p.key}: {rec['wall_s']:.0f} s -> {out / 'power' / f'table5_{p.key}.json'}")
         if "radii" in parts:
-            (out / "power" / "radii.json").write_text(json.dumps(radii_facts(), indent=2))
+            (out / "power" / "radii.json").write_text(json.dumps(prov.portable(radii_facts()), indent=2))
         if "fig9" in parts:
             rec9 = fig9_record(Path(a.fig9_dir), out / "fig9_convergence.png")
             if rec9 is None:
                 print(f"fig9: no logs under {a.fig9_dir}", file=sys.stderr)
             else:
-                (out / "power" / "fig9.json").write_text(json.dumps(rec9, indent=2))
+                (out / "power" / "fig9.json").write_text(json.dumps(prov.portable(rec9), indent=2))
                 print(f"wrote {out / 'fig9_convergence.png'}")
     for md in write_reports(out):
         print(f"wrote {md}")

@@ -205,7 +205,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "world_config": {k: (v.value if hasattr(v, "value") else v) for k, v in vars(config).items()},
             "metrics": m.as_dict(),
             "provenance": {
-                "command": [sys.executable, "-m", "uavjam_rl.evaluate", *(sys.argv[1:] if argv is None else argv)],
+                "command": prov.command("uavjam_rl.evaluate", (sys.argv[1:] if argv is None else argv)),
                 "scenario": prov.scenario_record(args.scenario),
                 "feature_layout": prov.layout_record(config.layout, args.lib),
                 "git": prov.git_record(), "software": prov.software_record(), "wall_s": wall,
@@ -218,7 +218,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             if args.engine == "c":
                 rec["provenance"]["c_policy"] = onboard
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(rec, indent=2))
+        args.json.write_text(json.dumps(prov.portable(rec), indent=2))
         print(f"  wrote {args.json}")
     if args.per_episode is not None:
         write_per_episode(args.per_episode, rows)

@@ -46,6 +46,31 @@ def fnv1a32(data: bytes) -> int:
     return h
 
 
+def portable(obj: Any) -> Any:
+    """A record with machine-specific paths made portable, so that a regeneration elsewhere compares byte for byte:
+    the running interpreter becomes "python" and any absolute path inside the repository becomes repo-relative
+    (also inside longer strings such as a command line). Dicts, lists and tuples are walked; other values pass."""
+    if isinstance(obj, dict):
+        return {k: portable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [portable(v) for v in obj]
+    if isinstance(obj, Path):
+        obj = str(obj)
+    if isinstance(obj, str):
+        if obj == sys.executable:
+            return "python"
+        root = str(REPO_ROOT)
+        if obj == root:
+            return "."
+        return obj.replace(sys.executable + " ", "python ").replace(root + "/", "")
+    return obj
+
+
+def command(module: str, argv: list[str] | tuple[str, ...]) -> list[str]:
+    """The command line of a `python -m module argv...` run as a record shows it (portable paths)."""
+    return portable(["python", "-m", module, *argv])
+
+
 def scenario_record(path: str | Path) -> dict[str, Any]:
     """Scenario path, FNV-1a 32 (as the world computes it) and sha256 of the file."""
     p = Path(path).resolve()

@@ -22,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 from tqdm import tqdm
 
+from uavjam_rl import provenance as prov
 from uavjam_rl.env import outcome_arrays
 from uavjam_rl.metrics import data_ratio, summarize, wilson
 from uavjam_rl.world import DEFAULT_SCENARIO, INFO_DTYPE, JammerKind, World, WorldConfig
@@ -138,7 +139,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         rec = {"episodes": args.episodes, "seed": args.seed, "config": {
             k: (v.value if hasattr(v, "value") else v) for k, v in vars(config).items()},
             "scenario": str(args.scenario), "metrics": m.as_dict(), "wall_s": wall}
-        args.json.write_text(json.dumps(rec, indent=2))
+        args.json.write_text(json.dumps(prov.portable(rec), indent=2))
         print(f"  wrote {args.json}")
     return 0
 

@@ -372,7 +372,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     val_f.close()
     wall = time.time() - t_start
     record = {
-        "command": [sys.executable, "-m", "uavjam_rl.train", *(sys.argv[1:] if argv is None else argv)],
+        "command": prov.command("uavjam_rl.train", (sys.argv[1:] if argv is None else argv)),
         "args": _jsonable(dataclasses.asdict(a)),
         "agent_config": _jsonable(dataclasses.asdict(acfg)),
         "world_config": _jsonable(vars(wcfg)),
@@ -393,7 +393,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                 f"{a.eval_episodes} episodes of seed {valid_seed})", **best},
         "final_validation": r,
     }
-    (out / "provenance.json").write_text(json.dumps(_jsonable(record), indent=2))
+    (out / "provenance.json").write_text(json.dumps(prov.portable(_jsonable(record)), indent=2))
     plot_curves(out, progress_rows, valid_rows)
     env.close()
     print(f"done: {step} env steps, {agent.updates} updates, {episodes} episodes, {wall:.0f} s "
