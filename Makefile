@@ -52,9 +52,10 @@ ALLOWED_UNDEF := memcpy memset memmove
 # Parts of the build kept in mk/*.mk (included at the end) add to these:
 TEST_EXTRA_BUILD :=  # targets that make test builds first
 TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ suites
+BENCH_EXTRA :=       # targets that make bench runs after its own parts (before make size)
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: qat qat-all paper export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: bench-body qat qat-all paper export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -160,7 +161,14 @@ else
 	$(MAKE) --no-print-directory demo-lcm
 endif
 
-bench: deps all world-release $(BUILD)/release/bench_step ## One decision in C (int Q16/Q8, float; callgrind + ns) beside onnxruntime and PyTorch; LCM round trip; world env-steps/s vs numpy
+BENCH_OUT ?= results/bench.txt
+bench: deps all world-release $(BUILD)/release/bench_step ## One decision in C (int Q16/Q8, float; callgrind + ns) beside onnxruntime and PyTorch; LCM round trip; world env-steps/s vs numpy; size. Writes $(BENCH_OUT)
+	@mkdir -p $(BUILD)/bench
+	@set -o pipefail; { bash tools/bench/machine.sh; $(MAKE) --no-print-directory bench-body; } 2>&1 | tee $(BUILD)/bench/bench.txt
+	@cp $(BUILD)/bench/bench.txt $(BENCH_OUT) && echo "make bench: wrote $(BENCH_OUT)"
+
+# The parts of make bench, in order (mk/*.mk files append theirs to BENCH_EXTRA).
+bench-body: $(BUILD)/release/bench_step
 	@bash tools/bench/bench.sh $(BUILD)/release/bench_step $(BUILD)/bench/c_policy.json $(BENCH_V3)
 	@echo; echo "== one decision at batch 1 on one core: C paths beside onnxruntime and PyTorch (tools/bench/policy.py)"
 	@$(MAKE) --no-print-directory bench-policy C_JSON=$(BUILD)/bench/c_policy.json
@@ -168,6 +176,7 @@ bench: deps all world-release $(BUILD)/release/bench_step ## One decision in C (
 	@$(MAKE) --no-print-directory bench-lcm
 	@echo; echo "== world: env-steps/s with random actions on one core, C world vs numpy baseline (tools/bench/numpy_baseline.py)"
 	@$(PY) -m tools.bench.env --lib $(BUILD)/release/libujworld.so
+	@for t in $(BENCH_EXTRA); do echo; $(MAKE) --no-print-directory $$t || exit 1; done
 	@echo; $(MAKE) --no-print-directory size
 
 # The float32 C reference of the committed policy (folded batch-norm), for the benchmark only.
