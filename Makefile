@@ -213,12 +213,12 @@ train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W ja
 train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; 30 min) into training/runs/hst_d100_s$(SEED)
 	$(PY) -m uavjam_rl.train --defence hst $(TRAIN_COMMON) --out training/runs/hst_d100_s$(SEED)
 
-# Paper Table V (issue 6): node power 10^-1.8 / 10^-1.6 W, no defence and HST, 20 min each.
+# Paper Table V: node power 10^-1.8 / 10^-1.6 W, no defence and HST, 20 min each.
 train-power: deps world-release ## Table V policies: no defence and HST for node power 10^-1.8 and 10^-1.6 W (P=p18|p16, DEF=none|hst; 20 min)
 	$(PY) -m uavjam_rl.train --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P).json \
 	  $(subst --max-wall-s $(TRAIN_WALL_S),--max-wall-s 1200,$(TRAIN_COMMON)) --out training/runs/$(DEF)_$(P)_d100_s$(SEED)
 
-# Paper Fig. 9 counterpart (issue 6): DQN / DDQN / D3QN in the HST setting, the same 500k env-step budget.
+# Paper Fig. 9 counterpart: DQN / DDQN / D3QN in the HST setting, the same 500k env-step budget.
 FIG9_STEPS ?= 500000
 train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3, HST setting, $(FIG9_STEPS) env steps
 	$(PY) -m uavjam_rl.train --defence hst --algo $(ALGO) --deadline 100 --seed $(SEED) --total-steps $(FIG9_STEPS) \

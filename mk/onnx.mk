@@ -1,4 +1,4 @@
-# ONNX export of the float policies and the Python side of the decision benchmark (issue 7).
+# ONNX export of the float policies and the Python side of the decision benchmark.
 # Included at the end of the top-level Makefile: uses its PY and BUILD.
 #
 #   make onnx            every committed training/policies/<name>/policy.pt -> $(BUILD)/onnx/<name>.onnx,

@@ -1,5 +1,5 @@
 """uavjam_rl.onnx_export: the committed policy exported to ONNX decides like PyTorch under
-onnxruntime (issue 7 tolerances), carries its provenance, and a tampered file is caught."""
+onnxruntime (the export tolerances), carries its provenance, and a tampered file is caught."""
 from __future__ import annotations
 
 from pathlib import Path

@@ -18,7 +18,7 @@ with its argument checks) on the release build (`make world-release`). The numpy
 column is tools/bench/numpy_baseline.py, the same physics vectorised over the batch (see
 its docstring for what it includes and simplifies).
 
-Targets (issue 3): >= 200,000 env-steps/s at 256 episodes per batch, and the C
+Targets: >= 200,000 env-steps/s at 256 episodes per batch, and the C
 world >= 20x the numpy baseline at batch 1. Exit status 0, or 1 with --strict
 when a target is missed.
 """

@@ -1,4 +1,4 @@
-"""Decision benchmark, Python side (issue 7): PyTorch and onnxruntime at batch 1, one thread.
+"""Decision benchmark, Python side: PyTorch and onnxruntime at batch 1, one thread.
 
 Usage:
   python -m tools.bench.policy --policy training/policies/none_d100/policy.pt --states 2000 \

@@ -1,4 +1,4 @@
-"""ONNX export of the float D3QN policy, checked with onnxruntime against PyTorch (issue 7).
+"""ONNX export of the float D3QN policy, checked with onnxruntime against PyTorch.
 
 Usage:
   python -m uavjam_rl.onnx_export --policy training/policies/none_d100/policy.pt \
