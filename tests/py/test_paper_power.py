@@ -9,6 +9,7 @@ import pytest
 
 from tools.paper import ground as pg
 from tools.paper import power as pp
+from tools.paper import report as rp
 
 POLICIES = Path(__file__).resolve().parents[2] / "training" / "policies"
 
@@ -40,7 +41,7 @@ def test_policy_of_another_scenario_is_refused() -> None:
     p = pp.POWERS[0]
     row = pp.rows_for(p)[0]
     with pytest.raises(RuntimeError, match="trained on scenario"):
-        pp.play(pg.Source("x", "x", "none"), row.config, p.scenario, 2, 1000)
+        pp.play(rp.Source("x", "x", "none"), row.config, p.scenario, 2, 1000)
 
 
 def test_radii() -> None:

@@ -25,12 +25,17 @@ part can be re-run alone (`--tables 3`) and every number in the markdown comes f
 
 The report adds: the paper's numbers beside ours, a mechanical sentence on agreement per
 table, the failure causes of every row (collision / late arrival / no arrival / incomplete
-data), the quality bar of issue 5 (pass/fail per item with the numbers), reliable-transmission
+data), the quality bar (pass/fail per item with the numbers), reliable-transmission
 radii from libuavjam's channel model, and a hand-written discussion from
 results/ground_jamming.notes.md (text before the first `<!-- notes: KEY -->` marker follows
 Table II; a section after `<!-- notes: 3 -->` follows Table III, and so on for 4, 6, gen,
 quality, nodes, channel, figures). Figures: paper Fig. 3 a-d (results/fig3{a,b,c,d}_*.png) and Fig. 4
 (results/fig4_periodic.png).
+
+The paper's printed numbers come from tools/paper/paper_numbers.json (tools.paper.numbers); the
+test jammer positions and periodic jammers from the scenario file (report.scenario_facts). The
+table framework (rows x sources x columns, evaluation with reuse, provenance, markdown) is
+tools/paper/report.py, shared with tools/paper/power.py.
 
 Extending: a table is a list of jammer rows x a list of sources (who plays: a policy through an
 engine, or the scripted pilot) x a list of metric columns (COLUMNS). An engine is one entry in
@@ -44,8 +49,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import math
-import re
 import sys
 import time
 from dataclasses import dataclass, replace
@@ -55,89 +58,26 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 import numpy.typing as npt
 
+from tools.paper import numbers
+from tools.paper import report as rp
+from tools.paper.report import COLUMNS, Record, Row, Source, pick, policy_path
 from uavjam_rl import provenance as prov
 from uavjam_rl.env import outcome_arrays
-from uavjam_rl.metrics import data_ratio, summarize
-from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, WorldConfig, load_library
+from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, WorldConfig
 
-REPO = Path(__file__).resolve().parents[2]
-POLICY_DIR = REPO / "training/policies"
-POSITIONS: list[tuple[float, float]] = [(0.0, 0.0), (20.0, 20.0), (-20.0, 30.0), (-20.0, -10.0), (10.0, -10.0)]
-GEN_SEED = 5          # numpy default_rng seed of the generalisation positions (issue 5)
+REPO = rp.REPO
+GEN_SEED = 5          # numpy default_rng seed of the generalisation positions
 GEN_COUNT = 8
 GEN_BOX = (-30.0, 30.0)
 ALL_TABLES = ("2", "3", "4", "6", "c", "gen", "nodes")
 ROMAN = {"2": "II", "3": "III", "4": "IV", "6": "VI"}
-
-Record = dict[str, Any]
+POWER_BEGIN, POWER_END = "<!-- power-study:begin -->", "<!-- power-study:end -->"   # tools/paper/power.py's section
 
 # ---------------------------------------------------------------- paper numbers
-# Paper values per metric (percent; reward as printed); missing metrics are absent.
-PaperRow = Mapping[str, float]
-
-
-def _p(sr: float, dr: float, tr: float, cr: float | None, reward: float) -> dict[str, float]:
-    out = {"sr": sr, "dr": dr, "tr": tr, "reward": reward}
-    if cr is not None:
-        out["cr"] = cr
-    return out
-
-
-PAPER_NOJAM = _p(99.4, 100.0, 100.0, 0.6, 81.9)
-PAPER: dict[str, dict[str, dict[str, float]]] = {
-    # Table II: no defence, continuous 1e-3/3 W jammer
-    "2": {"no jammer": PAPER_NOJAM,
-          "(0, 0)": _p(84.8, 98.1, 85.3, 0.5, 18.66), "(20, 20)": _p(95.1, 98.7, 96.0, 0.9, 41.89),
-          "(-20, 30)": _p(97.2, 99.2, 97.7, 0.5, 53.44), "(-20, -10)": _p(90.8, 99.8, 91.2, 0.4, 7.61),
-          "(10, -10)": _p(87.2, 96.1, 87.8, 0.6, 24.83)},
-    # Table III: VJ defence (the paper's no-jammer row repeats Table II's)
-    "3": {"no jammer": PAPER_NOJAM,
-          "(0, 0)": _p(98.8, 99.8, 99.0, 0.3, 68.69), "(20, 20)": _p(98.6, 99.9, 98.8, 0.1, 58.58),
-          "(-20, 30)": _p(99.1, 100.0, 99.6, 0.5, 73.84), "(-20, -10)": _p(98.7, 99.8, 99.1, 0.4, 66.8),
-          "(10, -10)": _p(98.8, 99.9, 99.3, 0.5, 66.18)},
-    # Table IV: HST defence (the paper's no-jammer row repeats Table II's)
-    "4": {"no jammer": PAPER_NOJAM,
-          "(0, 0)": _p(97.7, 100.0, 99.5, 0.8, 67.46), "(20, 20)": _p(98.2, 99.8, 98.5, 0.3, 49.49),
-          "(-20, 30)": _p(98.8, 99.9, 99.3, 0.4, 65.0), "(-20, -10)": _p(98.8, 99.9, 99.1, 0.3, 64.83),
-          "(10, -10)": _p(98.8, 99.9, 99.3, 0.4, 61.34)},
-}
-# Table VI: no CR column (the paper says CR < 0.6%); its "Defense" rows do not say which
-# defence, so they are shown beside both the VJ and the HST policy.
-PAPER6_ATTACK = {"no jammer": _p(99.4, 100.0, 100.0, None, 81.904),
-                 "periodic 1e-3/2 W, 40 s/min": _p(99.1, 99.3, 99.5, None, 72.355),
-                 "periodic 1e-3/2.5 W, 50 s/min": _p(96.9, 99.3, 97.3, None, 50.257)}
-PAPER6_DEFENCE = {"periodic 1e-3/2 W, 40 s/min": _p(99.6, 100.0, 99.9, None, 74.269),
-                  "periodic 1e-3/2.5 W, 50 s/min": _p(99.1, 100.0, 99.8, None, 63.151)}
+PAPER = numbers.load()          # tools/paper/paper_numbers.json: the paper's printed tables
 
 
 # ---------------------------------------------------------------- specs
-@dataclass(frozen=True)
-class Source:
-    """Who plays a row: `policy` (a committed policy name) through `engine`, or the scripted pilot."""
-
-    key: str
-    label: str
-    policy: str | None = None       # none | vj | hst (training/policies/<name>_d100/policy.pt)
-    engine: str = "torch"
-
-
-@dataclass(frozen=True)
-class Row:
-    label: str
-    config: WorldConfig
-
-
-@dataclass(frozen=True)
-class Column:
-    header: str
-    key: str                        # metric key in Metrics.as_dict()
-    percent: bool
-
-
-COLUMNS: list[Column] = [Column("SR %", "sr", True), Column("DR %", "dr", True), Column("TR %", "tr", True),
-                         Column("CR %", "cr", True), Column("NR %", "nr", True), Column("reward", "reward", False)]
-
-
 @dataclass(frozen=True)
 class Table:
     key: str
@@ -160,15 +100,10 @@ SOURCES = {
 }
 
 
-def policy_path(name: str) -> Path:
-    return POLICY_DIR / f"{name}_d100" / "policy.pt"
-
-
 def base_config() -> WorldConfig:
     """The test world: deadline 100 s, the scenario's threshold (3.5), no virtual jammer."""
     cfg = WorldConfig.from_scenario(DEFAULT_SCENARIO, deadline_s=100.0, vj_enabled=False)
-    scn = json.loads(Path(DEFAULT_SCENARIO).read_text())
-    if abs(cfg.sinr_threshold - float(scn["channel"]["sinr_threshold"])) > 1e-6:
+    if abs(cfg.sinr_threshold - rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold) > 1e-6:
         raise RuntimeError(f"test threshold {cfg.sinr_threshold} is not the scenario's")
     return cfg
 
@@ -185,13 +120,12 @@ def periodic_label(power_w: float, on_s: float) -> str:
 
 
 def periodic_rows(base: WorldConfig) -> list[Row]:
-    scn = json.loads(Path(DEFAULT_SCENARIO).read_text())
-    per = sorted(scn["jammers"]["periodic"], key=lambda p: p["power_w"], reverse=True)  # 1e-3/2 first, as the paper
+    per = sorted(rp.scenario_facts(DEFAULT_SCENARIO).periodic, reverse=True)  # 1e-3/2 W first, as the paper
     out = [Row("no jammer", replace(base, jammer=JammerKind.NONE))]
-    for p in per:
-        out.append(Row(periodic_label(p["power_w"], p["on_s_per_min"]),
+    for power_w, on_s in per:
+        out.append(Row(periodic_label(power_w, on_s),
                        replace(base, jammer=JammerKind.PERIODIC, jammer_pos=(0.0, 0.0),
-                               jammer_power_w=float(p["power_w"]), jammer_on_s=float(p["on_s_per_min"]))))
+                               jammer_power_w=power_w, jammer_on_s=on_s)))
     return out
 
 
@@ -203,7 +137,7 @@ def gen_positions() -> list[tuple[float, float]]:
 
 def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
     base = base_config()
-    paper_rows = continuous_rows(base, POSITIONS)
+    paper_rows = continuous_rows(base, rp.scenario_facts(DEFAULT_SCENARIO).test_positions_m)
     s = SOURCES
     return {
         "2": Table("2", "Table II: no defence under a continuous jammer", paper_rows, [s["none"], s["pilot"]],
@@ -255,120 +189,39 @@ Engine = Callable[[Source, WorldConfig, int, int], npt.NDArray[Any]]
 ENGINES: dict[str, Engine] = {"torch": _torch_engine, "pilot": _pilot_engine, "c": _c_engine}
 
 
-def failure_causes(rows: npt.NDArray[Any]) -> dict[str, Any]:
-    """Mutually exclusive episode outcomes (fractions) and the data shortfall of successes."""
-    o = outcome_arrays(rows)
-    n = max(1, int(o["on_time"].size))
-    success, col, arrived, on_time = o["success"], o["collided"], o["arrived"], o["on_time"]
-    ratio = data_ratio(o["collected"], o["total"])
-    full = ratio >= 0.999
-    late = ~col & arrived & ~on_time
-    never = ~col & ~arrived
-    t_arr = o["t_s"][arrived & ~col]
-    return {
-        "success": float(success.sum() / n),
-        "collision": float(col.sum() / n),
-        "late_arrival": float(late.sum() / n),
-        "no_arrival": float(never.sum() / n),
-        "success_full_data": float((success & full).sum() / n),
-        "success_incomplete_data": float((success & ~full).sum() / n),
-        "mean_data_ratio_all": float(ratio.mean()),
-        "mean_arrival_s": float(t_arr.mean()) if t_arr.size else math.nan,
-        "late_mean_data_ratio": float(ratio[late].mean()) if late.any() else math.nan,
-    }
+class BarProgress(rp.Progress):
+    """evaluate_rows on a tqdm bar: one console line per new evaluation."""
+
+    def __init__(self, bar: Any, table: str, episodes: int) -> None:
+        self.bar, self.table, self.episodes = bar, table, episodes
+
+    def start(self, src: Source, row: Row) -> None:
+        self.bar.set_postfix_str(f"table {self.table}: {src.key} {row.label}")
+
+    def done(self, src: Source, row: Row, entry: Record, fresh: bool) -> None:
+        if fresh:
+            self.bar.update(self.episodes)
+            self.bar.write(f"  table {self.table} {src.key:>5} {row.label:>30}: " + rp.line(entry["metrics"])
+                           + f"  ({entry['wall_s']:.1f} s)")
+        elif not entry.get("reused_from"):
+            self.bar.update(self.episodes)  # the same evaluation in an earlier table
 
 
-def config_record(cfg: WorldConfig) -> dict[str, Any]:
-    return json.loads(json.dumps(dataclasses.asdict(cfg), default=lambda v: getattr(v, "value", str(v))))
+def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[rp.CacheKey, Record]:
+    """Evaluations already recorded in <out>/ground/table*.json that this run would repeat (report.earlier_results)."""
+    return rp.earlier_results((out / "ground").glob("table*.json"), seed, [src for t in todo for src in t.sources])
 
 
-def source_record(source: Source) -> dict[str, Any]:
-    rec: dict[str, Any] = {"key": source.key, "label": source.label, "engine": source.engine}
-    if source.policy is not None:
-        p = policy_path(source.policy)
-        meta = json.loads((p.parent / "provenance.json").read_text()) if (p.parent / "provenance.json").is_file() else {}
-        rec.update({"policy": str(p.relative_to(REPO)) if p.is_relative_to(REPO) else str(p), "policy_sha256": prov.sha256_file(p),
-                    "training": {k: meta.get(k) for k in ("command", "seed", "env_steps", "updates", "episodes",
-                                                          "wall_s", "stop_reason", "policy_best", "final_validation")},
-                    "training_world_config": meta.get("world_config")})
-        q = meta.get("qat")
-        if isinstance(q, dict):  # policy.pt is the int8-grid student of teacher.pt (training/uavjam_rl/qat.py)
-            rec["qat"] = {k: q.get(k) for k in ("teacher", "teacher_sha256", "command", "student_vs_teacher",
-                                                "int_vs_student", "check")}
-        if source.engine == "c":
-            h = REPO / "libuavjam" / "policies" / f"{source.policy}_d100.h"
-            rec.update({"header": str(h.relative_to(REPO)), "header_sha256": prov.sha256_file(h)})
-    return rec
-
-
-WORLD_LIB_NOTE: list[str] = []   # --world-lib-note: how the world library was built, if not by this tree
-
-
-def world_lib_record() -> dict[str, Any]:
-    lib = Path(load_library()._name)
-    rec = {"path": str(lib.relative_to(REPO)) if lib.is_relative_to(REPO) else str(lib),
-           "sha256": prov.sha256_file(lib)}
-    if WORLD_LIB_NOTE:
-        rec["note"] = WORLD_LIB_NOTE[0]
-    return rec
-
-
-def cache_key(src: Source, config: WorldConfig | dict[str, Any], episodes: int) -> tuple[str, str, int]:
-    """Who (source and engine), the world config (a WorldConfig or its recorded form) and the episodes."""
-    rec = config if isinstance(config, dict) else config_record(config)
-    return (src.key + "/" + src.engine, json.dumps(rec, sort_keys=True), episodes)
-
-
-def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[tuple[str, str, int], Record]:
-    """Evaluations already recorded in results/ground/table*.json that this run would repeat: same seed,
-    episodes, world config, source and engine, and the policy file unchanged (sha256). Deterministic
-    evaluation makes them the same numbers; each reused entry names the file and commit it came from."""
-    want = {(src.key, src.engine): src for t in todo for src in t.sources}
-    now = {k: source_record(src) for k, src in want.items()}  # the files as they are (hashed once)
-    cache: dict[tuple[str, str, int], Record] = {}
-    for f in sorted((out / "ground").glob("table*.json")):
-        rec = json.loads(f.read_text())
-        if rec.get("seed") != seed or "results" not in rec:
-            continue
-        for r in rec["results"]:
-            srec = rec["sources"].get(r["source"], {})
-            k = (r["source"], srec.get("engine", "torch"))
-            if k not in want or "metrics" not in r:
-                continue
-            src = want[k]
-            if any(srec.get(h) != now[k].get(h) for h in ("policy_sha256", "header_sha256")):
-                continue
-            ck = cache_key(src, r["config"], rec["episodes"])
-            cache.setdefault(ck, {"metrics": r["metrics"], "causes": r.get("causes"), "wall_s": r.get("wall_s"),
-                                  "reused_from": {"file": f"results/ground/{f.name}",
-                                                  "git": rec.get("git", {}).get("commit"),
-                                                  "world_lib": rec.get("world_lib")}})
-    return cache
-
-
-def evaluate_table(tab: Table, seed: int, cache: dict[tuple[str, str, int], Record], bar: Any) -> Record:
+def evaluate_table(tab: Table, seed: int, cache: dict[rp.CacheKey, Record], bar: Any) -> Record:
     t0 = time.perf_counter()
-    results: list[Record] = []
-    for src in tab.sources:
-        for row in tab.rows:
-            ck = cache_key(src, row.config, tab.episodes)
-            if ck not in cache:
-                bar.set_postfix_str(f"table {tab.key}: {src.key} {row.label}")
-                t1 = time.perf_counter()
-                eps = ENGINES[src.engine](src, row.config, tab.episodes, seed)
-                m = summarize(eps).as_dict()
-                cache[ck] = {"metrics": m, "causes": failure_causes(eps), "wall_s": round(time.perf_counter() - t1, 2)}
-                bar.update(tab.episodes)
-                bar.write(f"  table {tab.key} {src.key:>5} {row.label:>30}: " + line(m)
-                          + f"  ({cache[ck]['wall_s']:.1f} s)")
-            elif not cache[ck].get("reused_from"):
-                bar.update(tab.episodes)  # the same evaluation in an earlier table
-            results.append({"row": row.label, "source": src.key, "config": config_record(row.config), **cache[ck]})
+    results = rp.evaluate_rows(tab.sources, tab.rows, tab.episodes,
+                               lambda src, row, n: ENGINES[src.engine](src, row.config, n, seed), cache,
+                               BarProgress(bar, tab.key, tab.episodes))
     return {
         "table": tab.key, "title": tab.title, "what": tab.what, "episodes": tab.episodes, "seed": seed,
         "episode_indices": [0, tab.episodes - 1],
-        "rows": [r.label for r in tab.rows], "sources": {s.key: source_record(s) for s in tab.sources},
-        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": world_lib_record(),
+        "rows": [r.label for r in tab.rows], "sources": {s.key: rp.source_record(s) for s in tab.sources},
+        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": rp.world_lib_record(),
         "git": prov.git_record(), "software": prov.software_record(),
         "command": prov.command("tools.paper.ground", sys.argv[1:]),
         "results": results, "wall_s": round(time.perf_counter() - t0, 1),
@@ -469,14 +322,14 @@ def evaluate_nodes(tab: Table, seed: int, bar: Any) -> Record:
             bar.set_postfix_str(f"nodes: {src.key} {row.label}")
             t1 = time.perf_counter()
             o = node_outcomes(src, row.config, tab.episodes, seed)
-            results.append({"row": row.label, "source": src.key, "config": config_record(row.config),
+            results.append({"row": row.label, "source": src.key, "config": rp.config_record(row.config),
                             "bins": node_summary(o), "wall_s": round(time.perf_counter() - t1, 2)})
             bar.update(tab.episodes)
     return {
         "table": tab.key, "title": tab.title, "what": tab.what, "episodes": tab.episodes, "seed": seed,
         "episode_indices": [0, tab.episodes - 1], "rows": [r.label for r in tab.rows],
-        "sources": {s.key: source_record(s) for s in tab.sources},
-        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": world_lib_record(),
+        "sources": {s.key: rp.source_record(s) for s in tab.sources},
+        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": rp.world_lib_record(),
         "git": prov.git_record(), "command": prov.command("tools.paper.ground", sys.argv[1:]),
         "results": results, "wall_s": round(time.perf_counter() - t0, 1),
         "bins_rule": "nodes binned by their distance from (0, 0), where the jammer of these rows is; closest "
@@ -499,27 +352,16 @@ def nodes_markdown(rec: Record, facts: Mapping[str, Any] | None) -> str:
 
 
 # ---------------------------------------------------------------- formatting
-def fmt(m: Mapping[str, Any], percent: bool) -> str:
-    if m["n"] == 0 or m["value"] != m["value"]:
-        return "-"
-    s = 100.0 if percent else 1.0
-    return f"{s * m['value']:.1f} [{s * m['lo']:.1f}, {s * m['hi']:.1f}]"
-
-
-def line(m: Mapping[str, Any]) -> str:
-    return "  ".join(f"{c.header.split()[0]} {fmt(m[c.key], c.percent)}" for c in COLUMNS)
-
-
-def paper_for(table: str, row: str, source: str) -> PaperRow | None:
-    if source == "pilot":
+def paper_for(table: str, row: str, source: str) -> Mapping[str, float] | None:
+    """The paper's printed values for a row and source of table 2, 3, 4 or 6 (tools/paper/paper_numbers.json)."""
+    if source == "pilot" or table not in ROMAN:
         return None
-    if table in PAPER:
-        return PAPER[table].get(row)
-    if table == "6":
-        if source == "none" or row == "no jammer":
-            return PAPER6_ATTACK.get(row) if source == "none" else None
-        return PAPER6_DEFENCE.get(row)
-    return None
+    t = ROMAN[table]
+    if table == "6":   # attack rows: the no-defence policy; "Defense" rows: beside both the VJ and the HST policy
+        if row == "no jammer":
+            return PAPER.row(t, row) if source == "none" else None
+        return PAPER.row(t, row, "attack" if source == "none" else "defence")
+    return PAPER.row(t, row)
 
 
 def paper_label(table: str, row: str, source: str) -> str:
@@ -530,30 +372,16 @@ def paper_label(table: str, row: str, source: str) -> str:
     return "paper"
 
 
-def pick(rec: Record, row: str, source: str) -> Record:
-    for r in rec["results"]:
-        if r["row"] == row and r["source"] == source:
-            return r
-    raise KeyError(f"table {rec['table']}: no result for {source} / {row}")
-
-
 def markdown_table(rec: Record) -> str:
-    head = "| jammer | who | " + " | ".join(c.header for c in COLUMNS) + " |\n"
-    head += "| --- | --- | " + " | ".join("---" for _ in COLUMNS) + " |\n"
-    lines = []
-    for row in rec["rows"]:
-        for key, src in rec["sources"].items():
-            m = pick(rec, row, key)["metrics"]
-            lines.append(f"| {row} | {src['label']} | " + " | ".join(fmt(m[c.key], c.percent) for c in COLUMNS) + " |")
-            pp = paper_for(rec["table"], row, key)
-            if pp is not None:
-                lines.append(f"| {row} | {paper_label(rec['table'], row, key)} | "
-                             + " | ".join(f"{pp[c.key]:g}" if c.key in pp else "-" for c in COLUMNS) + " |")
-    return head + "\n".join(lines) + "\n"
+    """The table's rows with the paper's printed line under each row and source it has one for."""
+    def paper(row: str, key: str) -> tuple[str, Mapping[str, float]] | None:
+        pp = paper_for(rec["table"], row, key)
+        return None if pp is None else (paper_label(rec["table"], row, key), pp)
+    return rp.markdown_table(rec, paper, COLUMNS)
 
 
 def c_vs_torch(rec: Record) -> str:
-    """Issue 7's check: SR and DR through the C path within 1 point of PyTorch on the same episodes."""
+    """SR and DR through the C path within 1 point of PyTorch on the same episodes."""
     lines = ["| policy | jammer | SR torch / C | DR torch / C | within 1 point |", "| --- | --- | --- | --- | --- |"]
     ok_all = True
     for key in rec["sources"]:
@@ -568,7 +396,7 @@ def c_vs_torch(rec: Record) -> str:
             lines.append(f"| {rec['sources'][base]['label']} | {row} | {_v(mt, 'sr'):.2f} / {_v(mc, 'sr'):.2f} | "
                          f"{_v(mt, 'dr'):.2f} / {_v(mc, 'dr'):.2f} | {'yes' if ok else '**no**'} "
                          f"(SR {d[0]:.2f}, DR {d[1]:.2f}) |")
-    head = ("C path against PyTorch (issue 7: SR and DR within 1 point on the same episodes): "
+    head = ("C path against PyTorch (required: SR and DR within 1 point on the same episodes): "
             + ("every row within 1 point." if ok_all else "**not every row within 1 point**.") + "\n\n")
     return head + "\n".join(lines) + "\n"
 
@@ -607,22 +435,6 @@ def agreement_sentence(rec: Record) -> str:
     return "\n".join(f"- {p}" for p in parts) + "\n"
 
 
-def causes_table(recs: Sequence[Record]) -> str:
-    head = ("| table | who | jammer | success % | collision % | late arrival % | no arrival % | "
-            "success, all data % | success, data missing % | mean arrival s |\n"
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
-    lines = []
-    for rec in recs:
-        for key, src in rec["sources"].items():
-            for row in rec["rows"]:
-                c = pick(rec, row, key)["causes"]
-                lines.append(f"| {rec['table']} | {src['label']} | {row} | {100 * c['success']:.1f} | "
-                             f"{100 * c['collision']:.1f} | {100 * c['late_arrival']:.1f} | {100 * c['no_arrival']:.1f} | "
-                             f"{100 * c['success_full_data']:.1f} | {100 * c['success_incomplete_data']:.1f} | "
-                             f"{c['mean_arrival_s']:.1f} |")
-    return head + "\n".join(lines) + "\n"
-
-
 def gen_summary(rec: Record, paper_recs: Mapping[str, Record]) -> str:
     """Mean SR/DR/TR per policy over the 8 generalisation positions beside the paper's 5."""
     head = ("| who | positions | episodes per position | mean SR % | min SR % (where) | mean DR % | mean TR % |\n"
@@ -644,7 +456,7 @@ def gen_summary(rec: Record, paper_recs: Mapping[str, Record]) -> str:
     return head + "\n".join(lines) + "\n"
 
 
-# ---------------------------------------------------------------- quality bar (issue 5)
+# ---------------------------------------------------------------- quality bar
 @dataclass(frozen=True)
 class Check:
     item: str
@@ -658,7 +470,7 @@ def _v(m: Mapping[str, Any], k: str) -> float:
 
 
 def quality_bar(recs: Mapping[str, Record]) -> tuple[list[Check], list[str]]:
-    """Issue 5's quality bar from tables 2, 3, 4 and 6 (all on the same episodes)."""
+    """The quality bar from tables 2, 3, 4 and 6 (all on the same episodes)."""
     notes: list[str] = []
     need = [k for k in ("2", "3", "4", "6") if k not in recs]
     if need:
@@ -711,12 +523,10 @@ def quality_markdown(checks: Sequence[Check], notes: Sequence[str]) -> str:
 # ---------------------------------------------------------------- channel facts
 def channel_facts() -> dict[str, Any]:
     """Reliable-transmission radii (libuavjam) that explain the defences' behaviour."""
-    from tools.paper.region_map import load_scenario
     from uavjam_rl.libuavjam import load as load_channel
 
-    scn, ch = load_scenario(DEFAULT_SCENARIO), load_channel()
-    doc = json.loads(Path(DEFAULT_SCENARIO).read_text())
-    thr, thr_hst = scn.sinr_threshold, float(doc["channel"]["sinr_threshold_train_hst"])
+    scn, ch = rp.typed_scenario(DEFAULT_SCENARIO), load_channel()
+    thr, thr_hst = scn.sinr_threshold, rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold_train_hst
 
     def radius(threshold: float, p_jam: float = 0.0, d: float = 0.0) -> float:
         i = scn.noise_w + (ch.jammer_interference_w(p_jam, scn.alpha, d, scn.uav_altitude_m, 0.0) if p_jam else 0.0)
@@ -757,11 +567,11 @@ FIG3 = {"none": [("fig3a_no_jammer.png", False), ("fig3b_jammer_0_0.png", True)]
 
 def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) -> list[Path]:
     from tools.paper.draw_episode import draw, episode_title, run_episode  # matplotlib only when drawing
-    from tools.paper.region_map import draw_named_figure, load_scenario
+    from tools.paper.region_map import draw_named_figure
     from uavjam_rl.libuavjam import load as load_channel
     from uavjam_rl.evaluate import load_policy, network_policy
 
-    scn, ch = load_scenario(DEFAULT_SCENARIO), load_channel()
+    scn, ch = rp.typed_scenario(DEFAULT_SCENARIO), load_channel()
     base = base_config()
     paths, recs = [], []
     for name in policies:
@@ -772,52 +582,21 @@ def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) ->
             p = out / fname
             draw(p, traj, scn, cfg, ch, episode_title(seed, episode, SOURCES[name].label, cfg, traj))
             paths.append(p)
-            recs.append({"file": fname, "source": source_record(SOURCES[name]), "seed": seed, "episode": episode,
-                         "config": config_record(cfg),
+            recs.append({"file": fname, "source": rp.source_record(SOURCES[name]), "seed": seed, "episode": episode,
+                         "config": rp.config_record(cfg),
                          "outcome": {k: (v.item() if hasattr(v, "item") else v) for k, v in traj.outcome.items()}})
     p4 = out / "fig4_periodic.png"
     draw_named_figure("fig4_periodic.png", p4, ch, scn, seed=0)
     paths.append(p4)
     (out / "ground" / "figures.json").write_text(json.dumps(
         {"fig3": recs, "fig4": {"file": p4.name, "node_layout_seed": 0, "scenario": prov.scenario_record(DEFAULT_SCENARIO)},
-         "world_lib": world_lib_record(), "git": prov.git_record()}, indent=2, default=str))
+         "world_lib": rp.world_lib_record(), "git": prov.git_record()}, indent=2, default=str))
     return paths
 
 
 # ---------------------------------------------------------------- report
-def read_notes(path: Path) -> dict[str, str]:
-    """Hand-written discussion: text before the first `<!-- notes: KEY -->` is KEY '2'."""
-    if not path.is_file():
-        return {}
-    parts = re.split(r"^<!--\s*notes:\s*(\S+)\s*-->\s*$", path.read_text(), flags=re.M)
-    out = {"2": parts[0].strip()}
-    for k, v in zip(parts[1::2], parts[2::2]):
-        out[k] = v.strip()
-    return {k: v for k, v in out.items() if v}
-
-
 def provenance_lines(rec: Record) -> str:
-    srcs = "; ".join(f"{s['label']}: `{s['policy']}` (sha256 {s['policy_sha256'][:16]}...)" if "policy" in s
-                     else f"{s['label']}: the world's scripted pilot" for s in rec["sources"].values())
-    g = rec["git"]
-    return (f"Provenance: {srcs}; scenario `{rec['scenario']['path']}` (hash {rec['scenario']['fnv1a32']}); "
-            f"world library `{rec['world_lib']['path']}` (sha256 {rec['world_lib']['sha256'][:16]}..."
-            f"{'; ' + rec['world_lib']['note'] if rec['world_lib'].get('note') else ''}); episodes 0..{rec['episodes'] - 1} of seed "
-            f"{rec['seed']} ({rec['episodes']} per row); git {str(g.get('commit'))[:12]}"
-            f"{' (dirty tree: ' + ', '.join(g.get('modified', [])) + ')' if g.get('dirty') else ''}; "
-            f"{wall_text(rec)}. JSON: `ground/table{rec['table']}.json`.\n")
-
-
-def wall_text(rec: Record) -> str:
-    """Evaluation wall time of the rows (their own recorded times, also for rows reused from an earlier run)."""
-    res = rec.get("results", [])
-    rows_s = sum(float(r.get("wall_s") or 0.0) for r in res)
-    reused = sorted({str((r.get("reused_from") or {}).get("git"))[:12] for r in res if r.get("reused_from")})
-    n_re = sum(1 for r in res if r.get("reused_from"))
-    if not n_re:
-        return f"evaluation wall time {rows_s:.0f} s"
-    return (f"evaluation wall time {rows_s:.0f} s, summed over the rows ({n_re} of {len(res)} recorded by an earlier "
-            f"run at git {', '.join(reused)} with the same policy and header files and reused; this run {rec['wall_s']:.0f} s)")
+    return rp.provenance_lines(rec, f"ground/table{rec['table']}.json")
 
 
 def training_lines(recs: Mapping[str, Record]) -> str:
@@ -849,7 +628,7 @@ def training_lines(recs: Mapping[str, Record]) -> str:
 def write_report(out: Path) -> Path:
     recs = {k: json.loads((out / "ground" / f"table{k}.json").read_text())
             for k in ALL_TABLES if (out / "ground" / f"table{k}.json").is_file()}
-    notes = read_notes(out / "ground_jamming.notes.md")
+    notes = rp.read_notes(out / "ground_jamming.notes.md")
     facts_path = out / "ground" / "channel.json"
     facts = json.loads(facts_path.read_text()) if facts_path.is_file() else None
     checks, qnotes = quality_bar(recs)
@@ -880,7 +659,7 @@ def write_report(out: Path) -> Path:
             parts.append(gen_summary(rec, recs) + "\n")
         if k in notes:
             parts.append(notes[k] + "\n")
-    parts.append("## Quality bar (issue 5)\n\n" + quality_markdown(checks, qnotes) + "\n")
+    parts.append("## Quality bar\n\n" + quality_markdown(checks, qnotes) + "\n")
     if "quality" in notes:
         parts.append(notes["quality"] + "\n")
     if "nodes" in recs:
@@ -896,7 +675,7 @@ def write_report(out: Path) -> Path:
                      "collision), collision (any), late arrival (no collision, arrived after the deadline), no "
                      "arrival (no collision, not at the goal at the 150 s horizon); successes split by whether all "
                      "data was collected (ratio >= 0.999). Mean arrival time over arrivals without collision.\n\n"
-                     + causes_table(main) + "\n")
+                     + rp.causes_table(main) + "\n")
     if facts is not None:
         parts.append("## Reliable-transmission radii (libuavjam channel model)\n\nRadius of the disc, at the UAV "
                      "altitude, over which a node is served (SINR >= threshold), with noise plus the jammer's "
@@ -929,14 +708,13 @@ def write_report(out: Path) -> Path:
         parts.append("## Policies\n\n" + training_lines(recs))
     md = out / "ground_jamming.md"
     # keep the section that tools/paper/power.py writes between its markers (Table V, Fig. 9)
-    kept = re.search(r"<!-- power-study:begin -->.*?<!-- power-study:end -->\n?", md.read_text(), re.S) if md.is_file() else None
-    md.write_text("\n".join(parts) + ("\n" + kept.group(0) if kept else ""))
+    kept = rp.kept_section(md.read_text(), POWER_BEGIN, POWER_END) if md.is_file() else None
+    md.write_text("\n".join(parts) + ("\n" + kept if kept else ""))
     return md
 
 
 # ---------------------------------------------------------------- main
 def main(argv: Sequence[str] | None = None) -> int:
-    global POLICY_DIR
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tables", default=",".join(ALL_TABLES), help=f"comma list of {', '.join(ALL_TABLES)}")
     ap.add_argument("--episodes", type=int, default=5000, help="episodes per row (tables 2, 3, 4, 6)")
@@ -950,13 +728,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
     ap.add_argument("--no-reuse", action="store_true",
                     help="evaluate again even what results/ground/*.json already records for the same policy file")
-    ap.add_argument("--policy-dir", default=str(POLICY_DIR), help="holds <name>_d100/policy.pt (none, vj, hst)")
+    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds <name>_d100/policy.pt (none, vj, hst)")
     ap.add_argument("--world-lib-note", default="", help="recorded beside the world library's path and sha256 "
                     "(e.g. how a UJWORLD_LIB build was made)")
     a = ap.parse_args(argv)
     if a.world_lib_note:
-        WORLD_LIB_NOTE[:] = [a.world_lib_note]
-    POLICY_DIR = Path(a.policy_dir).resolve()
+        rp.WORLD_LIB_NOTE[:] = [a.world_lib_note]
+    rp.set_policy_dir(a.policy_dir)
     if a.seed >= prov.TRAIN_SEED_BASE:
         ap.error(f"--seed {a.seed} is in the training/validation range")
     keys = [k.strip() for k in a.tables.split(",") if k.strip()]
@@ -976,12 +754,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         specs = tables(a.episodes, a.gen_episodes)
         todo = [specs[k] for k in keys]
         total = sum(t.episodes * len(t.rows) * len(t.sources) for t in todo)
-        cache: dict[tuple[str, str, int], Record] = {} if a.no_reuse else earlier_results(out, a.seed, todo)
+        cache: dict[rp.CacheKey, Record] = {} if a.no_reuse else earlier_results(out, a.seed, todo)
         if cache:
             print(f"reusing {len(cache)} evaluations recorded in results/ground/*.json (same seed, episodes, config "
                   "and policy sha256; --no-reuse to evaluate again)", file=sys.stderr)
         total -= sum(t.episodes for t in todo if t.key != "nodes" for src in t.sources for row in t.rows
-                     if cache_key(src, row.config, t.episodes) in cache)
+                     if rp.cache_key(src, row.config, t.episodes) in cache)
         t0 = time.perf_counter()
         with tqdm(total=total, unit="ep", file=sys.stderr, smoothing=0.1) as bar:
             for tab in todo:

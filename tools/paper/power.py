@@ -28,6 +28,9 @@ re-run alone), with the hand-written discussion of results/power_study.notes.md 
 first `<!-- notes: KEY -->` follows Table V; sections `radii` and `fig9` follow those parts). The
 same content is put into results/ground_jamming.md between `<!-- power-study:begin -->` and
 `<!-- power-study:end -->` (tools.paper.ground keeps that section when it rebuilds the file).
+
+The paper's printed Table V comes from tools/paper/paper_numbers.json (tools.paper.numbers); rows,
+evaluation, provenance and markdown from the shared framework tools/paper/report.py.
 """
 from __future__ import annotations
 
@@ -45,12 +48,13 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from tools.paper import ground as pg
+from tools.paper import numbers
+from tools.paper import report as rp
+from tools.paper.report import Record, Row, Source, pick
 from uavjam_rl import provenance as prov
-from uavjam_rl.metrics import summarize
 from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, WorldConfig
 
-REPO = pg.REPO
+REPO = rp.REPO
 WORLD_DIR = REPO / "firmware_sim/world"
 RUNS_DIR = REPO / "training/runs"
 FIG9_DIR = REPO / "training/logs/fig9"
@@ -62,7 +66,6 @@ ALL_PARTS = ("table5", "radii", "fig9")
 BEGIN, END = "<!-- power-study:begin -->", "<!-- power-study:end -->"
 JAM_POS = (0.0, 0.0)
 RADIUS_DISTANCES = (0.0, 10.0, 20.0, 30.0)
-Record = dict[str, Any]
 
 
 @dataclass(frozen=True)
@@ -80,21 +83,13 @@ POWERS: tuple[PowerSetting, ...] = (
     PowerSetting("p18", "10^-1.8 W", 10.0 ** -1.8, WORLD_DIR / "scenario_node_power_p18.json", (1e-3, 2e-3)),
     PowerSetting("p16", "10^-1.6 W", 10.0 ** -1.6, WORLD_DIR / "scenario_node_power_p16.json", (2e-3, 4e-3)),
 )
-DEFAULT_NODE_POWER_W = 0.01
+PAPER = numbers.load()          # tools/paper/paper_numbers.json: the paper's printed tables
 
-# Paper Table V (p^J = (0, 0)): SR %, DR %, reward as printed. Its "Defense" row is the HST policy
-# (threshold 3.9 in training) against the stronger jammer.
-PAPER5: dict[str, dict[str, dict[str, float]]] = {
-    "p18": {"no jammer": {"sr": 99.8, "dr": 100.0, "reward": 126.09},
-            "1e-3 W": {"sr": 91.0, "dr": 96.8, "reward": 31.8},
-            "2e-3 W": {"sr": 85.4, "dr": 93.3, "reward": -1.21},
-            "defence": {"sr": 99.0, "dr": 99.7, "reward": 110.6}},
-    "p16": {"no jammer": {"sr": 99.6, "dr": 100.0, "reward": 124.27},
-            "2e-3 W": {"sr": 90.7, "dr": 98.0, "reward": 40.9},
-            "4e-3 W": {"sr": 86.2, "dr": 96.6, "reward": 3.68},
-            "defence": {"sr": 98.6, "dr": 99.8, "reward": 106.3}},
-}
-POWER_COLUMNS = [pg.Column("SR %", "sr", True), pg.Column("DR %", "dr", True), pg.Column("reward", "reward", False)]
+
+def paper5(power: str) -> dict[str, Mapping[str, float]]:
+    """Paper Table V for one node power (p^J = (0, 0)): row -> {sr, dr, reward} as printed. Its "defence"
+    row is the HST policy (threshold 3.9 in training) against the stronger jammer."""
+    return {r.row: r.values for r in PAPER.tables["V"].rows if r.group == power}
 
 
 def jam_label(p_w: float) -> str:
@@ -102,66 +97,68 @@ def jam_label(p_w: float) -> str:
     return f"{p_w * 1e3:g}e-3 W"
 
 
-def sources(p: PowerSetting) -> dict[str, pg.Source]:
+def sources(p: PowerSetting) -> dict[str, Source]:
     """The policies of one node power (training/policies/<def>_<p>_d100) and the pilot."""
-    return {"none": pg.Source("none", f"D3QN, no defence, trained at {p.label}", f"none_{p.key}"),
-            "hst": pg.Source("hst", f"D3QN, HST defence, trained at {p.label}", f"hst_{p.key}"),
-            "pilot": pg.Source("pilot", "scripted pilot", None, "pilot")}
+    return {"none": Source("none", f"D3QN, no defence, trained at {p.label}", f"none_{p.key}"),
+            "hst": Source("hst", f"D3QN, HST defence, trained at {p.label}", f"hst_{p.key}"),
+            "pilot": Source("pilot", "scripted pilot", None, "pilot")}
 
 
 def check_scenario(p: PowerSetting) -> None:
-    from tools.paper.region_map import load_scenario
-    got = load_scenario(p.scenario).node_power_w
+    got = rp.scenario_facts(p.scenario).node_power_w
     if abs(got - p.node_power_w) > 1e-6 * p.node_power_w:
         raise RuntimeError(f"{p.scenario}: node power {got} W, expected {p.node_power_w} W ({p.label})")
 
 
-def rows_for(p: PowerSetting) -> list[pg.Row]:
+def rows_for(p: PowerSetting) -> list[Row]:
     """No jammer, then the continuous jammer at (0, 0) at each paper power; scenario threshold, no VJ."""
     base = WorldConfig.from_scenario(p.scenario, deadline_s=100.0, vj_enabled=False)
-    out = [pg.Row("no jammer", replace(base, jammer=JammerKind.NONE))]
+    out = [Row("no jammer", replace(base, jammer=JammerKind.NONE))]
     for w in p.jammers_w:
-        out.append(pg.Row(jam_label(w), replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=JAM_POS,
-                                                  jammer_power_w=w)))
+        out.append(Row(jam_label(w), replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=JAM_POS,
+                                               jammer_power_w=w)))
     return out
 
 
 # ---------------------------------------------------------------- Table V evaluation
-def play(src: pg.Source, cfg: WorldConfig, scenario: Path, episodes: int, seed: int) -> Any:
+def play(src: Source, cfg: WorldConfig, scenario: Path, episodes: int, seed: int) -> Any:
     """uj_info_t rows of episodes 0..n-1 of `seed` in the world of `scenario`."""
     from uavjam_rl.evaluate import load_policy, run_episodes
     if src.policy is None:
         return run_episodes("pilot", episodes, seed, cfg, scenario=scenario)
-    net, meta = load_policy(pg.policy_path(src.policy))
+    net, meta = load_policy(rp.policy_path(src.policy))
     trained = ((meta or {}).get("scenario") or {}).get("sha256")
     want = prov.scenario_record(scenario)["sha256"]
     if trained != want:
-        raise RuntimeError(f"{pg.policy_path(src.policy)} was trained on scenario sha256 {trained}, "
+        raise RuntimeError(f"{rp.policy_path(src.policy)} was trained on scenario sha256 {trained}, "
                            f"not on {scenario} ({want})")
     layout = (meta or {}).get("feature_layout", {}).get("name", "base")
     return run_episodes(net, episodes, seed, replace(cfg, layout=Layout(layout)), scenario=scenario)
+
+
+class PrintProgress(rp.Progress):
+    """One stderr line per evaluated row."""
+
+    def __init__(self, power: str) -> None:
+        self.power = power
+
+    def done(self, src: Source, row: Row, entry: Record, fresh: bool) -> None:
+        print(f"  {self.power} {src.key:>5} {row.label:>10}: {rp.line(entry['metrics'])}  "
+              f"({entry['wall_s']:.1f} s)", file=sys.stderr, flush=True)
 
 
 def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str]) -> Record:
     """Every source on every row of one node power; one JSON record with its provenance."""
     check_scenario(p)
     t0 = time.perf_counter()
-    srcs, rows, results = sources(p), rows_for(p), []
-    for src in srcs.values():
-        for row in rows:
-            t1 = time.perf_counter()
-            eps = play(src, row.config, p.scenario, episodes, seed)
-            m = summarize(eps)
-            results.append({"row": row.label, "source": src.key, "config": pg.config_record(row.config),
-                            "metrics": m.as_dict(), "causes": pg.failure_causes(eps),
-                            "wall_s": round(time.perf_counter() - t1, 2)})
-            print(f"  {p.key} {src.key:>5} {row.label:>10}: {pg.line(m.as_dict())}  "
-                  f"({results[-1]['wall_s']:.1f} s)", file=sys.stderr, flush=True)
+    srcs, rows = sources(p), rows_for(p)
+    results = rp.evaluate_rows(list(srcs.values()), rows, episodes,
+                               lambda src, row, n: play(src, row.config, p.scenario, n, seed), {}, PrintProgress(p.key))
     return {"table": f"5_{p.key}", "power": p.key, "label": p.label, "node_power_w": p.node_power_w,
             "jammers_w": list(p.jammers_w), "jammer_pos": list(JAM_POS), "episodes": episodes, "seed": seed,
             "episode_indices": [0, episodes - 1], "rows": [r.label for r in rows],
-            "sources": {k: pg.source_record(s) for k, s in srcs.items()},
-            "scenario": prov.scenario_record(p.scenario), "world_lib": pg.world_lib_record(),
+            "sources": {k: rp.source_record(s) for k, s in srcs.items()},
+            "scenario": prov.scenario_record(p.scenario), "world_lib": rp.world_lib_record(),
             "git": prov.git_record(), "software": prov.software_record(),
             "command": prov.command("tools.paper.power", argv),
             "results": results, "wall_s": round(time.perf_counter() - t0, 1)}
@@ -169,28 +166,25 @@ def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str
 
 def paper_row(power: str, row: str, source: str) -> Mapping[str, float] | None:
     if source == "none":
-        return PAPER5[power].get(row)
+        return paper5(power).get(row)
     if source == "hst" and row == jam_label(max(next(p for p in POWERS if p.key == power).jammers_w)):
-        return PAPER5[power]["defence"]
+        return paper5(power)["defence"]
     return None
 
 
 def table5_markdown(recs: Sequence[Record]) -> str:
-    cols = pg.COLUMNS
-    out = ["| node power | jammer at (0, 0) | who | " + " | ".join(c.header for c in cols) + " |",
-           "| --- | --- | --- | " + " | ".join("---" for _ in cols) + " |"]
+    cols = rp.COLUMNS
+    out = []
     for rec in recs:
         for key, src in rec["sources"].items():
             for row in rec["rows"]:
-                m = pg.pick(rec, row, key)["metrics"]
-                out.append(f"| {rec['label']} | {row} | {src['label']} | "
-                           + " | ".join(pg.fmt(m[c.key], c.percent) for c in cols) + " |")
+                out.append(rp.md_row([rec["label"], row, src["label"],
+                                      *rp.metric_cells(pick(rec, row, key)["metrics"], cols)]))
                 pp = paper_row(rec["power"], row, key)
                 if pp is not None:
                     who = "paper (\"Defense\")" if key == "hst" else "paper"
-                    out.append(f"| {rec['label']} | {row} | {who} | "
-                               + " | ".join(f"{pp[c.key]:g}" if c.key in pp else "-" for c in cols) + " |")
-    return "\n".join(out) + "\n"
+                    out.append(rp.md_row([rec["label"], row, who, *rp.paper_cells(pp, cols)]))
+    return rp.table_head(["node power", "jammer at (0, 0)", "who"], cols) + "\n".join(out) + "\n"
 
 
 def provenance_markdown(recs: Sequence[Record]) -> str:
@@ -218,7 +212,7 @@ class ShapeCheck:
 
 
 def _sr(rec: Record, row: str, src: str) -> float:
-    return 100.0 * float(pg.pick(rec, row, src)["metrics"]["sr"]["value"])
+    return 100.0 * float(pick(rec, row, src)["metrics"]["sr"]["value"])
 
 
 def shape_checks(recs: Mapping[str, Record]) -> list[ShapeCheck]:
@@ -227,14 +221,14 @@ def shape_checks(recs: Mapping[str, Record]) -> list[ShapeCheck]:
     for p in POWERS:
         if p.key not in recs:
             continue
-        rec, pp = recs[p.key], PAPER5[p.key]
+        rec, pp = recs[p.key], paper5(p.key)
         lo, hi = (jam_label(w) for w in p.jammers_w)
         s0, s1, s2 = (_sr(rec, r, "none") for r in ("no jammer", lo, hi))
         out.append(ShapeCheck(f"{p.label}: SR falls with the jammer, more with the stronger one (no defence)",
                               pp["no jammer"]["sr"] > pp[lo]["sr"] > pp[hi]["sr"], s0 > s1 > s2,
                               f"ours {s0:.1f} > {s1:.1f} > {s2:.1f}; paper {pp['no jammer']['sr']:g} > "
                               f"{pp[lo]['sr']:g} > {pp[hi]['sr']:g}"))
-        r0, r2 = (float(pg.pick(rec, r, "none")["metrics"]["reward"]["value"]) for r in ("no jammer", hi))
+        r0, r2 = (float(pick(rec, r, "none")["metrics"]["reward"]["value"]) for r in ("no jammer", hi))
         out.append(ShapeCheck(f"{p.label}: the stronger jammer costs more than half the no-jammer reward",
                               pp[hi]["reward"] < 0.5 * pp["no jammer"]["reward"], r2 < 0.5 * r0,
                               f"ours {r2:.1f} of {r0:.1f}; paper {pp[hi]['reward']:g} of {pp['no jammer']['reward']:g}"))
@@ -248,7 +242,7 @@ def shape_checks(recs: Mapping[str, Record]) -> list[ShapeCheck]:
     if "p18" in recs and "p16" in recs:
         common = jam_label(2e-3)
         a, b = _sr(recs["p18"], common, "none"), _sr(recs["p16"], common, "none")
-        pa, pb = PAPER5["p18"][common]["sr"], PAPER5["p16"][common]["sr"]
+        pa, pb = paper5("p18")[common]["sr"], paper5("p16")[common]["sr"]
         out.append(ShapeCheck(f"the same {common} jammer hurts the higher node power less (SR at 10^-1.6 > at 10^-1.8)",
                               pb > pa, b > a, f"ours {b:.1f} vs {a:.1f}; paper {pb:g} vs {pa:g}"))
     return out
@@ -277,7 +271,7 @@ def agreement_markdown(recs: Sequence[Record]) -> str:
                 pp = paper_row(rec["power"], row, key)
                 if pp is None:
                     continue
-                m = pg.pick(rec, row, key)["metrics"]
+                m = pick(rec, row, key)["metrics"]
                 for k in diffs:
                     if m[k]["n"] == 0:
                         continue
@@ -320,19 +314,18 @@ def equivalent_threshold(ch: Any, scn: Any, thr: float, p_jam: float) -> float:
 
 def radii_facts() -> Record:
     """Reliable radii (libuavjam) of the default setting and each Table V node power, with and without jammers."""
-    from tools.paper.region_map import load_scenario
     from uavjam_rl.libuavjam import load as load_channel
 
     ch = load_channel()
-    dflt = load_scenario(DEFAULT_SCENARIO)
+    dflt = rp.typed_scenario(DEFAULT_SCENARIO)
     thr = dflt.sinr_threshold
-    thr_hst = float(json.loads(Path(DEFAULT_SCENARIO).read_text())["channel"]["sinr_threshold_train_hst"])
+    thr_hst = rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold_train_hst
     settings = [("default", "0.01 W (Tables II-IV)", DEFAULT_SCENARIO, (dflt.ground_power_w,))]
     settings += [(p.key, p.label, p.scenario, p.jammers_w) for p in POWERS]
     target = _radius(ch, dflt, dflt.node_power_w, thr, dflt.ground_power_w, 0.0)
     out = []
     for key, label, path, jams in settings:
-        scn = load_scenario(path)
+        scn = rp.typed_scenario(path)
         w = scn.node_power_w
         cases = [{"jammer_w": 0.0, "distance_m": None, "threshold": t, "radius_m": _radius(ch, scn, w, t, 0.0, 0.0)}
                  for t in (thr, thr_hst)]
@@ -820,7 +813,7 @@ def report_body(out: Path, h: str) -> str:
     by = {r["power"]: r for r in recs}
     radii = load_json(out / "power" / "radii.json")
     f9 = load_json(out / "power" / "fig9.json")
-    notes = pg.read_notes(out / "power_study.notes.md")
+    notes = rp.read_notes(out / "power_study.notes.md")
     checks = shape_checks(by)
     parts = []
     if recs:
@@ -834,7 +827,7 @@ def report_body(out: Path, h: str) -> str:
                      "(Wilson for rates, normal for DR and reward); DR is over successful episodes.\n\n"
                      + table5_markdown(recs) + "\n" + provenance_markdown(recs) + "\n" + agreement_markdown(recs)
                      + "\n" + shape_markdown(checks) + "\n"
-                     + "Failure causes (mutually exclusive outcomes, as in Tables II-VI):\n\n" + pg.causes_table(recs) + "\n")
+                     + "Failure causes (mutually exclusive outcomes, as in Tables II-VI):\n\n" + rp.causes_table(recs) + "\n")
         if "2" in notes:
             parts.append(notes["2"] + "\n")
     if radii:
@@ -861,8 +854,7 @@ def write_reports(out: Path) -> tuple[Path, Path]:
                "(tools/paper/power.py); also in `power_study.md`, JSON in `power/`.\n\n" + report_body(out, "###")
                + f"\n{END}\n")
     text = gj.read_text() if gj.is_file() else ""
-    pat = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END) + r"\n?", re.S)
-    text = pat.sub(lambda _m: section, text) if pat.search(text) else text.rstrip("\n") + "\n\n" + section
+    text = rp.replace_section(text, BEGIN, END, section)
     gj.write_text(text)
     return md, gj
 
@@ -875,7 +867,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--episodes", type=int, default=5000, help="episodes per Table V row")
     ap.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT)
     ap.add_argument("--out", default=str(REPO / "results"))
-    ap.add_argument("--policy-dir", default=str(pg.POLICY_DIR), help="holds <def>_<p>_d100/policy.pt")
+    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds <def>_<p>_d100/policy.pt")
     ap.add_argument("--fig9-dir", default=str(FIG9_DIR), help="holds fig9_<algo>_s<seed>/ training logs")
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
     ap.add_argument("--report-only", action="store_true", help="rebuild the markdown from results/power/*.json")
@@ -885,9 +877,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                     "--fig9-dir, then stop")
     ap.add_argument("--runs-dir", default=str(RUNS_DIR))
     a = ap.parse_args(argv)
-    pg.POLICY_DIR = Path(a.policy_dir).resolve()
+    rp.set_policy_dir(a.policy_dir)
     if a.install_policies:
-        for d in install_policies(Path(a.runs_dir), pg.POLICY_DIR):
+        for d in install_policies(Path(a.runs_dir), rp.POLICY_DIR):
             print(f"installed {d}")
         return 0
     if a.collect_fig9:
