@@ -26,11 +26,102 @@ int guard(F&& f) {
     return -1;
   }
 }
+void put_rect(const uj::Rect& r, uj_rect_t* out) {
+  out->min_m[0] = r.min[0];
+  out->min_m[1] = r.min[1];
+  out->max_m[0] = r.max[0];
+  out->max_m[1] = r.max[1];
+}
+
+// The flat C view of a validated scenario (every list already checked against its limit).
+uj_scenario_t flatten(const uj::Scenario& s) {
+  static_assert(uj::kMaxNfz == UJ_SCENARIO_MAX_NFZ, "no-fly-zone limit");
+  static_assert(uj::kMaxJammerList == UJ_SCENARIO_MAX_LIST, "list limit");
+  static_assert(uj::kMaxNameLen + 1 == UJ_SCENARIO_NAME_LEN, "name length");
+  uj_scenario_t o;
+  std::memset(&o, 0, sizeof o);
+  std::memcpy(o.name, s.name.c_str(), s.name.size() + 1);
+  o.version = s.version;
+  o.fnv1a32 = s.hash;
+  put_rect(s.area, &o.area_m);
+  o.area_outside_is_no_fly = s.area_outside_is_no_fly ? 1 : 0;
+  o.collision_tolerance_m = s.collision_tolerance_m;
+  o.n_no_fly_zones = static_cast<uint32_t>(s.nfz.size());
+  for (size_t i = 0; i < s.nfz.size(); ++i) put_rect(s.nfz[i], &o.no_fly_zones_m[i]);
+  o.uav_altitude_m = s.altitude_m;
+  o.path_loss_exponent = s.path_loss_exp;
+  o.noise_w = s.noise_w;
+  o.node_power_w = s.node_power_w;
+  o.sinr_threshold = s.sinr_threshold;
+  o.sinr_threshold_train_hst = s.sinr_threshold_hst;
+  o.nodes_count_min = s.nodes_min;
+  o.nodes_count_max = s.nodes_max;
+  put_rect(s.node_area, &o.nodes_area_m);
+  o.nodes_min_separation_m = s.node_min_sep_m;
+  o.nodes_data_per_node = s.data_per_node;
+  o.dt_s = s.dt_s;
+  o.channel_substeps = s.substeps;
+  o.deadline_s = s.deadline_s;
+  o.horizon_factor = s.horizon_factor;
+  o.uav_radius_m = s.radius_m;
+  o.uav_max_speed_mps = s.vmax_mps;
+  o.uav_max_turn_deg = s.max_turn_deg;
+  o.uav_sensing_radius_m = s.sensing_radius_m;
+  o.uav_n_speeds = s.n_speeds;
+  o.uav_n_headings = s.n_headings;
+  put_rect(s.start_area, &o.uav_start_area_m);
+  put_rect(s.goal_area, &o.uav_goal_area_m);
+  o.uav_arrival_radius_m = s.arrival_radius_m;
+  o.other_count = s.n_other;
+  o.other_radius_m = s.other_radius_m;
+  o.other_max_speed_mps = s.other_vmax_mps;
+  o.other_orca_time_horizon_s = s.orca_time_horizon_s;
+  o.other_orca_neighbour_dist_m = s.orca_neighbour_dist_m;
+  o.other_goal_reached_m = s.other_goal_reached_m;
+  o.jam_ground_continuous_power_w = s.jam_continuous_power_w;
+  o.n_jam_ground_positions_test = static_cast<uint32_t>(s.jam_test_pos_m.size());
+  for (size_t i = 0; i < s.jam_test_pos_m.size(); ++i) {
+    o.jam_ground_positions_test_m[i][0] = s.jam_test_pos_m[i][0];
+    o.jam_ground_positions_test_m[i][1] = s.jam_test_pos_m[i][1];
+  }
+  o.n_jam_periodic = static_cast<uint32_t>(s.jam_periodic.size());
+  for (size_t i = 0; i < s.jam_periodic.size(); ++i) {
+    o.jam_periodic_power_w[i] = s.jam_periodic[i].power_w;
+    o.jam_periodic_on_s_per_min[i] = s.jam_periodic[i].on_s_per_min;
+  }
+  o.vj_pos_m[0] = s.vj_pos_m[0];
+  o.vj_pos_m[1] = s.vj_pos_m[1];
+  o.vj_power_w = s.vj_power_w;
+  o.jam_uav_altitude_m = s.jam_uav_altitude_m;
+  o.n_jam_uav_powers = static_cast<uint32_t>(s.jam_uav_powers_w.size());
+  for (size_t i = 0; i < s.jam_uav_powers_w.size(); ++i) o.jam_uav_powers_w[i] = s.jam_uav_powers_w[i];
+  o.jam_uav_max_speed_mps = s.jam_uav_vmax_mps;
+  o.alpha1_data = s.a1_data;
+  o.alpha2_collision = s.a2_collision;
+  o.collision_buffer_m = s.collision_buffer_m;
+  o.alpha3_nfz = s.a3_nfz;
+  o.alpha4_time = s.a4_time;
+  o.alpha5_goal = s.a5_goal;
+  o.alpha6_step = s.a6_step;
+  o.alpha7_jammer = s.a7_jammer;
+  o.jammer_buffer_m = s.jammer_buffer_m;
+  o.goal_on_time_only = s.goal_reward_on_time_only ? 1 : 0;
+  return o;
+}
 }  // namespace
 
 extern "C" {
 
 const char* uj_world_last_error(void) { return g_err.c_str(); }
+
+int uj_scenario_load(const char* path, uj_scenario_t* out) {
+  return guard([&] {
+    if (!path || !out) throw std::invalid_argument("NULL argument");
+    *out = flatten(uj::load_scenario(path));
+  });
+}
+
+uint32_t uj_scenario_size(void) { return static_cast<uint32_t>(sizeof(uj_scenario_t)); }
 
 int uj_config_default(const char* scenario_path, uj_config_t* cfg) {
   return guard([&] {

@@ -26,8 +26,8 @@ struct Reader {
     }
     return *j;
   }
-  float num(const std::string& f, float lo, float hi) const {
-    const json& j = at(f);
+  float num(const std::string& f, float lo, float hi) const { return num(at(f), f, lo, hi); }
+  float num(const json& j, const std::string& f, float lo, float hi) const {
     if (!j.is_number()) throw std::runtime_error("scenario " + path + ": field '" + f + "' is not a number");
     double v = j.get<double>();
     if (!(v >= lo && v <= hi)) {
@@ -70,6 +70,32 @@ struct Reader {
     return r;
   }
   Rect rect(const std::string& f) const { return rect(at(f), f); }
+  const json& list(const std::string& f, size_t max_len) const {
+    const json& j = at(f);
+    if (!j.is_array()) throw std::runtime_error("scenario " + path + ": field '" + f + "' is not a list");
+    if (j.size() > max_len) {
+      throw std::runtime_error("scenario " + path + ": field '" + f + "' has " + std::to_string(j.size()) +
+                               " entries, at most " + std::to_string(max_len));
+    }
+    return j;
+  }
+  // A member of the object j, which is element f of a list.
+  const json& member(const json& j, const std::string& f, const std::string& key) const {
+    if (!j.is_object() || !j.contains(key)) {
+      throw std::runtime_error("scenario " + path + ": missing field '" + f + "." + key + "'");
+    }
+    return j[key];
+  }
+  // A position in the area.
+  std::array<float, 2> point_in(const json& j, const std::string& f, const Rect& area) const {
+    const std::array<float, 2> p = vec2(j, f);
+    if (!(p[0] >= area.min[0] && p[0] <= area.max[0] && p[1] >= area.min[1] && p[1] <= area.max[1])) {
+      std::ostringstream m;
+      m << "scenario " << path << ": field '" << f << "' = (" << p[0] << ", " << p[1] << ") outside area_m";
+      throw std::runtime_error(m.str());
+    }
+    return p;
+  }
 };
 
 uint32_t fnv1a(const std::string& s) {
@@ -101,15 +127,17 @@ Scenario load_scenario(const std::string& path) {
   const json& name = r.at("scenario");
   if (!name.is_string()) throw std::runtime_error("scenario " + path + ": field 'scenario' is not a string");
   s.name = name.get<std::string>();
+  if (s.name.size() > kMaxNameLen) {
+    throw std::runtime_error("scenario " + path + ": field 'scenario' is longer than " + std::to_string(kMaxNameLen) +
+                             " characters");
+  }
   s.version = r.integer("version", 1, 1000000);
   s.area = r.rect("area_m");
   s.area_outside_is_no_fly = r.boolean("area_outside_is_no_fly");
   s.collision_tolerance_m = r.num("collision_tolerance_m", 0.0f, 1.0f);
   s.goal_reward_on_time_only = r.boolean("reward.goal_on_time_only");
-  const json& nfz = r.at("no_fly_zones_m");
-  if (!nfz.is_array()) throw std::runtime_error("scenario " + path + ": field 'no_fly_zones_m' is not a list");
+  const json& nfz = r.list("no_fly_zones_m", kMaxNfz);  // UAVJAM_MAX_NFZ
   for (size_t i = 0; i < nfz.size(); ++i) s.nfz.push_back(r.rect(nfz[i], "no_fly_zones_m[" + std::to_string(i) + "]"));
-  if (s.nfz.size() > 4) throw std::runtime_error("scenario " + path + ": at most 4 no-fly zones (UAVJAM_MAX_NFZ)");
   s.altitude_m = r.num("channel.uav_altitude_m", 1.0f, 1e4f);
   s.path_loss_exp = r.num("channel.path_loss_exponent", 1.0f, 6.0f);
   s.noise_w = r.num("channel.noise_w", 1e-20f, 1.0f);
@@ -145,6 +173,20 @@ Scenario load_scenario(const std::string& path) {
   s.jam_uav_vmax_mps = r.num("jammers.uav_jammer_max_speed_mps", 0.0f, 1000.0f);
   s.vj_power_w = r.num("jammers.virtual_jammer.power_w", 0.0f, 100.0f);
   s.vj_pos_m = r.vec2(r.at("jammers.virtual_jammer.pos_m"), "jammers.virtual_jammer.pos_m");
+  const json& test_pos = r.list("jammers.ground_positions_test_m", kMaxJammerList);
+  for (size_t i = 0; i < test_pos.size(); ++i) {
+    s.jam_test_pos_m.push_back(r.point_in(test_pos[i], "jammers.ground_positions_test_m[" + std::to_string(i) + "]", s.area));
+  }
+  const json& periodic = r.list("jammers.periodic", kMaxJammerList);
+  for (size_t i = 0; i < periodic.size(); ++i) {
+    const std::string fi = "jammers.periodic[" + std::to_string(i) + "]";
+    s.jam_periodic.push_back({r.num(r.member(periodic[i], fi, "power_w"), fi + ".power_w", 0.0f, 100.0f),
+                              r.num(r.member(periodic[i], fi, "on_s_per_min"), fi + ".on_s_per_min", 0.0f, 60.0f)});
+  }
+  const json& uav_powers = r.list("jammers.uav_jammer_powers_w", kMaxJammerList);
+  for (size_t i = 0; i < uav_powers.size(); ++i) {
+    s.jam_uav_powers_w.push_back(r.num(uav_powers[i], "jammers.uav_jammer_powers_w[" + std::to_string(i) + "]", 0.0f, 100.0f));
+  }
   s.a1_data = r.num("reward.alpha1_data", 0.0f, 1e6f);
   s.a2_collision = r.num("reward.alpha2_collision", 0.0f, 1e6f);
   s.collision_buffer_m = r.num("reward.collision_buffer_m", 1e-3f, 1e4f);

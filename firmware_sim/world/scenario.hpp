@@ -1,7 +1,9 @@
-// Scenario parameters (one versioned JSON file, read by C++ and Python).
+// Scenario parameters (one versioned JSON file). This loader is the only reader: Python gets the
+// validated fields through the world's C ABI (capi.h uj_scenario_load).
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,14 +14,23 @@ struct Rect {
   std::array<float, 2> min, max;
 };
 
+struct PeriodicJammer {
+  float power_w, on_s_per_min;  // on during on_s_per_min of every 60 s
+};
+
+// Limits of the scenario's lists (the C ABI's fixed arrays, capi.h UJ_SCENARIO_MAX_*).
+constexpr size_t kMaxNfz = 4;            // UAVJAM_MAX_NFZ
+constexpr size_t kMaxJammerList = 8;     // test positions, periodic jammers, UAV jammer powers
+constexpr size_t kMaxNameLen = 63;       // scenario name, without the terminating NUL
+
 struct Scenario {
   std::string name;
   int version = 0;
   uint32_t hash = 0;  // FNV-1a 32 of the file bytes
   Rect area;
   bool area_outside_is_no_fly = true;  // leaving the area counts as a no-fly-zone entry
-  float collision_tolerance_m = 1e-3f;
-  bool goal_reward_on_time_only = true;  // alpha5 is paid only for an arrival by the deadline  // a pass closer than r_V + r_j - tolerance is a collision
+  float collision_tolerance_m = 1e-3f;  // a pass closer than r_V + r_j - tolerance is a collision
+  bool goal_reward_on_time_only = true;  // alpha5 is paid only for an arrival by the deadline
   std::vector<Rect> nfz;
   // channel
   float altitude_m, path_loss_exp, noise_w, node_power_w, sinr_threshold, sinr_threshold_hst;
@@ -42,6 +53,10 @@ struct Scenario {
   float jam_continuous_power_w, jam_uav_altitude_m, jam_uav_vmax_mps;
   float vj_power_w;
   std::array<float, 2> vj_pos_m;
+  // jammers of the test worlds (the episode's jammer is chosen by uj_config_t, not here)
+  std::vector<std::array<float, 2>> jam_test_pos_m;  // ground jammer positions of the tables
+  std::vector<PeriodicJammer> jam_periodic;          // periodic ground jammers of the tables
+  std::vector<float> jam_uav_powers_w;               // UAV jammer powers of the tables
   // reward
   float a1_data, a2_collision, collision_buffer_m, a3_nfz, a4_time, a5_goal, a6_step, a7_jammer,
       jammer_buffer_m;

@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tools.bench.numpy_baseline import OBS_SIZE, NumpyWorld, Scenario, orca_velocities, rate_eff, rx_power_w
+from tools.bench.numpy_baseline import OBS_SIZE, NumpyWorld, orca_velocities, rate_eff, rx_power_w
+from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, World, WorldConfig
 
 SEED = 20240
@@ -56,7 +57,7 @@ def _sync_from_c(nw: NumpyWorld, w: World, obs: np.ndarray, t: np.ndarray) -> No
     pos = w.positions()
     nw.px, nw.py = pos.uav[:, 0].copy(), pos.uav[:, 1].copy()
     ux, uy = obs[:, 5], obs[:, 6]
-    fx, fy = obs[:, 1] * np.float32(nw.sc.vmax_mps), obs[:, 2] * np.float32(nw.sc.vmax_mps)
+    fx, fy = obs[:, 1] * np.float32(nw.sc.typical_uav.max_speed_mps), obs[:, 2] * np.float32(nw.sc.typical_uav.max_speed_mps)
     nw.vx, nw.vy = fx * ux - fy * uy, fx * uy + fy * ux
     hx, hy = obs[:, 3] * ux - obs[:, 4] * uy, obs[:, 3] * uy + obs[:, 4] * ux
     nw.hrad = np.arctan2(hy, hx).astype(np.float32)
@@ -100,17 +101,17 @@ def test_first_observation_matches_c(jammer: str) -> None:
 
 
 def test_channel_functions_match_libuavjam(lib: Any) -> None:
-    sc = Scenario.load()
+    sc = load_scenario()
     rng = np.random.default_rng(1)
     d = rng.uniform(0.0, 120.0, 500).astype(np.float32)
-    rx = rx_power_w(sc.node_power_w, sc.path_loss_exp, d, sc.altitude_m)
-    np.testing.assert_allclose(rx, lib.grid("rx_power_w", sc.node_power_w, sc.path_loss_exp, d, sc.altitude_m),
+    rx = rx_power_w(sc.channel.node_power_w, sc.channel.path_loss_exponent, d, sc.channel.uav_altitude_m)
+    np.testing.assert_allclose(rx, lib.grid("rx_power_w", sc.channel.node_power_w, sc.channel.path_loss_exponent, d, sc.channel.uav_altitude_m),
                                rtol=2e-6)
-    jam = rx_power_w(3.3333333e-4, sc.path_loss_exp, d, sc.altitude_m)
-    np.testing.assert_allclose(jam, lib.grid("jammer_interference_w", 3.3333333e-4, sc.path_loss_exp, d,
-                                             sc.altitude_m, 0.0), rtol=2e-6)
-    sinr = (rx / (np.float32(sc.noise_w) + jam)).astype(np.float32)
-    np.testing.assert_allclose(sinr, lib.grid("sinr", rx, sc.noise_w, jam), rtol=2e-6)
+    jam = rx_power_w(3.3333333e-4, sc.channel.path_loss_exponent, d, sc.channel.uav_altitude_m)
+    np.testing.assert_allclose(jam, lib.grid("jammer_interference_w", 3.3333333e-4, sc.channel.path_loss_exponent, d,
+                                             sc.channel.uav_altitude_m, 0.0), rtol=2e-6)
+    sinr = (rx / (np.float32(sc.channel.noise_w) + jam)).astype(np.float32)
+    np.testing.assert_allclose(sinr, lib.grid("sinr", rx, sc.channel.noise_w, jam), rtol=2e-6)
     sinr = np.concatenate([sinr, rng.uniform(3.0, 4.5, 500).astype(np.float32)])
     np.testing.assert_allclose(rate_eff(sinr, 3.5), lib.grid("rate_eff", sinr, 3.5), rtol=1e-6, atol=1e-7)
 

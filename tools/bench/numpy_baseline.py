@@ -1,10 +1,12 @@
-"""The world's step in numpy, vectorised over the batch: the baseline of `make bench`.
+"""The numpy speed baseline of the world benchmark (`make bench`, tools/bench/env.py).
 
-This is what a Python user would write instead of the C++ world
-(firmware_sim/world/world.cpp): the same physics, float32 throughout, with
-every array shaped (batch, ...) and Python loops only over the small fixed
-dimensions (ORCA lines, line pairs, no-fly zones, axes). It is a baseline for
-speed, not a second source of truth: training uses the C world.
+The world's step in numpy, vectorised over the batch: what a Python user
+would write instead of the C++ world (firmware_sim/world/world.cpp), the same
+physics, float32 throughout, with every array shaped (batch, ...) and Python
+loops only over the small fixed dimensions (ORCA lines, line pairs, no-fly
+zones, axes). It is a baseline for speed only, not a second source of truth:
+training, evaluation and the figures use the C world, and the scenario comes
+from the world's own loader (uavjam_rl.scenario), as everywhere in Python.
 
 What it includes, step for step as world.cpp does it:
   * episodes: the counter-based RNG of rng.hpp (splitmix64 chain) in uint64
@@ -46,16 +48,14 @@ work of the default configuration that the bench runs):
 """
 from __future__ import annotations
 
-import json
 import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_SCENARIO = REPO_ROOT / "firmware_sim" / "world" / "scenario_default.json"
+from uavjam_rl.scenario import Rect, Scenario, load_scenario
+from uavjam_rl.world import DEFAULT_SCENARIO
 
 F32 = np.float32
 INF = F32(np.inf)
@@ -118,103 +118,6 @@ class Streams:
 
     def integer(self, lo: int, hi: int, sel: np.ndarray | None = None) -> np.ndarray:
         return lo + (self.u64(sel) % _U(hi - lo + 1)).astype(np.int64)
-
-
-# ---------------------------------------------------------------- scenario
-
-@dataclass(frozen=True)
-class Rect:
-    min: tuple[float, float]
-    max: tuple[float, float]
-
-
-def _rect(j: dict[str, Any]) -> Rect:
-    return Rect((float(j["min"][0]), float(j["min"][1])), (float(j["max"][0]), float(j["max"][1])))
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """The fields of the scenario JSON the physics reads (scenario.cpp's names)."""
-
-    area: Rect
-    nfz: tuple[Rect, ...]
-    area_outside_is_no_fly: bool
-    collision_tolerance_m: float
-    altitude_m: float
-    path_loss_exp: float
-    noise_w: float
-    node_power_w: float
-    sinr_threshold: float
-    sinr_threshold_hst: float
-    nodes_min: int
-    nodes_max: int
-    node_area: Rect
-    node_min_sep_m: float
-    data_per_node: float
-    dt_s: float
-    substeps: int
-    deadline_s: float
-    horizon_factor: float
-    radius_m: float
-    vmax_mps: float
-    max_turn_deg: float
-    sensing_radius_m: float
-    n_speeds: int
-    n_headings: int
-    start_area: Rect
-    goal_area: Rect
-    arrival_radius_m: float
-    n_other: int
-    other_radius_m: float
-    other_vmax_mps: float
-    orca_time_horizon_s: float
-    orca_neighbour_dist_m: float
-    other_goal_reached_m: float
-    jam_continuous_power_w: float
-    vj_pos_m: tuple[float, float]
-    vj_power_w: float
-    a1_data: float
-    a2_collision: float
-    collision_buffer_m: float
-    a3_nfz: float
-    a4_time: float
-    a5_goal: float
-    goal_on_time_only: bool
-    a6_step: float
-    a7_jammer: float
-    jammer_buffer_m: float
-
-    @classmethod
-    def load(cls, path: str | Path = DEFAULT_SCENARIO) -> Scenario:
-        d = json.loads(Path(path).read_text())
-        ch, nd, tm, tu, ou, jm, rw = (d["channel"], d["nodes"], d["time"], d["typical_uav"], d["other_uavs"],
-                                      d["jammers"], d["reward"])
-        return cls(
-            area=_rect(d["area_m"]), nfz=tuple(_rect(r) for r in d["no_fly_zones_m"]),
-            area_outside_is_no_fly=bool(d["area_outside_is_no_fly"]),
-            collision_tolerance_m=float(d["collision_tolerance_m"]),
-            altitude_m=ch["uav_altitude_m"], path_loss_exp=ch["path_loss_exponent"], noise_w=ch["noise_w"],
-            node_power_w=ch["node_power_w"], sinr_threshold=ch["sinr_threshold"],
-            sinr_threshold_hst=ch["sinr_threshold_train_hst"],
-            nodes_min=int(nd["count_min"]), nodes_max=int(nd["count_max"]), node_area=_rect(nd["area_m"]),
-            node_min_sep_m=nd["min_separation_m"], data_per_node=nd["data_per_node"],
-            dt_s=tm["dt_s"], substeps=int(tm["channel_substeps"]), deadline_s=tm["deadline_s"],
-            horizon_factor=tm["horizon_factor"],
-            radius_m=tu["radius_m"], vmax_mps=tu["max_speed_mps"], max_turn_deg=tu["max_turn_deg"],
-            sensing_radius_m=tu["sensing_radius_m"], n_speeds=int(tu["n_speeds"]), n_headings=int(tu["n_headings"]),
-            start_area=_rect(tu["start_area_m"]), goal_area=_rect(tu["goal_area_m"]),
-            arrival_radius_m=tu["arrival_radius_m"],
-            n_other=int(ou["count"]), other_radius_m=ou["radius_m"], other_vmax_mps=ou["max_speed_mps"],
-            orca_time_horizon_s=ou["orca_time_horizon_s"], orca_neighbour_dist_m=ou["orca_neighbour_dist_m"],
-            other_goal_reached_m=ou["goal_reached_m"],
-            jam_continuous_power_w=jm["ground_continuous_power_w"],
-            vj_pos_m=(float(jm["virtual_jammer"]["pos_m"][0]), float(jm["virtual_jammer"]["pos_m"][1])),
-            vj_power_w=jm["virtual_jammer"]["power_w"],
-            a1_data=rw["alpha1_data"], a2_collision=rw["alpha2_collision"], collision_buffer_m=rw["collision_buffer_m"],
-            a3_nfz=rw["alpha3_nfz"], a4_time=rw["alpha4_time"], a5_goal=rw["alpha5_goal"], goal_on_time_only=bool(rw["goal_on_time_only"]),
-            a6_step=rw["alpha6_step"],
-            a7_jammer=rw["alpha7_jammer"], jammer_buffer_m=rw["jammer_buffer_m"],
-        )
 
 
 # ---------------------------------------------------------------- channel (libuavjam channel.c)
@@ -452,43 +355,43 @@ class NumpyWorld:
                  sinr_threshold: float | None = None, vj_enabled: bool = False, vj_random_pos: bool = False,
                  vj_pos: tuple[float, float] | None = None, vj_power_w: float | None = None,
                  deadline_s: float | None = None) -> None:
-        sc = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
+        sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
         if jammer not in ("none", "continuous", "periodic"):
             raise ValueError(f"numpy world: jammer {jammer!r} not implemented (none, continuous, periodic)")
         self.sc = sc
         self.n = n = int(n_envs)
         self.jammer = jammer
         self.jammer_pos = (F32(jammer_pos[0]), F32(jammer_pos[1]))
-        self.jammer_power_w = float(sc.jam_continuous_power_w if jammer_power_w is None else jammer_power_w)
+        self.jammer_power_w = float(sc.jammers.ground_continuous_power_w if jammer_power_w is None else jammer_power_w)
         self.jammer_on_s = F32(jammer_on_s)
-        self.threshold = float(sc.sinr_threshold if sinr_threshold is None else sinr_threshold)
+        self.threshold = float(sc.channel.sinr_threshold if sinr_threshold is None else sinr_threshold)
         self.vj_enabled, self.vj_random_pos = bool(vj_enabled), bool(vj_random_pos)
-        self.vj_pos = tuple(F32(v) for v in (sc.vj_pos_m if vj_pos is None else vj_pos))
-        self.vj_power_w = float(sc.vj_power_w if vj_power_w is None else vj_power_w)
-        self.deadline = float(sc.deadline_s if deadline_s is None else deadline_s)
-        self.horizon = F32(F32(self.deadline) * F32(sc.horizon_factor))
+        self.vj_pos = tuple(F32(v) for v in (sc.jammers.virtual_jammer.pos_m if vj_pos is None else vj_pos))
+        self.vj_power_w = float(sc.jammers.virtual_jammer.power_w if vj_power_w is None else vj_power_w)
+        self.deadline = float(sc.time.deadline_s if deadline_s is None else deadline_s)
+        self.horizon = F32(F32(self.deadline) * F32(sc.time.horizon_factor))
         self.obs_size = OBS_SIZE
-        self.n_actions = 1 + sc.n_speeds * sc.n_headings
-        self.n_other = k = sc.n_other
+        self.n_actions = 1 + sc.typical_uav.n_speeds * sc.typical_uav.n_headings
+        self.n_other = k = sc.other_uavs.count
         # action set (actions.c)
-        self.max_turn = F32(sc.max_turn_deg * (math.pi / 180.0))
-        self.speeds = np.array([F32(sc.vmax_mps) * (F32(s + 1) / F32(sc.n_speeds)) for s in range(sc.n_speeds)], F32)
-        nh = sc.n_headings
+        self.max_turn = F32(sc.typical_uav.max_turn_deg * (math.pi / 180.0))
+        self.speeds = np.array([F32(sc.typical_uav.max_speed_mps) * (F32(s + 1) / F32(sc.typical_uav.n_speeds)) for s in range(sc.typical_uav.n_speeds)], F32)
+        nh = sc.typical_uav.n_headings
         off = np.array([self.max_turn * (F32(2 * h) - F32(nh - 1)) / F32(nh - 1) if nh > 1 else 0.0
                         for h in range(nh)], F32)
         self.off_cos, self.off_sin = np.cos(off).astype(F32), np.sin(off).astype(F32)
         # action tables: speed and rotation per action index (hover: speed 0, no rotation)
         self.a_speed = np.concatenate([[F32(0.0)], np.repeat(self.speeds, nh)]).astype(F32)
-        self.a_cos = np.concatenate([[F32(1.0)], np.tile(self.off_cos, sc.n_speeds)]).astype(F32)
-        self.a_sin = np.concatenate([[F32(0.0)], np.tile(self.off_sin, sc.n_speeds)]).astype(F32)
-        self.nfz_min = np.array([r.min for r in sc.nfz], F32).reshape(-1, 2)
-        self.nfz_max = np.array([r.max for r in sc.nfz], F32).reshape(-1, 2)
-        self.tau = ((np.arange(sc.substeps, dtype=F32) + F32(0.5)) * F32(sc.dt_s / sc.substeps)).astype(F32)
+        self.a_cos = np.concatenate([[F32(1.0)], np.tile(self.off_cos, sc.typical_uav.n_speeds)]).astype(F32)
+        self.a_sin = np.concatenate([[F32(0.0)], np.tile(self.off_sin, sc.typical_uav.n_speeds)]).astype(F32)
+        self.nfz_min = np.array([r.lo for r in sc.no_fly_zones_m], F32).reshape(-1, 2)
+        self.nfz_max = np.array([r.hi for r in sc.no_fly_zones_m], F32).reshape(-1, 2)
+        self.tau = ((np.arange(sc.time.channel_substeps, dtype=F32) + F32(0.5)) * F32(sc.time.dt_s / sc.time.channel_substeps)).astype(F32)
         # ORCA agent parameters: the others, then the typical UAV (uncontrolled)
-        self.orca_radius = np.array([sc.other_radius_m] * k + [sc.radius_m], F32)
-        self.orca_speed = np.array([sc.other_vmax_mps] * k + [sc.vmax_mps], F32)
+        self.orca_radius = np.array([sc.other_uavs.radius_m] * k + [sc.typical_uav.radius_m], F32)
+        self.orca_speed = np.array([sc.other_uavs.max_speed_mps] * k + [sc.typical_uav.max_speed_mps], F32)
         self.orca_selves = np.arange(k)
-        nm = sc.nodes_max
+        nm = sc.nodes.count_max
         z = (lambda *s, dt=F32: np.zeros((n,) + s, dt))
         self.px, self.py, self.vx, self.vy, self.hx, self.hy, self.hrad = (z() for _ in range(7))
         self.cux, self.cuy = z(), z()  # the onboard heading unit (sincos of the sensed heading)
@@ -523,7 +426,7 @@ class NumpyWorld:
     # -- episodes (world.cpp make_episode, with the same counter-based streams)
     @staticmethod
     def _border(st: Streams, a: Rect, sel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        x0, y0, x1, y1 = F32(a.min[0]), F32(a.min[1]), F32(a.max[0]), F32(a.max[1])
+        x0, y0, x1, y1 = F32(a.lo[0]), F32(a.lo[1]), F32(a.hi[0]), F32(a.hi[1])
         w, h = x1 - x0, y1 - y0
         u = st.uniform(0.0, float(F32(2.0) * (w + h)), sel)
         u2 = u - w
@@ -541,8 +444,8 @@ class NumpyWorld:
         sc, m = self.sc, idx.size
         seed, ep = self.seed[idx], self.episode[idx]
         gn = Streams(seed, ep, STREAM_NODES)
-        n_nodes = gn.integer(sc.nodes_min, sc.nodes_max)
-        nm = sc.nodes_max
+        n_nodes = gn.integer(sc.nodes.count_min, sc.nodes.count_max)
+        nm = sc.nodes.count_max
         nx, ny = np.zeros((m, nm), F32), np.zeros((m, nm), F32)
         for j in range(nm):
             pend = np.flatnonzero(n_nodes > j)
@@ -550,31 +453,31 @@ class NumpyWorld:
             while pend.size:
                 if tries > 100000:
                     raise RuntimeError("scenario: cannot place nodes (separation too large?)")
-                x = gn.uniform(sc.node_area.min[0], sc.node_area.max[0], pend)
-                y = gn.uniform(sc.node_area.min[1], sc.node_area.max[1], pend)
+                x = gn.uniform(sc.nodes.area_m.lo[0], sc.nodes.area_m.hi[0], pend)
+                y = gn.uniform(sc.nodes.area_m.lo[1], sc.nodes.area_m.hi[1], pend)
                 ok = np.ones(pend.size, bool)
-                for r in sc.nfz:
-                    ok &= ~((x >= F32(r.min[0])) & (x <= F32(r.max[0])) & (y >= F32(r.min[1])) & (y <= F32(r.max[1])))
+                for r in sc.no_fly_zones_m:
+                    ok &= ~((x >= F32(r.lo[0])) & (x <= F32(r.hi[0])) & (y >= F32(r.lo[1])) & (y <= F32(r.hi[1])))
                 if j:
-                    ok &= (self._norm(x[:, None] - nx[pend, :j], y[:, None] - ny[pend, :j]) >= F32(sc.node_min_sep_m)).all(1)
+                    ok &= (self._norm(x[:, None] - nx[pend, :j], y[:, None] - ny[pend, :j]) >= F32(sc.nodes.min_separation_m)).all(1)
                 nx[pend[ok], j], ny[pend[ok], j] = x[ok], y[ok]
                 pend = pend[~ok]
                 tries += 1
         valid = np.arange(nm)[None, :] < n_nodes[:, None]
         gs = Streams(seed, ep, STREAM_START_GOAL)
-        sx = gs.uniform(sc.start_area.min[0], sc.start_area.max[0])
-        sy = gs.uniform(sc.start_area.min[1], sc.start_area.max[1])
-        gx = gs.uniform(sc.goal_area.min[0], sc.goal_area.max[0])
-        gy = gs.uniform(sc.goal_area.min[1], sc.goal_area.max[1])
+        sx = gs.uniform(sc.typical_uav.start_area_m.lo[0], sc.typical_uav.start_area_m.hi[0])
+        sy = gs.uniform(sc.typical_uav.start_area_m.lo[1], sc.typical_uav.start_area_m.hi[1])
+        gx = gs.uniform(sc.typical_uav.goal_area_m.lo[0], sc.typical_uav.goal_area_m.hi[0])
+        gy = gs.uniform(sc.typical_uav.goal_area_m.lo[1], sc.typical_uav.goal_area_m.hi[1])
         go = Streams(seed, ep, STREAM_OTHERS)
-        k = sc.n_other
+        k = sc.other_uavs.count
         oax, oay, obx, oby = (np.zeros((m, k), F32) for _ in range(4))
         for o in range(k):
             pend = np.arange(m)
             tries = 0
             while pend.size:
-                ax, ay = self._border(go, sc.area, pend)
-                bx, by = self._border(go, sc.area, pend)
+                ax, ay = self._border(go, sc.area_m, pend)
+                bx, by = self._border(go, sc.area_m, pend)
                 ok = (self._norm(ax - sx[pend], ay - sy[pend]) >= F32(10.0)) & (self._norm(bx - ax, by - ay) >= F32(50.0))
                 if o:
                     ok &= (self._norm(ax[:, None] - oax[pend, :o], ay[:, None] - oay[pend, :o]) >= F32(5.0)).all(1)
@@ -586,13 +489,13 @@ class NumpyWorld:
         gj = Streams(seed, ep, STREAM_JAMMER)
         self.phase[idx] = gj.uniform(0.0, 60.0)
         if self.vj_random_pos:
-            self.vjx[idx] = gj.uniform(sc.area.min[0], sc.area.max[0])
-            self.vjy[idx] = gj.uniform(sc.area.min[1], sc.area.max[1])
+            self.vjx[idx] = gj.uniform(sc.area_m.lo[0], sc.area_m.hi[0])
+            self.vjy[idx] = gj.uniform(sc.area_m.lo[1], sc.area_m.hi[1])
         else:
             self.vjx[idx], self.vjy[idx] = self.vj_pos
         self.nx[idx], self.ny[idx], self.nvalid[idx] = nx, ny, valid
-        self.rem[idx] = np.where(valid, F32(sc.data_per_node), F32(0.0))
-        self.total[idx] = F32(sc.data_per_node) * n_nodes.astype(F32)
+        self.rem[idx] = np.where(valid, F32(sc.nodes.data_per_node), F32(0.0))
+        self.total[idx] = F32(sc.nodes.data_per_node) * n_nodes.astype(F32)
         self.px[idx], self.py[idx], self.gx[idx], self.gy[idx] = sx, sy, gx, gy
         self.ox[idx], self.oy[idx], self.ogx[idx], self.ogy[idx] = oax, oay, obx, oby
 
@@ -629,7 +532,7 @@ class NumpyWorld:
         i_w = np.zeros(np.broadcast_shapes(np.shape(x), np.shape(t)), F32)
         if self.jammer != "none":
             d = self._norm(x - self.jammer_pos[0], y - self.jammer_pos[1])
-            p = rx_power_w(self.jammer_power_w, sc.path_loss_exp, d, sc.altitude_m)
+            p = rx_power_w(self.jammer_power_w, sc.channel.path_loss_exponent, d, sc.channel.uav_altitude_m)
             if self.jammer == "periodic":  # on/off edges in double, as world.cpp jammer_on
                 u = np.fmod(np.asarray(t, np.float64) - np.asarray(phase, np.float64), 60.0)
                 u = np.where(u < 0.0, u + 60.0, u)
@@ -637,7 +540,7 @@ class NumpyWorld:
             i_w = i_w + p
         if self.vj_enabled:
             d = self._norm(x - vjx, y - vjy)
-            i_w = i_w + rx_power_w(self.vj_power_w, sc.path_loss_exp, d, sc.altitude_m)
+            i_w = i_w + rx_power_w(self.vj_power_w, sc.channel.path_loss_exponent, d, sc.channel.uav_altitude_m)
         return i_w
 
     def _observe(self, idx: np.ndarray | None = None) -> None:
@@ -650,8 +553,8 @@ class NumpyWorld:
         # radio report
         ndx, ndy = nx - px[:, None], ny - py[:, None]
         nd = self._norm(ndx, ndy)
-        rsrp = rx_power_w(sc.node_power_w, sc.path_loss_exp, nd, sc.altitude_m)
-        in_w = F32(sc.noise_w) + self._interference(px, py, t, g(self.vjx), g(self.vjy), g(self.phase))
+        rsrp = rx_power_w(sc.channel.node_power_w, sc.channel.path_loss_exponent, nd, sc.channel.uav_altitude_m)
+        in_w = F32(sc.channel.noise_w) + self._interference(px, py, t, g(self.vjx), g(self.vjy), g(self.phase))
         active = rem > 0.0
         sched = np.argmax(np.where(active, rsrp, F32(-1.0)), axis=1)
         sched = np.where(active.any(1), sched, -1)
@@ -665,7 +568,7 @@ class NumpyWorld:
         fux = np.where(far, gdx * inv, F32(1.0))
         fuy = np.where(far, gdy * inv, F32(0.0))
         obs = np.zeros((bsz, OBS_SIZE), F32)
-        vmax = F32(sc.vmax_mps)
+        vmax = F32(sc.typical_uav.max_speed_mps)
         vx, vy = g(self.vx), g(self.vy)
         obs[:, 0] = clip(dg / F32(POS_NORM), 0.0, 4.0)
         obs[:, 1] = clip((vx * fux + vy * fuy) / vmax, -2.0, 2.0)
@@ -675,8 +578,8 @@ class NumpyWorld:
         obs[:, 5], obs[:, 6] = fux, fuy
         obs[:, 7] = clip(px / F32(AREA_NORM), -4.0, 4.0)
         obs[:, 8] = clip(py / F32(AREA_NORM), -4.0, 4.0)
-        obs[:, 9] = min(max(sc.radius_m / RADIUS_NORM, 0.0), 4.0)
-        obs[:, 10] = min(max(sc.vmax_mps / SPEED_NORM, 0.0), 4.0)
+        obs[:, 9] = min(max(sc.typical_uav.radius_m / RADIUS_NORM, 0.0), 4.0)
+        obs[:, 10] = min(max(sc.typical_uav.max_speed_mps / SPEED_NORM, 0.0), 4.0)
         fux_, fuy_ = fux[:, None], fuy[:, None]
 
         def rel(dx, dy):  # relative vector in frame, its length and bearing unit (features.c rel)
@@ -716,7 +619,7 @@ class NumpyWorld:
             ox, oy = g(self.ox), g(self.oy)
             odx, ody = ox - px[:, None], oy - py[:, None]
             dsq = odx * odx + ody * ody
-            sensed = dsq <= F32(sc.sensing_radius_m * sc.sensing_radius_m)
+            sensed = dsq <= F32(sc.typical_uav.sensing_radius_m * sc.typical_uav.sensing_radius_m)
             order, present = sort_slots(np.where(sensed, dsq, INF), FEAT_NB)
             s = order.shape[1]
             tk = (lambda a: a[rows, order])
@@ -732,7 +635,7 @@ class NumpyWorld:
             blk[..., 5] = pm * clip(d / F32(SENSE_NORM), 0.0, 4.0)
             blk[..., 6] = pm * bx
             blk[..., 7] = pm * by
-            blk[..., 8] = pm * F32(min(max(sc.other_radius_m / RADIUS_NORM, 0.0), 4.0))
+            blk[..., 8] = pm * F32(min(max(sc.other_uavs.radius_m / RADIUS_NORM, 0.0), 4.0))
         # active nodes, nearest first
         order, present = sort_slots(np.where(active, ndx * ndx + ndy * ndy, INF), FEAT_NODES)
         s = order.shape[1]
@@ -770,7 +673,7 @@ class NumpyWorld:
             pend = np.arange(idx.size)
             bx, by = np.zeros(idx.size, F32), np.zeros(idx.size, F32)
             for _ in range(1000):
-                x, y = self._border(st, sc.area, pend)
+                x, y = self._border(st, sc.area_m, pend)
                 bx[pend], by[pend] = x, y
                 ok = self._norm(x - self.ox[idx[pend], o], y - self.oy[idx[pend], o]) >= F32(50.0)
                 pend = pend[~ok]
@@ -786,8 +689,8 @@ class NumpyWorld:
             raise RuntimeError("step on slots whose episode ended or never started: reset them first")
         a = np.asarray(actions, np.int64)
         sc = self.sc
-        dt = F32(sc.dt_s)
-        vmax = F32(sc.vmax_mps)
+        dt = F32(sc.time.dt_s)
+        vmax = F32(sc.typical_uav.max_speed_mps)
         with np.errstate(all="ignore"):
             # 1. action decode (actions.c): rotate the (renormalised) onboard heading unit
             n2 = self.cux * self.cux + self.cuy * self.cuy
@@ -821,14 +724,14 @@ class NumpyWorld:
             if k:
                 pdx, pdy = self.ogx - self.ox, self.ogy - self.oy
                 d = self._norm(pdx, pdy)
-                far = d > F32(sc.other_vmax_mps) * dt
-                f = np.where(far, F32(sc.other_vmax_mps) / d, F32(1.0) / dt)
+                far = d > F32(sc.other_uavs.max_speed_mps) * dt
+                f = np.where(far, F32(sc.other_uavs.max_speed_mps) / d, F32(1.0) / dt)
                 pvx, pvy = pdx * f, pdy * f
                 cat = (lambda o, u: np.concatenate([o, u[:, None]], axis=1))
                 onx, ony = orca_velocities(
                     cat(self.ox, self.px), cat(self.oy, self.py), cat(self.ovx, self.vx), cat(self.ovy, self.vy),
                     cat(pvx, self.vx), cat(pvy, self.vy), self.orca_radius, self.orca_speed,
-                    F32(sc.orca_time_horizon_s), F32(sc.orca_neighbour_dist_m), 10, sc.dt_s, self.orca_selves)
+                    F32(sc.other_uavs.orca_time_horizon_s), F32(sc.other_uavs.orca_neighbour_dist_m), 10, sc.time.dt_s, self.orca_selves)
 
             # 4. data over the sub-steps with the scheduled node, at the true SINR
             rows = self._rows
@@ -839,10 +742,10 @@ class NumpyWorld:
             qx = self.px[:, None] + vx[:, None] * tau
             qy = self.py[:, None] + vy[:, None] * tau
             d = self._norm(qx - self.nx[rows, si][:, None], qy - self.ny[rows, si][:, None])
-            rx = rx_power_w(sc.node_power_w, sc.path_loss_exp, d, sc.altitude_m)
-            in_w = F32(sc.noise_w) + self._interference(qx, qy, self.t[:, None] + tau, self.vjx[:, None],
+            rx = rx_power_w(sc.channel.node_power_w, sc.channel.path_loss_exponent, d, sc.channel.uav_altitude_m)
+            in_w = F32(sc.channel.noise_w) + self._interference(qx, qy, self.t[:, None] + tau, self.vjx[:, None],
                                                          self.vjy[:, None], self.phase[:, None])
-            amount = (rate_eff(rx / in_w, self.threshold) * F32(sc.dt_s / sc.substeps)).sum(1)
+            amount = (rate_eff(rx / in_w, self.threshold) * F32(sc.time.dt_s / sc.time.channel_substeps)).sum(1)
             amount = np.where(act, np.minimum(amount, left_data), F32(0.0))
             self.amount = amount  # data received this step, per slot
             self.rem[rows, si] = np.where(self.sched >= 0, np.maximum(left_data - amount, F32(0.0)), left_data)
@@ -859,7 +762,7 @@ class NumpyWorld:
             p1x, p1y = self.px + vx * dt, self.py + vy * dt
             nfz = self._segment_hits(self.px, self.py, p1x, p1y)
             if sc.area_outside_is_no_fly:  # leaving the area counts as a no-fly entry (end point outside)
-                a0, a1 = sc.area.min, sc.area.max
+                a0, a1 = sc.area_m.lo, sc.area_m.hi
                 nfz |= ~((p1x >= F32(a0[0])) & (p1x <= F32(a1[0])) & (p1y >= F32(a0[1])) & (p1y <= F32(a1[1])))
 
             # 6. advance
@@ -869,25 +772,25 @@ class NumpyWorld:
             if k:
                 self.ox, self.oy = self.ox + onx * dt, self.oy + ony * dt
                 self.ovx, self.ovy = onx, ony
-                reached = self._norm(self.ogx - self.ox, self.ogy - self.oy) <= F32(sc.other_goal_reached_m)
+                reached = self._norm(self.ogx - self.ox, self.ogy - self.oy) <= F32(sc.other_uavs.goal_reached_m)
                 if reached.any():
                     self._new_other_goals(reached)
             self.t = self.t + dt
 
             # 7. reward
-            rsum = F32(sc.radius_m) + F32(sc.other_radius_m)
+            rsum = F32(sc.typical_uav.radius_m) + F32(sc.other_uavs.radius_m)
             coll = dmin < rsum - F32(sc.collision_tolerance_m)  # a collision: closer than r + r_j - tolerance
-            near = dmin <= rsum + F32(sc.collision_buffer_m)
-            ramp = F32(sc.a2_collision) * (F32(1.0) - np.maximum(dmin - rsum, F32(0.0)) / F32(sc.collision_buffer_m))
-            r = F32(sc.a1_data) * amount
-            r = r - np.where(coll, F32(sc.a2_collision), np.where(near, ramp, F32(0.0)))
-            r = r - np.where(nfz, F32(sc.a3_nfz), F32(0.0))
+            near = dmin <= rsum + F32(sc.reward.collision_buffer_m)
+            ramp = F32(sc.reward.alpha2_collision) * (F32(1.0) - np.maximum(dmin - rsum, F32(0.0)) / F32(sc.reward.collision_buffer_m))
+            r = F32(sc.reward.alpha1_data) * amount
+            r = r - np.where(coll, F32(sc.reward.alpha2_collision), np.where(near, ramp, F32(0.0)))
+            r = r - np.where(nfz, F32(sc.reward.alpha3_nfz), F32(0.0))
             dgoal = self._norm(self.gx - self.px, self.gy - self.py)
             left_s, tmin = F32(self.deadline) - self.t, dgoal / vmax
-            r = r + np.where(left_s < tmin, F32(sc.a4_time) * (left_s - tmin), F32(0.0))
-            arrived = dgoal <= F32(sc.arrival_radius_m)
-            paid = arrived & (self.t <= F32(self.deadline) + F32(1e-4)) if sc.goal_on_time_only else arrived
-            r = r + np.where(paid, F32(sc.a5_goal), F32(0.0)) - F32(sc.a6_step)
+            r = r + np.where(left_s < tmin, F32(sc.reward.alpha4_time) * (left_s - tmin), F32(0.0))
+            arrived = dgoal <= F32(sc.typical_uav.arrival_radius_m)
+            paid = arrived & (self.t <= F32(self.deadline) + F32(1e-4)) if sc.reward.goal_on_time_only else arrived
+            r = r + np.where(paid, F32(sc.reward.alpha5_goal), F32(0.0)) - F32(sc.reward.alpha6_step)
 
         info = self.info
         info["ret"] += r

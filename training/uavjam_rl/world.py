@@ -9,6 +9,9 @@ those buffers: they are overwritten by the next call of the same kind (an
 observation row by the next `reset` of that slot or the next `step`). Copy what
 you keep. `positions` returns views too; `nodes` returns fresh arrays.
 
+`scenario_struct(path)` is the raw uj_scenario_load binding (every validated field of a
+scenario file); uavjam_rl.scenario builds the typed view on it.
+
 Errors reported by the C side raise `WorldError` (a RuntimeError) carrying
 `uj_world_last_error()`.
 """
@@ -105,6 +108,56 @@ class UjInfo(ctypes.Structure):
 INFO_DTYPE: np.dtype[Any] = np.dtype(UjInfo)
 assert INFO_DTYPE.itemsize == ctypes.sizeof(UjInfo)
 
+SCENARIO_NAME_LEN, SCENARIO_MAX_NFZ, SCENARIO_MAX_LIST = 64, 4, 8  # UJ_SCENARIO_*
+
+
+class UjRect(ctypes.Structure):
+    """uj_rect_t."""
+
+    _fields_ = [("min_m", ctypes.c_float * 2), ("max_m", ctypes.c_float * 2)]
+
+
+def _f(name: str) -> tuple[str, Any]:
+    return (name, ctypes.c_float)
+
+
+def _i(name: str) -> tuple[str, Any]:
+    return (name, ctypes.c_int32)
+
+
+class UjScenario(ctypes.Structure):
+    """uj_scenario_t, field for field (every field of a validated scenario file).
+
+    Typed use goes through uavjam_rl.scenario.load_scenario; this is the raw C view.
+    """
+
+    _fields_ = [
+        ("name", ctypes.c_char * SCENARIO_NAME_LEN), _i("version"), ("fnv1a32", ctypes.c_uint32),
+        ("area_m", UjRect), _i("area_outside_is_no_fly"), _f("collision_tolerance_m"),
+        ("n_no_fly_zones", ctypes.c_uint32), ("no_fly_zones_m", UjRect * SCENARIO_MAX_NFZ),
+        _f("uav_altitude_m"), _f("path_loss_exponent"), _f("noise_w"), _f("node_power_w"),
+        _f("sinr_threshold"), _f("sinr_threshold_train_hst"),
+        _i("nodes_count_min"), _i("nodes_count_max"), ("nodes_area_m", UjRect),
+        _f("nodes_min_separation_m"), _f("nodes_data_per_node"),
+        _f("dt_s"), _i("channel_substeps"), _f("deadline_s"), _f("horizon_factor"),
+        _f("uav_radius_m"), _f("uav_max_speed_mps"), _f("uav_max_turn_deg"), _f("uav_sensing_radius_m"),
+        _i("uav_n_speeds"), _i("uav_n_headings"), ("uav_start_area_m", UjRect), ("uav_goal_area_m", UjRect),
+        _f("uav_arrival_radius_m"),
+        _i("other_count"), _f("other_radius_m"), _f("other_max_speed_mps"), _f("other_orca_time_horizon_s"),
+        _f("other_orca_neighbour_dist_m"), _f("other_goal_reached_m"),
+        _f("jam_ground_continuous_power_w"),
+        ("n_jam_ground_positions_test", ctypes.c_uint32),
+        ("jam_ground_positions_test_m", (ctypes.c_float * 2) * SCENARIO_MAX_LIST),
+        ("n_jam_periodic", ctypes.c_uint32),
+        ("jam_periodic_power_w", ctypes.c_float * SCENARIO_MAX_LIST),
+        ("jam_periodic_on_s_per_min", ctypes.c_float * SCENARIO_MAX_LIST),
+        ("vj_pos_m", ctypes.c_float * 2), _f("vj_power_w"), _f("jam_uav_altitude_m"),
+        ("n_jam_uav_powers", ctypes.c_uint32), ("jam_uav_powers_w", ctypes.c_float * SCENARIO_MAX_LIST),
+        _f("jam_uav_max_speed_mps"),
+        _f("alpha1_data"), _f("alpha2_collision"), _f("collision_buffer_m"), _f("alpha3_nfz"), _f("alpha4_time"),
+        _f("alpha5_goal"), _f("alpha6_step"), _f("alpha7_jammer"), _f("jammer_buffer_m"), _i("goal_on_time_only"),
+    ]
+
 
 @dataclasses.dataclass(frozen=True)
 class WorldConfig:
@@ -181,6 +234,14 @@ class WorldConfig:
         return c
 
 
+def scenario_struct(path: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None) -> UjScenario:
+    """uj_scenario_load(path): the validated scenario as the C struct; WorldError names the refused field."""
+    dll = load_library(lib)
+    out = UjScenario()
+    _check(dll, dll.uj_scenario_load(os.fsencode(str(path)), ctypes.byref(out)))
+    return out
+
+
 def policy_names(lib: str | Path | None = None) -> list[str]:
     """Names of the committed policy headers compiled into libujworld.so (libuavjam/policies/*.h)."""
     dll = load_library(lib)
@@ -213,12 +274,13 @@ def _prototype(dll: ctypes.CDLL, name: str, restype: Any, *argtypes: Any) -> Non
 
 
 def load_library(path: str | Path | None = None) -> ctypes.CDLL:
-    """Load libujworld.so once per path (default build/release/libujworld.so)."""
-    lib_path = Path(path) if path is not None else Path(os.environ.get("UJWORLD_LIB", DEFAULT_LIB))
+    """Load libujworld.so once per path (default $UAVJAM_WORLD_LIB, then build/release/libujworld.so)."""
+    env = os.environ.get("UAVJAM_WORLD_LIB") or os.environ.get("UJWORLD_LIB")  # UJWORLD_LIB: the older name
+    lib_path = Path(path) if path is not None else Path(env or DEFAULT_LIB)
     if not lib_path.is_file():
         raise LibraryNotFoundError(
             f"world simulator library not found at {lib_path}; build it with "
-            f"`make world-release` in {REPO_ROOT}")
+            f"`make world-release` in {REPO_ROOT}, or set UAVJAM_WORLD_LIB to its path")
     lib_path = lib_path.resolve()
     if lib_path in _LIBS:
         return _LIBS[lib_path]
@@ -242,6 +304,11 @@ def load_library(path: str | Path | None = None) -> ctypes.CDLL:
     _prototype(dll, "uj_policy_kind", u32, ctypes.c_char_p)
     _prototype(dll, "uj_world_positions", c_int, _VP, _VP, _VP, _VP)
     _prototype(dll, "uj_world_nodes", c_int, _VP, u32, _VP, _VP, _VP)
+    _prototype(dll, "uj_scenario_load", c_int, ctypes.c_char_p, ctypes.POINTER(UjScenario))
+    _prototype(dll, "uj_scenario_size", u32)
+    if dll.uj_scenario_size() != ctypes.sizeof(UjScenario):
+        raise WorldError(f"{lib_path}: uj_scenario_t is {dll.uj_scenario_size()} bytes, the binding's "
+                         f"{ctypes.sizeof(UjScenario)}: rebuild the library or update UjScenario")
     _LIBS[lib_path] = dll
     return dll
 
