@@ -17,6 +17,8 @@ LCM_STAMP := $(LCM_GEN_DIR)/.gen-stamp
 WARN_LCM_C := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -Wshadow
 INC_LCM := $(INC) -Ilibuavjam/policies -I$(LCM_GEN_DIR)/c -Ifirmware_sim/lcm -Ifirmware_sim/node
 NODE_CORE_SRCS := firmware_sim/node/node_core.c firmware_sim/lcm/wire.c
+# firmware_sim/lcm/: the wire checks and what the three processes share (stop flag, clock, usage).
+LCM_ROOM_NAMES := wire proc
 NODE_HDRS := $(wildcard firmware_sim/node/*.h firmware_sim/lcm/*.h)
 LCM_URL_TEST ?= udpm://239.255.76.67:7667?ttl=0
 
@@ -38,10 +40,10 @@ $(BUILD)/$(1)/lcm/ujlcm_%.o: $(LCM_GEN_DIR)/c/ujlcm_%.c $(LCM_STAMP) | $(BUILD)/
 $(BUILD)/$(1)/lcm/node_%.o: firmware_sim/node/node_%.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
 	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) -c $$< -o $$@
 
-$(BUILD)/$(1)/lcm/wire.o: firmware_sim/lcm/wire.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
+$(addprefix $(BUILD)/$(1)/lcm/,$(addsuffix .o,$(LCM_ROOM_NAMES))): $(BUILD)/$(1)/lcm/%.o: firmware_sim/lcm/%.c $(NODE_HDRS) $(LIB_HDRS) $(LCM_STAMP) | $(BUILD)/$(1)/lcm
 	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) -c $$< -o $$@
 
-$(BUILD)/$(1)/lcm/libujlcm.a: $(addprefix $(BUILD)/$(1)/lcm/,$(addsuffix .o,$(LCM_C_NAMES))) $(BUILD)/$(1)/lcm/node_core.o $(BUILD)/$(1)/lcm/wire.o
+$(BUILD)/$(1)/lcm/libujlcm.a: $(addprefix $(BUILD)/$(1)/lcm/,$(addsuffix .o,$(LCM_C_NAMES) node_core $(LCM_ROOM_NAMES)))
 	rm -f $$@ && $(AR) rcs $$@ $$^
 
 $(BUILD)/$(1)/uj_node: $(BUILD)/$(1)/lcm/node_main.o $(BUILD)/$(1)/lcm/libujlcm.a $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,20 +28,13 @@ extern "C" {
 #include "ujlcm_ground_truth_t.h"
 #include "ujlcm_mission_t.h"
 #include "ujlcm_radio_t.h"
+#include "proc.h"
 #include "ujlcm_sensor_t.h"
 #include "wire.h"
 }
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-
-int64_t wall_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 double mono_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -60,26 +52,24 @@ struct Options {
   bool truth = true, stats = false, quiet = false;
 };
 
-[[noreturn]] void usage(int rc) {
-  std::fprintf(stderr,
-      "usage: uj_host [options]\n"
-      "  --lcm-url URL            LCM provider (default: $LCM_DEFAULT_URL or LCM's default)\n"
-      "  --scenario PATH          scenario JSON (firmware_sim/world/scenario_default.json)\n"
-      "  --seed S --episodes N --first-episode K   episodes K..K+N-1 of world seed S (1000, 20, 0)\n"
-      "  --jammer none|continuous|periodic|uav  [--jammer-pos X Y] [--jammer-power W] [--jammer-on S]\n"
-      "  --deadline S --threshold T   mission deadline and SINR threshold in force (scenario's)\n"
-      "  --speed X                1 = real time (default; --inproc: 0), 2 = twice as fast, 0 = as fast as possible\n"
-      "  --policy NAME            policy the mission asks the node to fly (\"\": any, default)\n"
-      "  --check NAME             also run NAME onboard in the world and count differing commands\n"
-      "  --inproc NAME            no LCM: the in-process C path with policy NAME\n"
-      "  --cmd-timeout-ms MS --retries N --max-timeouts N   (200, 3, 50) command wait, retransmissions,\n"
-      "                           consecutive unanswered steps before giving up (exit 3)\n"
-      "  --run-id N               episode ids are N*100000 + k (default: from the clock)\n"
-      "  --csv FILE               per-episode outcomes (hex floats, for bit comparisons)\n"
-      "  --no-truth --stats --quiet\n"
-      "A UAV jammer hovers where it starts (its velocity comes from outside; none is given here).\n");
-  std::exit(rc);
-}
+constexpr char kUsage[] =
+    "usage: uj_host [options]\n"
+    "  --lcm-url URL            LCM provider (default: $LCM_DEFAULT_URL or LCM's default)\n"
+    "  --scenario PATH          scenario JSON (firmware_sim/world/scenario_default.json)\n"
+    "  --seed S --episodes N --first-episode K   episodes K..K+N-1 of world seed S (1000, 20, 0)\n"
+    "  --jammer none|continuous|periodic|uav  [--jammer-pos X Y] [--jammer-power W] [--jammer-on S]\n"
+    "  --deadline S --threshold T   mission deadline and SINR threshold in force (scenario's)\n"
+    "  --speed X                1 = real time (default; --inproc: 0), 2 = twice as fast, 0 = as fast as possible\n"
+    "  --policy NAME            policy the mission asks the node to fly (\"\": any, default)\n"
+    "  --check NAME             also run NAME onboard in the world and count differing commands\n"
+    "  --inproc NAME            no LCM: the in-process C path with policy NAME\n"
+    "  --cmd-timeout-ms MS --retries N --max-timeouts N   (200, 3, 50) command wait, retransmissions,\n"
+    "                           consecutive unanswered steps before giving up (exit 3)\n"
+    "  --run-id N               episode ids are N*100000 + k (default: from the clock)\n"
+    "  --csv FILE               per-episode outcomes (hex floats, for bit comparisons)\n"
+    "  --no-truth --stats --quiet\n"
+    "A UAV jammer hovers where it starts (its velocity comes from outside; none is given here).\n";
+[[noreturn]] void usage(int rc) { std::exit(ujp_usage(kUsage, rc)); }
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -117,7 +107,7 @@ Options parse(int argc, char** argv) {
   }
   if (o.speed < 0.0 || o.cmd_timeout_ms < 1 || o.retries < 0 || o.max_timeouts < 1) usage(2);
   if (!o.inproc.empty() && !o.speed_set) o.speed = 0.0;  // the C path runs as fast as possible unless asked
-  if (o.run_id <= 0) o.run_id = (wall_us() / 1000) % 1000000000 + 1;
+  if (o.run_id <= 0) o.run_id = (ujp_wall_us() / 1000) % 1000000000 + 1;
   return o;
 }
 
@@ -244,6 +234,7 @@ bool same_bits(const ujlcm_command_t& m, const uavjam_cmd_t& c) {
 class Host {
  public:
   Host(const Options& o, lcm_t* lcm) : o_(o), lcm_(lcm) {}
+  void attach(lcm_t* lcm) { lcm_ = lcm; }
 
   void publish_mission(const uj::World& w, int64_t eid, int64_t mseq) {
     const uavjam_mission_t& m = w.mission(0);
@@ -252,7 +243,7 @@ class Host {
     float pos[UAVJAM_MAX_NODES][2], nmin[UAVJAM_MAX_NFZ][2], nmax[UAVJAM_MAX_NFZ][2];
     float *ppos[UAVJAM_MAX_NODES], *pmin[UAVJAM_MAX_NFZ], *pmax[UAVJAM_MAX_NFZ];  // LCM's float** rows
     std::string pol = o_.policy;
-    msg.utime = wall_us();
+    msg.utime = ujp_wall_us();
     msg.seq = mseq;
     msg.episode_id = eid;
     msg.seed = static_cast<int64_t>(s.ep.seed);
@@ -292,7 +283,7 @@ class Host {
     const uavjam_radio_t& r = s.radio;
     ujlcm_sensor_t sm{};
     ujlcm_neighbour_t nb[UAVJAM_MAX_NEIGHBOURS];
-    sm.utime = wall_us();
+    sm.utime = ujp_wall_us();
     sm.seq = a.seq;
     sm.episode_id = eid;
     sm.t_s = a.t_s;
@@ -311,7 +302,7 @@ class Host {
     sm.jammer_vel_mps[0] = a.jammer_vel_mps[0], sm.jammer_vel_mps[1] = a.jammer_vel_mps[1];
     ujlcm_sensor_t_publish(lcm_, "UJ_SENSOR", &sm);
     ujlcm_radio_t rm{};
-    rm.utime = wall_us();
+    rm.utime = ujp_wall_us();
     rm.seq = r.seq;
     rm.episode_id = eid;
     rm.n_nodes = static_cast<int32_t>(r.n_nodes);
@@ -330,7 +321,7 @@ class Host {
     float *pop[uj::kMaxOther], *pov[uj::kMaxOther], *pnp[UAVJAM_MAX_NODES];  // LCM's float** rows
     for (int k = 0; k < uj::kMaxOther; ++k) pop[k] = op[k], pov[k] = ov[k];
     for (int k = 0; k < UAVJAM_MAX_NODES; ++k) pnp[k] = np[k];
-    g.utime = wall_us();
+    g.utime = ujp_wall_us();
     g.seq = s.seq;
     g.episode_id = eid;
     g.seed = static_cast<int64_t>(s.ep.seed);
@@ -371,7 +362,7 @@ class Host {
 
   void publish_summary(int64_t eid, const uj_info_t& i, const Tally& t, int32_t timeouts, int32_t mism) {
     ujlcm_episode_summary_t e{};
-    e.utime = wall_us();
+    e.utime = ujp_wall_us();
     e.seq = static_cast<int64_t>(t.eps.size());
     e.episode_id = eid;
     e.seed = static_cast<int64_t>(i.seed);
@@ -395,7 +386,7 @@ class Host {
   bool wait_command(Inbox& in, double timeout_s) {
     const int fd = lcm_get_fileno(lcm_);
     const double end = mono_s() + timeout_s;
-    while (!in.got && !g_stop) {
+    while (!in.got && !ujp_stop_requested()) {
       const double left = end - mono_s();
       if (left <= 0.0) break;
       fd_set fds;
@@ -415,139 +406,189 @@ class Host {
   lcm_t* lcm_;
 };
 
-int run(const Options& o) {
-  const uj::Scenario scn = uj::load_scenario(o.scenario);
-  const uj_config_t cfg = make_config(o);
-  uj::World w(scn, cfg, 1);
-  const bool inproc = !o.inproc.empty();
+// One run: the world, the LCM link (none with --inproc) and what the episodes add up to.
+struct Run {
+  Run(const Options& opt, const uj::Scenario& scn, const uj_config_t& c)
+      : o(opt), cfg(c), w(scn, c, 1), inproc(!opt.inproc.empty()), h(opt, nullptr), obs(w.obs_size()) {}
+  ~Run() {
+    if (lcm) lcm_destroy(lcm);
+  }
+  const Options& o;
+  const uj_config_t cfg;
+  uj::World w;
+  const bool inproc;
   const uavjam_model_t* check = nullptr;
-  if (inproc) w.set_model(find_policy(o.inproc));
-  else if (!o.check.empty()) w.set_model(check = find_policy(o.check));
-  if (!o.policy.empty() && !inproc) (void)find_policy(o.policy);
-
   lcm_t* lcm = nullptr;
   Inbox in;
-  if (!inproc) {
-    lcm = lcm_create(o.url.empty() ? nullptr : o.url.c_str());
-    if (!lcm) throw std::runtime_error("lcm_create failed for " + (o.url.empty() ? std::string("the default URL") : o.url));
-    lcm_subscribe(lcm, "UJ_COMMAND", on_command, &in);
-  }
-  Host h(o, lcm);
-  std::vector<float> obs(w.obs_size());
+  Host h;
+  std::vector<float> obs;
   Tally tally;
   std::vector<double> rtt;
-  const float zero_jv[2] = {0.0f, 0.0f};
-  int consecutive = 0;
+  int consecutive = 0;  // unanswered steps in a row
   int64_t steps_total = 0, mseq = 0;
-  const double t_start = mono_s();
-  double next_tick = t_start;
-  const double period = o.speed > 0.0 ? static_cast<double>(scn.dt_s) / o.speed : 0.0;
+};
 
-  for (uint64_t k = 0; k < o.episodes && !g_stop; ++k) {
-    const uint64_t ep = o.first + k;
-    const int64_t eid = o.run_id * 100000 + static_cast<int64_t>(k) + 1;
-    w.reset(0, o.seed, ep, obs.data());
-    if (!inproc) h.publish_mission(w, eid, ++mseq);
-    int32_t ep_timeouts = 0, ep_mismatch = 0;
-    for (;;) {
-      if (g_stop) break;
-      const uj::Slot& s = w.slot(0);
-      int32_t action;
-      if (inproc) {
-        action = s.onboard_action;
-      } else {
-        in.want_eid = eid;
-        in.want_seq = s.sensor.seq;
-        in.got = false;
-        bool got = false;
-        for (int attempt = 0; attempt <= o.retries && !got && !g_stop; ++attempt) {
-          if (attempt > 0) h.publish_mission(w, eid, ++mseq);  // the node may have missed it
-          const double t0 = mono_s();
-          h.publish_reports(s, eid);
-          got = h.wait_command(in, o.cmd_timeout_ms * 1e-3);
-          if (got && attempt == 0) rtt.push_back(mono_s() - t0);
-        }
-        if (g_stop) break;
-        if (!got) {
-          action = static_cast<int32_t>(UAVJAM_ACTION_HOVER);
-          ep_timeouts++;
-          tally.timeouts++;
-          if (++consecutive >= o.max_timeouts) {
-            std::fprintf(stderr, "uj_host: no command for %d consecutive steps: is uj_node running?\n", consecutive);
-            if (lcm) lcm_destroy(lcm);
-            return 3;
-          }
-        } else {
-          consecutive = 0;
-          action = in.cmd.action;
-          if (action < 0 || static_cast<uint32_t>(action) >= w.n_actions()) {
-            action = static_cast<int32_t>(UAVJAM_ACTION_HOVER);
-            ep_mismatch++;
-          }
-          if (check && !same_bits(in.cmd, s.cmd)) {
-            ep_mismatch++;
-            tally.mismatch++;
-            if (!o.quiet && tally.mismatch <= 5) {
-              std::fprintf(stderr, "uj_host: episode %llu seq %u: node action %d, onboard check %u\n",
-                           static_cast<unsigned long long>(ep), s.sensor.seq, in.cmd.action, s.cmd.action);
-            }
-          }
-        }
-      }
-      const int32_t sched = s.ctx.obs.sched_node;
-      float rew = 0.0f;
-      uint8_t term = 0, trunc = 0;
-      uj_info_t info;
-      w.step(0, action, cfg.jammer_kind == UJ_JAMMER_UAV ? zero_jv : nullptr, obs.data(), &rew, &term, &trunc, &info);
-      steps_total++;
-      if (!inproc && o.truth) h.publish_truth(w, eid, action, sched, rew, info);
-      if (period > 0.0) {
-        next_tick += period;
-        const double d = next_tick - mono_s();
-        if (d > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(d));
-      }
-      if (info.done) {
-        tally.eps.push_back(info);
-        if (!inproc) h.publish_summary(eid, info, tally, ep_timeouts, ep_mismatch);
-        if (!o.quiet) {
-          std::printf("episode %llu: steps %d ret %.3f collected %.2f/%.2f on_time %d collisions %d nfz %d%s\n",
-                      static_cast<unsigned long long>(ep), info.steps, static_cast<double>(info.ret),
-                      static_cast<double>(info.collected), static_cast<double>(info.total), info.on_time,
-                      info.n_collisions, info.n_nfz, ep_timeouts ? " (command timeouts)" : "");
-          std::fflush(stdout);
-        }
-        break;
-      }
+// Set-up: the policy onboard the world (--inproc, --check), the policy the mission names, LCM.
+void set_up(Run& r) {
+  const Options& o = r.o;
+  if (r.inproc) r.w.set_model(find_policy(o.inproc));
+  else if (!o.check.empty()) r.w.set_model(r.check = find_policy(o.check));
+  if (!o.policy.empty() && !r.inproc) (void)find_policy(o.policy);
+  if (!r.inproc) {
+    r.lcm = lcm_create(o.url.empty() ? nullptr : o.url.c_str());
+    if (!r.lcm) throw std::runtime_error("lcm_create failed for " + (o.url.empty() ? std::string("the default URL") : o.url));
+    lcm_subscribe(r.lcm, "UJ_COMMAND", on_command, &r.in);
+    r.h.attach(r.lcm);
+  }
+}
+
+// What the step of one episode counts.
+struct EpisodeCounts {
+  int32_t timeouts = 0, mismatch = 0;
+};
+enum class Ask { kAction, kStopped, kGaveUp };
+
+// The action of this step from the node: reports published (with the mission again on each
+// retransmission), the command awaited; a hover when none came; the onboard check compared.
+Ask action_over_lcm(Run& r, int64_t eid, uint64_t ep, EpisodeCounts& ec, int32_t& action) {
+  const Options& o = r.o;
+  const uj::Slot& s = r.w.slot(0);
+  r.in.want_eid = eid;
+  r.in.want_seq = s.sensor.seq;
+  r.in.got = false;
+  bool got = false;
+  for (int attempt = 0; attempt <= o.retries && !got && !ujp_stop_requested(); ++attempt) {
+    if (attempt > 0) r.h.publish_mission(r.w, eid, ++r.mseq);  // the node may have missed it
+    const double t0 = mono_s();
+    r.h.publish_reports(s, eid);
+    got = r.h.wait_command(r.in, o.cmd_timeout_ms * 1e-3);
+    if (got && attempt == 0) r.rtt.push_back(mono_s() - t0);
+  }
+  if (ujp_stop_requested()) return Ask::kStopped;
+  if (!got) {
+    action = static_cast<int32_t>(UAVJAM_ACTION_HOVER);
+    ec.timeouts++;
+    r.tally.timeouts++;
+    if (++r.consecutive >= o.max_timeouts) {
+      std::fprintf(stderr, "uj_host: no command for %d consecutive steps: is uj_node running?\n", r.consecutive);
+      return Ask::kGaveUp;
+    }
+    return Ask::kAction;
+  }
+  r.consecutive = 0;
+  action = r.in.cmd.action;
+  if (action < 0 || static_cast<uint32_t>(action) >= r.w.n_actions()) {
+    action = static_cast<int32_t>(UAVJAM_ACTION_HOVER);
+    ec.mismatch++;
+  }
+  if (r.check && !same_bits(r.in.cmd, s.cmd)) {
+    ec.mismatch++;
+    r.tally.mismatch++;
+    if (!o.quiet && r.tally.mismatch <= 5) {
+      std::fprintf(stderr, "uj_host: episode %llu seq %u: node action %d, onboard check %u\n",
+                   static_cast<unsigned long long>(ep), s.sensor.seq, r.in.cmd.action, s.cmd.action);
     }
   }
-  const double wall = mono_s() - t_start;
-  print_table(o, tally, inproc ? "in-process C" : "LCM");
-  if (!inproc) {
+  return Ask::kAction;
+}
+
+// The end of an episode: its outcome kept, published and printed.
+void finish_episode(Run& r, int64_t eid, uint64_t ep, const uj_info_t& info, const EpisodeCounts& ec) {
+  r.tally.eps.push_back(info);
+  if (!r.inproc) r.h.publish_summary(eid, info, r.tally, ec.timeouts, ec.mismatch);
+  if (!r.o.quiet) {
+    std::printf("episode %llu: steps %d ret %.3f collected %.2f/%.2f on_time %d collisions %d nfz %d%s\n",
+                static_cast<unsigned long long>(ep), info.steps, static_cast<double>(info.ret),
+                static_cast<double>(info.collected), static_cast<double>(info.total), info.on_time,
+                info.n_collisions, info.n_nfz, ec.timeouts ? " (command timeouts)" : "");
+    std::fflush(stdout);
+  }
+}
+
+// Episode k of the run: reset, mission, then per step the action (onboard or from the node),
+// World::step, ground truth, pacing, until done. false: stop the run (interrupted or gave up).
+bool run_episode(Run& r, uint64_t k, double period, double& next_tick, bool& gave_up) {
+  const Options& o = r.o;
+  const uint64_t ep = o.first + k;
+  const int64_t eid = o.run_id * 100000 + static_cast<int64_t>(k) + 1;
+  const float zero_jv[2] = {0.0f, 0.0f};
+  r.w.reset(0, o.seed, ep, r.obs.data());
+  if (!r.inproc) r.h.publish_mission(r.w, eid, ++r.mseq);
+  EpisodeCounts ec;
+  for (;;) {
+    if (ujp_stop_requested()) return false;
+    const uj::Slot& s = r.w.slot(0);
+    int32_t action = s.onboard_action;
+    if (!r.inproc) {
+      const Ask a = action_over_lcm(r, eid, ep, ec, action);
+      if (a == Ask::kStopped) return false;
+      if (a == Ask::kGaveUp) {
+        gave_up = true;
+        return false;
+      }
+    }
+    const int32_t sched = s.ctx.obs.sched_node;
+    float rew = 0.0f;
+    uint8_t term = 0, trunc = 0;
+    uj_info_t info;
+    r.w.step(0, action, r.cfg.jammer_kind == UJ_JAMMER_UAV ? zero_jv : nullptr, r.obs.data(), &rew, &term, &trunc, &info);
+    r.steps_total++;
+    if (!r.inproc && o.truth) r.h.publish_truth(r.w, eid, action, sched, rew, info);
+    if (period > 0.0) {
+      next_tick += period;
+      const double d = next_tick - mono_s();
+      if (d > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(d));
+    }
+    if (info.done) {
+      finish_episode(r, eid, ep, info, ec);
+      return true;
+    }
+  }
+}
+
+// The table, the command counts, the timing (--stats) and the CSV (--csv).
+void report(const Run& r, double wall) {
+  const Options& o = r.o;
+  print_table(o, r.tally, r.inproc ? "in-process C" : "LCM");
+  if (!r.inproc) {
     std::printf("commands: %lld timeouts, %lld differing from the onboard check%s, %lld stale, %lld malformed\n",
-                static_cast<long long>(tally.timeouts), static_cast<long long>(tally.mismatch),
-                check ? "" : " (no --check)", static_cast<long long>(in.stale), static_cast<long long>(in.malformed));
+                static_cast<long long>(r.tally.timeouts), static_cast<long long>(r.tally.mismatch),
+                r.check ? "" : " (no --check)", static_cast<long long>(r.in.stale), static_cast<long long>(r.in.malformed));
   }
   if (o.stats) {
-    std::printf("steps %lld in %.3f s: %.0f steps/s", static_cast<long long>(steps_total), wall,
-                static_cast<double>(steps_total) / wall);
-    if (!inproc) {
+    std::printf("steps %lld in %.3f s: %.0f steps/s", static_cast<long long>(r.steps_total), wall,
+                static_cast<double>(r.steps_total) / wall);
+    if (!r.inproc) {
       std::printf("; round trip host->node->host per step: median %.1f us, p99 %.1f us (n=%zu)",
-                  1e6 * percentile(rtt, 0.5), 1e6 * percentile(rtt, 0.99), rtt.size());
+                  1e6 * percentile(r.rtt, 0.5), 1e6 * percentile(r.rtt, 0.99), r.rtt.size());
     }
     std::printf("\n");
   }
-  if (!o.csv.empty()) write_csv(o.csv, tally);
-  if (lcm) lcm_destroy(lcm);
-  if (g_stop) return 130;
-  return (tally.timeouts || tally.mismatch) ? 4 : 0;
+  if (!o.csv.empty()) write_csv(o.csv, r.tally);
+}
+
+int run(const Options& o) {
+  const uj::Scenario scn = uj::load_scenario(o.scenario);
+  Run r(o, scn, make_config(o));
+  set_up(r);
+  const double t_start = mono_s();
+  double next_tick = t_start;
+  const double period = o.speed > 0.0 ? static_cast<double>(scn.dt_s) / o.speed : 0.0;
+  bool gave_up = false;
+  for (uint64_t k = 0; k < o.episodes && !ujp_stop_requested(); ++k) {
+    if (!run_episode(r, k, period, next_tick, gave_up)) break;
+  }
+  if (gave_up) return 3;
+  report(r, mono_s() - t_start);
+  if (ujp_stop_requested()) return 130;
+  return (r.tally.timeouts || r.tally.mismatch) ? 4 : 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  (void)ujp_catch_stop();
   try {
     return run(o);
   } catch (const std::exception& e) {

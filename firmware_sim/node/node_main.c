@@ -3,7 +3,6 @@
  * Waits are bounded (select on lcm_get_fileno with a timeout): no busy loop.
  * The decisions are in node_core.c; firmware_sim/README.md has the table. */
 #include <errno.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,13 +12,8 @@
 #include <lcm/lcm.h>
 
 #include "node_core.h"
+#include "proc.h"
 #include "registry.h"
-
-static volatile sig_atomic_t g_stop = 0;
-static void on_signal(int sig) {
-  (void)sig;
-  g_stop = 1;
-}
 
 typedef struct {
   lcm_t *lcm;
@@ -27,16 +21,10 @@ typedef struct {
   int verbose;
 } node_t;
 
-static int64_t wall_us(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
 static void emit(void *user, const ujlcm_command_t *cmd) {
   node_t *n = (node_t *)user;
   ujlcm_command_t m = *cmd;
-  m.utime = wall_us();
+  m.utime = ujp_wall_us();
   if (ujlcm_command_t_publish(n->lcm, "UJ_COMMAND", &m) != 0) n->core.n.publish_failed++;
 }
 
@@ -50,18 +38,16 @@ static void on_raw(const lcm_recv_buf_t *rbuf, const char *channel, void *user) 
 
 static void publish_status(node_t *n, int64_t *seq) {
   ujlcm_node_status_t st;
-  ujn_status(&n->core, wall_us(), (*seq)++, &st);
+  ujn_status(&n->core, ujp_wall_us(), (*seq)++, &st);
   if (ujlcm_node_status_t_publish(n->lcm, "UJ_NODE_STATUS", &st) != 0) n->core.n.publish_failed++;
   n->core.status_dirty = 0;
 }
 
-static void usage(void) {
-  fprintf(stderr,
-          "usage: uj_node [--lcm-url URL] [--policy NAME|none] [--max-age-ms MS] [--pair-timeout-ms MS]\n"
-          "               [--status-period-ms MS] [--list-policies]\n"
-          "  defaults: LCM default URL ($LCM_DEFAULT_URL), policy none_d100, max age 1000 ms (0: off),\n"
-          "  pair timeout 500 ms (0: off), status every 1000 ms\n");
-}
+static const char USAGE[] =
+    "usage: uj_node [--lcm-url URL] [--policy NAME|none] [--max-age-ms MS] [--pair-timeout-ms MS]\n"
+    "               [--status-period-ms MS] [--list-policies]\n"
+    "  defaults: LCM default URL ($LCM_DEFAULT_URL), policy none_d100, max age 1000 ms (0: off),\n"
+    "  pair timeout 500 ms (0: off), status every 1000 ms\n";
 
 int main(int argc, char **argv) {
   const char *url = NULL, *policy = "none_d100";
@@ -71,7 +57,6 @@ int main(int argc, char **argv) {
   ujn_options_t opt;
   int64_t status_seq = 0, next_status;
   int fd;
-  struct sigaction sa;
 
   for (i = 1; i < argc; ++i) {
     const char *a = argv[i];
@@ -86,11 +71,9 @@ int main(int argc, char **argv) {
       for (k = 0; k < uavjam_policy_count(); ++k) printf("%s\n", uavjam_policy_name_at(k));
       return 0;
     } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      usage();
-      return 0;
+      return ujp_usage(USAGE, 0);
     } else {
-      usage();
-      return 2;
+      return ujp_usage(USAGE, 2);
     }
   }
   if (status_ms < 10) status_ms = 10;
@@ -110,17 +93,14 @@ int main(int argc, char **argv) {
   lcm_subscribe(n.lcm, "UJ_RADIO", on_raw, &n);
   fd = lcm_get_fileno(n.lcm);
 
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
+  (void)ujp_catch_stop();
 
   fprintf(stderr, "uj_node: policy %s, listening on UJ_MISSION, UJ_SENSOR, UJ_RADIO\n",
           opt.model ? policy : "none (hover)");
   publish_status(&n, &status_seq);
-  next_status = wall_us() + status_ms * 1000;
-  while (!g_stop) {
-    int64_t now = wall_us(), deadline = ujn_next_deadline(&n.core), wait;
+  next_status = ujp_wall_us() + status_ms * 1000;
+  while (!ujp_stop_requested()) {
+    int64_t now = ujp_wall_us(), deadline = ujn_next_deadline(&n.core), wait;
     fd_set fds;
     struct timeval tv;
     int r;
@@ -143,7 +123,7 @@ int main(int argc, char **argv) {
       rc = 1;
       break;
     }
-    now = wall_us();
+    now = ujp_wall_us();
     ujn_tick(&n.core, now);
     if (n.core.status_dirty || now >= next_status) {
       publish_status(&n, &status_seq);
