@@ -132,7 +132,7 @@ size: $(BUILD)/release/libuavjam.a ## Code/data/bss of libuavjam.a and of one li
 ##@ Set-up
 deps: $(VENV)/.deps-stamp ## Install Debian packages (root) and the Python venv from requirements.txt (idempotent)
 
-$(VENV)/.deps-stamp: requirements.txt pyproject.toml $(wildcard mk/*.mk)
+$(VENV)/.deps-stamp: requirements.txt requirements-test.txt pyproject.toml setup.py training/uavjam_rl-gymnasium.pth $(wildcard mk/*.mk)
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "deps: installing Debian packages:$$missing"; \
@@ -142,7 +142,8 @@ $(VENV)/.deps-stamp: requirements.txt pyproject.toml $(wildcard mk/*.mk)
 	@test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -r requirements.txt
-	$(PY) -m pip install -q --no-deps --no-build-isolation -e .  # the uavjam_rl package (training/uavjam_rl), editable
+	$(PY) -m pip install -q --no-deps -r requirements-test.txt  # stable-baselines3 for tests/py/test_sb3.py, without touching torch
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .  # the uavjam_rl package (training/uavjam_rl), editable, with its gymnasium .pth hook
 	$(PY) -m pip install -q --no-deps pyrvo==0.4.3  # RVO2 as the ORCA test oracle only (its ir-sim dependency is not needed)
 	@touch $@
 

@@ -1,5 +1,41 @@
 """Gymnasium environments over the batched world (uavjam_rl.world.World).
 
+    import gymnasium as gym
+    env = gym.make("uavjam/UavJam-v0")                      # UavJamEnv, one episode at a time
+    venv = gym.make_vec("uavjam/UavJam-v0", num_envs=64)    # UavJamVectorEnv, one C call per step
+    env = gym.make("uavjam/UavJam-v0", config=WorldConfig.from_scenario(jammer="continuous",
+                   jammer_pos=(0, 0)))                        # a jammed world
+
+The ids are registered by uavjam_rl.registration (automatically after `pip install -e .`).
+Stable-Baselines3 and other VecEnv learners: uavjam_rl.sb3.UavJamSB3VecEnv.
+
+The task (firmware_sim/world/scenario_default.json)
+---------------------------------------------------
+Observation: float32 features of libuavjam's onboard `uavjam_observe`, each in [-4, 4]
+(149 in the base layout). Action: Discrete(37), decoded onboard by `uavjam_act` (hover,
+or one of 4 speeds x 9 headings); only integers are accepted (a float, even 2.0, is
+refused). One step is dt = 1 s. An episode ends by arrival at the goal (terminated) or at
+the horizon, 1.5 x the deadline (truncated; 150 steps at the default 100 s deadline, the
+registered max_episode_steps; `horizon_steps`).
+
+Reward per step (paper eqs. 9-14, constants in the scenario's "reward" block): +1 per unit
+of data collected (5-10 nodes of 10 units each, 50-100 units an episode), -30 for a
+collision (tapering over a 3 m buffer), -20 a step inside a no-fly zone or outside the area,
+-0.5 per second of the goal being out of reach by the deadline, +20 for arriving by the
+deadline, -0.1 every step. A no-jammer episode of a good policy returns about 80-110 (the
+committed no-defence policy: 81 on average over episodes 0..199 of seed 1000).
+
+Configuring the world: `config=WorldConfig.from_scenario(path, **overrides)`
+(uavjam_rl.world: jammer none|continuous|periodic|uav, its position, power and on-time,
+the SINR threshold, the virtual jammer, the deadline, the feature layout) and
+`scenario=<path to a scenario JSON>`; `lib=` or UAVJAM_WORLD_LIB names libujworld.so
+(default build/release/libujworld.so; `make world-release` builds it).
+
+Seeds: world seeds >= 1,000,000 are for training (uavjam_rl.train uses 1,000,000 + run
+seed, validation 2,000,000 + run seed); seeds below 1,000,000 are test seeds (the
+evaluations and the committed records use seed 1000, episodes 0..N-1). Train on the first
+range, report on the second: the two never share an episode (uavjam_rl.provenance).
+
 Seeding and episode numbering
 -----------------------------
 An episode is a pure function of (seed, episode index, actions). `reset(seed=s)`
@@ -44,9 +80,9 @@ from gymnasium.envs.registration import EnvSpec
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from uavjam_rl.registration import ENV_ID, horizon_steps, register_envs
 from uavjam_rl.world import DEFAULT_SCENARIO, World, WorldConfig
 
-ENV_ID = "UavJam-v0"
 OBS_BOUND = 4.0  # every feature is clipped to [-4, 4] (uavjam/features.h)
 OUTCOME_FIELDS = ("arrived", "on_time", "success", "collided", "n_collisions", "nfz", "n_nfz",
                   "collected", "total", "return", "t_s", "steps", "seed", "episode_index")
@@ -80,6 +116,23 @@ def _observation_space(obs_size: int) -> spaces.Box:
     return spaces.Box(-OBS_BOUND, OBS_BOUND, shape=(obs_size,), dtype=np.float32)
 
 
+def _check_actions(actions: Any, shape: tuple[int, ...]) -> npt.NDArray[np.int32]:
+    """Integer actions of the given shape as int32; TypeError for anything else (floats, bools, objects)."""
+    a = np.asarray(actions)
+    if a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.integer):
+        raise TypeError(f"actions must be integers (Discrete), got dtype {a.dtype}: {actions!r}"[:200])
+    if a.shape != shape:
+        raise ValueError(f"actions must have shape {shape}, got {a.shape}")
+    return a.astype(np.int32, copy=False)
+
+
+def _check_max_episode_steps(max_episode_steps: int | None, horizon: int) -> None:
+    if max_episode_steps is not None and int(max_episode_steps) != horizon:
+        raise ValueError(
+            f"max_episode_steps={max_episode_steps}, but this world truncates at its horizon, {horizon} steps "
+            f"(1.5 x the deadline): pass max_episode_steps={horizon}, or change the deadline in the config")
+
+
 def _check_seed(seed: int) -> int:
     seed = int(seed)
     if not 0 <= seed < 2**64:
@@ -93,9 +146,12 @@ class UavJamVectorEnv(VectorEnv):
     metadata: dict[str, Any] = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
     def __init__(self, num_envs: int, config: WorldConfig | None = None,
-                 scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None) -> None:
+                 scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
+                 max_episode_steps: int | None = None) -> None:
         self.world = World(num_envs, config, scenario, lib)
         self.num_envs = self.world.n_envs
+        self.horizon_steps = horizon_steps(scenario, self.world.config.deadline_s)
+        _check_max_episode_steps(max_episode_steps, self.horizon_steps)  # gymnasium.make_vec passes the spec's
         self.single_observation_space = _observation_space(self.world.obs_size)
         self.single_action_space = spaces.Discrete(self.world.n_actions)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
@@ -127,7 +183,7 @@ class UavJamVectorEnv(VectorEnv):
         """Step all slots; `jammer_vel` (num_envs, 2) flies a UAV jammer (UJ_JAMMER_UAV only)."""
         if self._seed is None:
             raise RuntimeError("UavJamVectorEnv.step before reset")
-        obs, reward, term, trunc, winfo = self.world.step(actions, jammer_vel)
+        obs, reward, term, trunc, winfo = self.world.step(_check_actions(actions, (self.num_envs,)), jammer_vel)
         done = term | trunc
         reward, term, trunc = reward.copy(), term.copy(), trunc.copy()
         infos: dict[str, Any] = {}
@@ -148,20 +204,33 @@ class UavJamVectorEnv(VectorEnv):
 
 
 class UavJamEnv(gym.Env[np.ndarray, np.int64]):
-    """One episode at a time (a world of one slot)."""
+    """One episode at a time (a world of one slot); see the module docstring for the task.
 
-    metadata: dict[str, Any] = {"render_modes": []}
+    render_mode "rgb_array": `render()` returns a (480, 480, 3) uint8 frame of the episode so
+    far (uavjam_rl.render: area, no-fly zones, nodes and the data left, the paths). Positions
+    are recorded only when a render mode is set.
+    """
+
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, config: WorldConfig | None = None, scenario: str | Path = DEFAULT_SCENARIO,
-                 lib: str | Path | None = None) -> None:
+                 lib: str | Path | None = None, render_mode: str | None = None) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.render_mode = render_mode
         self.world = World(1, config, scenario, lib)
         self.observation_space = _observation_space(self.world.obs_size)
         self.action_space = spaces.Discrete(self.world.n_actions)
+        self.horizon_steps = horizon_steps(scenario, self.world.config.deadline_s)
         self._seed: int | None = None
         self._episode = -1
+        self._trace: Any = None  # uavjam_rl.render.EpisodeTrace while rendering
+        self._geometry: Any = None
         if self.spec is None:  # constructed directly: a spec that rebuilds it (gym.make sets its own)
             self.spec = EnvSpec(ENV_ID, entry_point="uavjam_rl.env:UavJamEnv",
-                                kwargs={"config": config, "scenario": scenario, "lib": lib})
+                                max_episode_steps=self.horizon_steps,
+                                kwargs={"config": config, "scenario": scenario, "lib": lib,
+                                        "render_mode": render_mode})
 
     @property
     def episode(self) -> int:
@@ -182,14 +251,50 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
         if self._episode < 0:
             raise ValueError(f"episode must be >= 0, got {self._episode}")
         obs = self.world.reset(self._seed, self._episode)
+        if self.render_mode is not None:
+            self._start_trace()
         return obs[0].copy(), {"seed": self._seed, "episode_index": self._episode}
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
-        obs, reward, term, trunc, winfo = self.world.step(np.asarray([action]))
+        a = _check_actions(action, ())
+        obs, reward, term, trunc, winfo = self.world.step(a.reshape(1))
         info: dict[str, Any] = {}
         if winfo["done"][0]:
             info = {k: v[0].item() for k, v in outcome_arrays(winfo).items()}
+        if self._trace is not None:
+            self._record(float(winfo["t_s"][0]), float(winfo["ret"][0]))
         return obs[0].copy(), float(reward[0]), bool(term[0]), bool(trunc[0]), info
+
+    # -- rendering
+    def _start_trace(self) -> None:
+        from uavjam_rl.render import EpisodeTrace, Geometry
+
+        if self._geometry is None:
+            self._geometry = Geometry.from_scenario(self.world.scenario)
+        layout = self.world.nodes(0)
+        self._trace = EpisodeTrace(layout.xy, layout.remaining.copy(), layout.goal)
+        self._record(0.0, 0.0)
+
+    def _record(self, t_s: float, ret: float) -> None:
+        pos = self.world.positions()
+        tr = self._trace
+        tr.uav.append(pos.uav[0].copy())
+        tr.other.append(pos.other[0].copy())
+        tr.jammer.append(pos.jammer[0].copy())
+        tr.data_now = self.world.nodes(0).remaining
+        tr.title = (f"seed {self._seed}, episode {self._episode}: t {t_s:.0f} s, return {ret:.1f}, "
+                    f"data {float((tr.data_start - tr.data_now).sum()):.1f}/{float(tr.data_start.sum()):.0f}")
+
+    def render(self) -> npt.NDArray[np.uint8] | None:  # type: ignore[override]
+        """The frame of the episode so far (render_mode "rgb_array"); None without a render mode."""
+        if self.render_mode is None:
+            gym.logger.warn("UavJamEnv.render without a render_mode: gymnasium.make(..., render_mode='rgb_array')")
+            return None
+        if self._trace is None:
+            raise RuntimeError("UavJamEnv.render before reset")
+        from uavjam_rl.render import draw_frame
+
+        return draw_frame(self._geometry, self._trace, self.world.config.jammer.value)
 
     def pilot_action(self) -> int:
         """The world's scripted pilot's action for the current state."""
@@ -199,11 +304,4 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
         self.world.close()
 
 
-def register() -> None:
-    """Register UavJam-v0 (gymnasium.make / make_vec with vector_entry_point)."""
-    if ENV_ID not in gym.registry:
-        gym.register(ENV_ID, entry_point="uavjam_rl.env:UavJamEnv",
-                     vector_entry_point="uavjam_rl.env:UavJamVectorEnv")
-
-
-register()
+register_envs()  # importing the env registers its id too (uavjam_rl.registration)
