@@ -1,4 +1,4 @@
-"""Region maps: scenario loader, node layout, reliable masks and the PNGs of main()."""
+"""Region maps: the world's node layout, the scenario's test jammers, reliable masks and the PNGs of main()."""
 from __future__ import annotations
 
 import json
@@ -10,44 +10,60 @@ import pytest
 
 from tools.paper import region_map as rm
 from uavjam_rl.libuavjam import UavJam
+from uavjam_rl.scenario import Scenario, ScenarioError, load_scenario
+from uavjam_rl.world import World
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.fixture(scope="module")
-def scn(scenario_path: Path) -> rm.Scenario:
-    return rm.load_scenario(scenario_path)
+def scn(scenario_path: Path) -> Scenario:
+    return load_scenario(scenario_path)
 
 
-@pytest.mark.parametrize("seed", range(12))
-def test_node_layout_constraints(scn: rm.Scenario, seed: int) -> None:
-    nodes = rm.sample_nodes(scn, seed)
-    assert scn.node_count_min <= len(nodes) <= scn.node_count_max
-    lo, hi = np.array(scn.node_area.lo), np.array(scn.node_area.hi)
-    assert np.all(nodes >= lo) and np.all(nodes <= hi)
-    for p in nodes:
-        assert not any(z.contains(p) for z in scn.no_fly_zones)
-    for a, b in combinations(nodes, 2):
-        assert np.hypot(*(a - b)) >= scn.node_min_separation_m
-    np.testing.assert_array_equal(nodes, rm.sample_nodes(scn, seed))
+@pytest.mark.parametrize("seed,episode", [(0, 0), (0, 1), (7, 0), (1000, 3)])
+def test_layout_is_the_worlds_episode(scn: Scenario, seed: int, episode: int) -> None:
+    """The map's nodes and goal are those the world flies in that episode (no second node sampler)."""
+    lay = rm.figure_layout(scn.path, seed, episode)
+    with World(3, scenario=scn.path) as w:
+        w.reset(seed, [episode, episode + 1, episode])
+        ref = w.nodes(2)
+    np.testing.assert_array_equal(lay.xy, ref.xy)
+    np.testing.assert_array_equal(lay.goal, ref.goal)
+    assert scn.nodes.count_min <= len(lay.xy) <= scn.nodes.count_max
+    assert scn.typical_uav.goal_area_m.contains(lay.goal)
+    for p in lay.xy:
+        assert scn.nodes.area_m.contains(p) and not any(z.contains(p) for z in scn.no_fly_zones_m)
+    for a, b in combinations(lay.xy, 2):
+        assert np.hypot(*(a - b)) >= np.float32(scn.nodes.min_separation_m)
 
 
-def test_node_layout_depends_on_seed(scn: rm.Scenario) -> None:
-    layouts = [rm.sample_nodes(scn, s) for s in range(6)]
+def test_layout_depends_on_seed_and_episode(scn: Scenario) -> None:
+    layouts = [rm.figure_layout(scn.path, s, e).xy for s, e in [(0, 0), (0, 1), (1, 0), (2, 5)]]
     assert len({a.tobytes() for a in layouts}) == len(layouts)
-    assert len({len(a) for a in [rm.sample_nodes(scn, s) for s in range(40)]}) > 1
 
 
-def test_jammer_shrinks_reliable_area(lib: UavJam, scn: rm.Scenario) -> None:
-    nodes = rm.sample_nodes(scn, 0)
+def test_panels_take_the_scenarios_test_jammers(scn: Scenario) -> None:
+    panels = rm.figure_panels(scn)
+    fig2 = [p.jammer for p in panels["fig2_regions.png"]]
+    assert fig2[0] is None
+    assert [j.pos for j in fig2[1:]] == [scn.jammers.ground_positions_test_m[k] for k in rm.FIG2_POSITIONS]
+    assert {j.power_w for j in fig2[1:]} == {scn.jammers.ground_continuous_power_w}
+    fig4 = [p.jammer for p in panels["fig4_periodic.png"]]
+    assert [j.power_w for j in fig4[1:]] == [pj.power_w for pj in scn.jammers.periodic]
+    assert fig2[1].pos == (0.0, 0.0) and fig2[2].pos == (-20.0, -10.0)  # the paper's Fig. 2 positions
+
+
+def test_jammer_shrinks_reliable_area(lib: UavJam, scn: Scenario) -> None:
+    nodes = rm.figure_layout(scn.path, 0, 0).xy.astype(np.float64)
     free = rm.reliable_mask(lib, scn, nodes, None, grid_n=81)
-    jam = rm.reliable_mask(lib, scn, nodes, rm.Jammer((0.0, 0.0), scn.ground_power_w), grid_n=81)
+    jam = rm.reliable_mask(lib, scn, nodes, rm.Jammer((0.0, 0.0), scn.jammers.ground_continuous_power_w), grid_n=81)
     assert free.shape == (81, 81) and free.dtype == np.bool_
     assert 0.0 < jam.mean() < free.mean()
     assert not np.any(jam & ~free)  # a jammer only removes reliable points
 
 
-def test_reliable_mask_single_node_disc(lib: UavJam, scn: rm.Scenario) -> None:
+def test_reliable_mask_single_node_disc(lib: UavJam, scn: Scenario) -> None:
     """One node at (0, 0): the yellow disc has the reliable radius (about 15.3 m)."""
     n = 201
     mask = rm.reliable_mask(lib, scn, np.array([[0.0, 0.0]]), None, grid_n=n)
@@ -70,32 +86,11 @@ def test_main_writes_pngs(lib_path: Path, scenario_path: Path, tmp_path: Path,
     assert str(tmp_path / "fig2_regions.png") in out
 
 
-def _without(doc: dict, dotted: str) -> dict:
-    d = json.loads(json.dumps(doc))
-    cur = d
-    *parents, last = dotted.split(".")
-    for k in parents:
-        cur = cur[k]
-    del cur[last]
-    return d
-
-
-@pytest.mark.parametrize("field", ["channel.noise_w", "nodes.min_separation_m", "jammers.periodic",
-                                   "typical_uav.goal_area_m", "no_fly_zones_m"])
-def test_missing_field_is_named(scenario_path: Path, tmp_path: Path, field: str) -> None:
+def test_broken_scenario_is_named(lib_path: Path, scenario_path: Path, tmp_path: Path) -> None:
+    """main() passes the world loader's refusal on, naming the field."""
     doc = json.loads(scenario_path.read_text())
+    del doc["jammers"]["periodic"]
     bad = tmp_path / "bad.json"
-    bad.write_text(json.dumps(_without(doc, field)))
-    with pytest.raises(rm.ScenarioError, match=field.replace(".", r"\.")):
-        rm.load_scenario(bad)
-
-
-def test_bad_values_rejected(scenario_path: Path) -> None:
-    doc = json.loads(scenario_path.read_text())
-    doc["channel"]["noise_w"] = "1e-6"
-    with pytest.raises(rm.ScenarioError, match="channel.noise_w"):
-        rm.scenario_from_dict(doc)
-    doc = json.loads(scenario_path.read_text())
-    doc["jammers"]["periodic"][1].pop("power_w")
-    with pytest.raises(rm.ScenarioError, match=r"periodic\[1\].*power_w"):
-        rm.scenario_from_dict(doc)
+    bad.write_text(json.dumps(doc))
+    with pytest.raises(ScenarioError, match=r"missing field 'jammers\.periodic'"):
+        rm.main(["--lib", str(lib_path), "--out", str(tmp_path), "--scenario", str(bad), "--grid", "11"])

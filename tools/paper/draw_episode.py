@@ -28,9 +28,9 @@ import numpy.typing as npt  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
 from uavjam_rl.rollout import Policy, add_world_args, config_from_args, scripted_pilot  # noqa: E402
-from tools.paper.region_map import Rect, Scenario, load_scenario  # noqa: E402
 from uavjam_rl.libuavjam import UavJam, load  # noqa: E402
 from uavjam_rl.env import outcome_arrays  # noqa: E402
+from uavjam_rl.scenario import Rect, Scenario, load_scenario  # noqa: E402
 from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, NodeLayout, World, WorldConfig  # noqa: E402
 
 F32 = npt.NDArray[np.float32]
@@ -78,17 +78,18 @@ def run_episode(seed: int, episode: int, config: WorldConfig, scenario: str | Pa
 
 def reliable_radii(ch: UavJam, scn: Scenario, config: WorldConfig, nodes_xy: F32) -> list[float]:
     """Reliable-transmission radius per node (-1: not even overhead), from libuavjam."""
+    c = scn.channel
     radii = []
     for p in nodes_xy:
-        in_w = scn.noise_w
+        in_w = c.noise_w
         if config.jammer is not JammerKind.NONE:
             h_jam = config.jammer_altitude_m if config.jammer is JammerKind.UAV else 0.0
             d = float(np.hypot(*(p - np.asarray(config.jammer_pos))))
-            in_w += ch.jammer_interference_w(config.jammer_power_w, scn.alpha, d, scn.uav_altitude_m, h_jam)
+            in_w += ch.jammer_interference_w(config.jammer_power_w, c.path_loss_exponent, d, c.uav_altitude_m, h_jam)
         if config.vj_enabled and not config.vj_random_pos:
             d = float(np.hypot(*(p - np.asarray(config.vj_pos))))
-            in_w += ch.jammer_interference_w(config.vj_power_w, scn.alpha, d, scn.uav_altitude_m, 0.0)
-        radii.append(ch.reliable_radius_m(scn.node_power_w, scn.alpha, scn.uav_altitude_m,
+            in_w += ch.jammer_interference_w(config.vj_power_w, c.path_loss_exponent, d, c.uav_altitude_m, 0.0)
+        radii.append(ch.reliable_radius_m(c.node_power_w, c.path_loss_exponent, c.uav_altitude_m,
                                           config.sinr_threshold, in_w))
     return radii
 
@@ -100,11 +101,11 @@ def _rect(r: Rect, **kw: Any) -> Rectangle:
 def draw(path: Path, traj: Trajectory, scn: Scenario, config: WorldConfig, ch: UavJam,
          title: str = "") -> None:
     fig, ax = plt.subplots(figsize=(7, 7))
-    ax.add_patch(_rect(scn.area, fill=False, ec="k", lw=1.0))
-    for i, z in enumerate(scn.no_fly_zones):
+    ax.add_patch(_rect(scn.area_m, fill=False, ec="k", lw=1.0))
+    for i, z in enumerate(scn.no_fly_zones_m):
         ax.add_patch(_rect(z, fc="0.6", ec="0.4", alpha=0.8, label="no-fly zone" if i == 0 else None))
-    ax.add_patch(_rect(scn.start_area, fc="tab:blue", alpha=0.2, label="start area"))
-    ax.add_patch(_rect(scn.goal_area, fc="tab:green", alpha=0.25, label="goal area"))
+    ax.add_patch(_rect(scn.typical_uav.start_area_m, fc="tab:blue", alpha=0.2, label="start area"))
+    ax.add_patch(_rect(scn.typical_uav.goal_area_m, fc="tab:green", alpha=0.25, label="goal area"))
     xy = traj.nodes.xy
     for i, (p, r) in enumerate(zip(xy, reliable_radii(ch, scn, config, xy))):
         if r > 0:
@@ -128,8 +129,8 @@ def draw(path: Path, traj: Trajectory, scn: Scenario, config: WorldConfig, ch: U
         if config.jammer is JammerKind.UAV:
             ax.plot(j[:, 0], j[:, 1], "-", color="tab:red", lw=0.8)
         ax.plot(*j[-1], "^", color="red", ms=12, mec="k", label=f"{config.jammer.value} jammer")
-    ax.set_xlim(scn.area.lo[0] - 2, scn.area.hi[0] + 2)
-    ax.set_ylim(scn.area.lo[1] - 2, scn.area.hi[1] + 2)
+    ax.set_xlim(scn.area_m.lo[0] - 2, scn.area_m.hi[0] + 2)
+    ax.set_ylim(scn.area_m.lo[1] - 2, scn.area_m.hi[1] + 2)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -159,7 +160,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_world_args(p)
     args = p.parse_args(argv)
     config = config_from_args(args)
-    scn = load_scenario(args.scenario)
+    scn = load_scenario(args.scenario, args.lib)
     ch = load(args.channel_lib)
     policy: Policy = scripted_pilot
     who = f"{args.pilot} pilot"
