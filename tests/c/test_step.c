@@ -55,8 +55,12 @@ static void make_sensor(float t) {
   g_sensor.heading_rad = 0.0f;
 }
 
+/* Every new radio report gets the next seq (the library counts data once per seq). */
+static uint32_t g_radio_seq;
+
 static void make_radio(float r0, float r1, float r2) {
   memset(&g_radio, 0, sizeof g_radio);
+  g_radio.seq = ++g_radio_seq;
   g_radio.n_nodes = N_NODES;
   g_radio.rsrp_w[0] = r0;
   g_radio.rsrp_w[1] = r1;
@@ -587,6 +591,7 @@ static void prep(uint32_t layout, uint32_t n_neighbours) {
   observe_ok(&g_ctx, NULL);
   /* the next (good) report: t = 6, node 1 delivered 1 unit */
   g_sensor.t_s = 6.0f;
+  g_radio.seq = ++g_radio_seq;
   g_radio.rx_node = 1;
   g_radio.rx_data = 1.0f;
 }
@@ -855,8 +860,10 @@ static void test_refuse_time_backwards(void **state) {
   g_sensor.t_s = 4.999f;
   expect_refused(UAVJAM_ETIME, "t 4.999 after 5");
   prep(UAVJAM_LAYOUT_IJDEF, 0);
-  g_sensor.t_s = -1.0f;
-  expect_refused(UAVJAM_ETIME, "t -1 after 5 (ijdef)");
+  g_sensor.t_s = 4.0f;
+  expect_refused(UAVJAM_ETIME, "t 4 after 5 (ijdef)");
+  g_sensor.t_s = -1.0f; /* a negative time is outside the domain, whatever came before */
+  expect_refused(UAVJAM_EINVAL, "t -1 after 5 (ijdef)");
   /* after a refusal the time base is unchanged: t = 6 is accepted */
   prep(UAVJAM_LAYOUT_BASE, 0);
   g_sensor.t_s = 2.0f;

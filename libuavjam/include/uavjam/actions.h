@@ -15,6 +15,10 @@
 
 #include "uavjam/config.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Action index of hover. */
 #define UAVJAM_ACTION_HOVER 0u
 
@@ -65,5 +69,9 @@ int uavjam_actions_encode(const uavjam_actions_t *set, uint32_t speed_level, uin
  */
 int uavjam_actions_split(const uavjam_actions_t *set, uint32_t action, uint32_t *speed_level,
                          uint32_t *heading_k);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_ACTIONS_H */

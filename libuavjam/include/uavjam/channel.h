@@ -22,6 +22,10 @@
 
 #include "uavjam/config.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** @brief Path loss (d^2 + h^2)^(alpha/2); 1 when d = h = 0. Exact (no pow) for alpha = 2. */
 float uavjam_path_loss(float alpha, float d_m, float h_m);
 
@@ -62,5 +66,9 @@ float uavjam_rate_eff(float sinr, float threshold);
  *         SINR is below threshold, or if an argument is outside its domain.
  */
 float uavjam_reliable_radius_m(float p_tx_w, float alpha, float h_m, float threshold, float in_w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_CHANNEL_H */

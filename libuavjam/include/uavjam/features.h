@@ -43,6 +43,10 @@
 
 #include "uavjam/config.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define UAVJAM_LAYOUT_BASE 0u
 #define UAVJAM_LAYOUT_IJDEF 1u
 
@@ -134,5 +138,9 @@ const char *uavjam_features_descriptor(uint32_t layout);
  *         inside the input domain of config.h (uavjam_observe checks both).
  */
 int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *out, uint32_t n_out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_FEATURES_H */

@@ -14,6 +14,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define UAVJAM_PI_F 3.14159265358979323846f
 
 /** @brief IEEE square root; x >= 0, returns 0 for x <= 0 or NaN. */
@@ -53,5 +57,9 @@ float uavjam_atan2f(float y, float x);
 
 /** @brief 1 if x is neither NaN nor infinite, 0 otherwise (no libm, no fast-math traps). */
 int uavjam_isfinitef(float x);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_MATHF_H */

@@ -33,8 +33,12 @@
 
 #include "uavjam/config.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define UAVJAM_MODEL_MAGIC 0x4d4a5655u /* "UVJM" little-endian */
-#define UAVJAM_MODEL_FORMAT_VERSION 2u
+#define UAVJAM_MODEL_FORMAT_VERSION 3u /**< 3: envelope and blob storage added to uavjam_model_t */
 #define UAVJAM_MODEL_F32 1u
 #define UAVJAM_MODEL_Q8 2u  /**< int8 weights, int8 activations */
 #define UAVJAM_MODEL_Q16 3u /**< int8 weights, int16 activations */
@@ -51,10 +55,43 @@ typedef struct {
   const int8_t *shift;  /**< requantisation shift per output (integer paths) */
 } uavjam_layer_t;
 
+/** Most no-fly zones an envelope may list. */
+#define UAVJAM_ENVELOPE_MAX_NFZ 16u
+
+/**
+ * Operating envelope of a policy: the missions it was trained for, in the
+ * library's local frame (DESIGN.md, "Units and frames"). Written by
+ * training/uavjam_rl/export.py from the training scenario. uavjam_init checks a
+ * mission against the fields marked "checked" (uavjam_envelope_check); the
+ * others describe the radio environment and the aircraft, which the library
+ * cannot observe, for the integrator to compare with the airframe and radio.
+ */
+typedef struct {
+  float area_min_m[2];          /**< checked: the destination lies in [area_min, area_max] */
+  float area_max_m[2];
+  float node_area_min_m[2];     /**< checked: every node lies in [node_area_min, node_area_max] */
+  float node_area_max_m[2];
+  uint32_t n_nodes_min;         /**< checked: n_nodes in [n_nodes_min, n_nodes_max] */
+  uint32_t n_nodes_max;
+  uint32_t n_nfz;               /**< checked: the mission has exactly these no-fly zones (any order) */
+  const float *nfz_m;           /**< n_nfz x {min x, min y, max x, max y} (m) */
+  float deadline_s;             /**< checked: mission deadline (the features are normalised by it) */
+  float dt_s;                   /**< checked: control step */
+  float vmax_mps;               /**< checked: maximum speed */
+  float max_turn_rad;           /**< checked: maximum heading change per step */
+  float data_per_node;          /**< informative: data per node in training (bit/Hz) */
+  float altitude_m;             /**< informative: flight altitude above the nodes */
+  float node_power_w;           /**< informative: node transmit power (W) */
+  float noise_w;                /**< informative: receiver noise power (W) */
+  float jammer_power_w;         /**< informative: ground jammer power of the tests (W) */
+  float sinr_threshold;         /**< informative: linear SINR threshold of the mission */
+  float train_sinr_threshold;   /**< informative: threshold used in training (HST: higher) */
+} uavjam_envelope_t;
+
 typedef struct {
   uint32_t magic;          /**< UAVJAM_MODEL_MAGIC */
   uint32_t format_version; /**< UAVJAM_MODEL_FORMAT_VERSION */
-  uint32_t kind;           /**< UAVJAM_MODEL_F32 or UAVJAM_MODEL_Q8 */
+  uint32_t kind;           /**< UAVJAM_MODEL_F32, UAVJAM_MODEL_Q8 or UAVJAM_MODEL_Q16 */
   uint32_t layout_hash;    /**< uavjam_features_hash() of the layout it was trained on */
   uint32_t scenario_hash;  /**< hash of the scenario file it was trained on (informative) */
   uint32_t n_inputs;
@@ -70,6 +107,12 @@ typedef struct {
   uint32_t in_bits;               /**< activation width: 8 for Q8, 16 for Q16 */
   float adv_scale;                /**< real value of one unit of the int32 advantages */
   float value_scale;              /**< real value of one unit of the int32 value */
+  /* Operating envelope (NULL: none recorded, uavjam_init checks nothing against it). */
+  const uavjam_envelope_t *envelope;
+  /* Storage that uavjam_blob_load fills (hidden and envelope then point here): a loaded
+   * model must not be copied by value. Unused (zero) in a compiled-in header. */
+  uavjam_layer_t blob_hidden[UAVJAM_MAX_LAYERS];
+  uavjam_envelope_t blob_envelope;
 } uavjam_model_t;
 
 /** Result of one forward pass. */
@@ -94,7 +137,9 @@ typedef union {
  *         missing arrays; for Q8/Q16 also: in_bits not the kind's width, a
  *         multiplier outside [2^30, 2^31), a shift outside [1, 62], a row whose
  *         |bias| + sum |w| * QA could overflow the int32 accumulator, a scale not
- *         positive and finite); UAVJAM_ELAYOUT (hash); UAVJAM_ESHAPE (sizes do not
+ *         positive and finite; an envelope that is not finite, has an empty
+ *         area or node range, more than UAVJAM_ENVELOPE_MAX_NFZ zones or a zone
+ *         with min >= max); UAVJAM_ELAYOUT (hash); UAVJAM_ESHAPE (sizes do not
  *         chain, or a width exceeds UAVJAM_MAX_WIDTH, or too many layers, or more
  *         than UAVJAM_MAX_ACTIONS actions for an integer model).
  */
@@ -131,5 +176,9 @@ int uavjam_policy_forward(const uavjam_model_t *model, const float *x, uavjam_po
 int uavjam_policy_trace_q(const uavjam_model_t *model, const float *x, uavjam_policy_scratch_t *scratch,
                           uavjam_policy_out_t *out, int16_t *q_in, int16_t *q_hidden, int32_t *q_adv,
                           int32_t *q_value);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_POLICY_H */

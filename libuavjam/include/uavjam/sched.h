@@ -18,6 +18,10 @@
 
 #include "uavjam/config.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /**
  * @brief Pick the active node of largest SINR.
  * @param rsrp_w   received power per node (W), n_nodes entries, finite, >= 0.
@@ -71,5 +75,9 @@ uint32_t uavjam_ledger_n_active(const uavjam_ledger_t *ledger);
 
 /** @brief Sum of the remaining data over all nodes (summed in index order). */
 float uavjam_ledger_total_remaining(const uavjam_ledger_t *ledger);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_SCHED_H */

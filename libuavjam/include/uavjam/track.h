@@ -16,6 +16,10 @@
 
 #include "uavjam/config.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   uint32_t n_vel;                  /**< observed velocities held, 0..UAVJAM_TAU */
   uint32_t vel_head;               /**< ring index of the next write */
@@ -59,5 +63,9 @@ int uavjam_track_predict(uavjam_track_t *track, float t_s);
  */
 int uavjam_track_positions(const uavjam_track_t *track, float pos_m[UAVJAM_TAU][2],
                            uint8_t observed[UAVJAM_TAU]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_TRACK_H */

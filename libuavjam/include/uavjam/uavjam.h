@@ -15,6 +15,34 @@
  * changes nothing in the context; uavjam_step still writes a safe command
  * (hover, UAVJAM_CMD_SAFE set). Float32 throughout; the same inputs give the
  * same bits out on every IEEE 754 platform built with -ffp-contract=off.
+ *
+ * Units and frames (DESIGN.md, "Units and frames"; helpers in frames.h):
+ *   position        local horizontal frame, metres: x east, y north (ENU), origin
+ *                   at the centre of the mission area the policy was trained for
+ *                   (the policies read the absolute position: see the envelope)
+ *   velocity        m/s in the same axes
+ *   heading         rad, counter-clockwise from +x (east), any finite angle in;
+ *                   commands give (-pi, pi]. NED yaw (clockwise from north) is
+ *                   pi/2 - heading: uavjam_heading_from_yaw_ned()
+ *   time            s since mission start, t_s >= 0, never decreasing
+ *   power           W (linear), never dBm: uavjam_w_from_dbm()
+ *   SINR            linear ratio (not dB)
+ *   data            bit/Hz: the data unit of the ledger is the Shannon rate
+ *                   log2(1 + SINR) integrated over seconds of the radio link
+ *
+ * Rate contract of uavjam_step:
+ *   - received data is counted once per radio report: a radio seq that is not
+ *     newer than the last counted one (serial-number order, wrap-around allowed)
+ *     does not subtract again and is flagged UAVJAM_OBS_RADIO_REPEAT;
+ *   - the policy decides once per dt_s: a step earlier than
+ *     dt_s * (1 - UAVJAM_RATE_TOL) after the last decision returns the held
+ *     command (UAVJAM_CMD_HELD), counting new radio data and refreshing the
+ *     arrival and all-collected flags, without folding the sensor report into
+ *     the jammer track or the features;
+ *   - a report more than UAVJAM_TIME_JUMP_STEPS * dt_s after the previous one
+ *     is accepted and flagged (UAVJAM_OBS_TIME_JUMP, UAVJAM_CMD_TIME_JUMP).
+ * uavjam_observe folds every report it accepts (call it once per dt_s); it
+ * applies the radio-seq rule too.
  */
 #ifndef UAVJAM_UAVJAM_H
 #define UAVJAM_UAVJAM_H
@@ -27,8 +55,23 @@
 #include "uavjam/track.h"
 #include "uavjam/features.h"
 #include "uavjam/policy.h"
+#include "uavjam/frames.h"
 
-/** Mission parameters, fixed for one flight. Fill with uavjam_mission_default first. */
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Envelope modes of a mission (uavjam_mission_t.envelope_mode). */
+#define UAVJAM_ENVELOPE_REFUSE 0u  /**< uavjam_init refuses a mission outside the model's envelope (default) */
+#define UAVJAM_ENVELOPE_REPORT 1u  /**< accepted; every command carries UAVJAM_CMD_OUTSIDE_ENVELOPE */
+
+/**
+ * Mission parameters, fixed for one flight. Fill with uavjam_mission_default
+ * first. The domain of each field (config.h, refused outside with the field
+ * named): positions |x|, |y| <= UAVJAM_MAX_ABS_POS_M; arrival radius (0, 1e4] m;
+ * deadline [dt_s, 1e6] s; threshold [1e-6, 1e6]; dt [1e-3, 3600] s; vmax
+ * [0.01, 1000] m/s; radius [0, 1000] m; sensing (0, 1e5] m; node data [0, 1e9].
+ */
 typedef struct {
   uint32_t n_nodes;                       /**< 0..UAVJAM_MAX_NODES */
   float node_pos_m[UAVJAM_MAX_NODES][2];  /**< ground positions of the nodes */
@@ -47,12 +90,13 @@ typedef struct {
   uint32_t n_nfz;                         /**< no-fly zones, 0..UAVJAM_MAX_NFZ */
   uavjam_rect_t nfz[UAVJAM_MAX_NFZ];
   uint32_t layout;                        /**< UAVJAM_LAYOUT_BASE or UAVJAM_LAYOUT_IJDEF */
+  uint32_t envelope_mode;                 /**< UAVJAM_ENVELOPE_REFUSE (default) or _REPORT */
 } uavjam_mission_t;
 
 /** One sensor report. */
 typedef struct {
-  uint32_t seq;                 /**< sequence number (informative here; checked by the node) */
-  float t_s;                    /**< time since mission start; never decreases */
+  uint32_t seq;                 /**< sequence number (informative) */
+  float t_s;                    /**< time since mission start (s), in [0, UAVJAM_MAX_T_S]; never decreases */
   float pos_m[2];               /**< own position, |x|, |y| <= UAVJAM_MAX_ABS_POS_M */
   float vel_mps[2];             /**< own velocity, per axis <= UAVJAM_MAX_ABS_VEL_MPS */
   float heading_rad;            /**< own heading, |angle| <= UAVJAM_MAX_ABS_HEADING_RAD */
@@ -65,12 +109,12 @@ typedef struct {
 
 /** One radio report. */
 typedef struct {
-  uint32_t seq;                      /**< sequence number (informative here) */
+  uint32_t seq;                      /**< sequence number: rx_data is counted once per seq (rate contract) */
   uint32_t n_nodes;                  /**< must equal the mission's n_nodes */
-  float rsrp_w[UAVJAM_MAX_NODES];    /**< received power per node, >= 0 */
-  float in_w;                        /**< measured interference plus noise, > 0 */
+  float rsrp_w[UAVJAM_MAX_NODES];    /**< received power per node (W), in [0, UAVJAM_MAX_POWER_W] */
+  float in_w;                        /**< measured interference plus noise (W), in (0, UAVJAM_MAX_POWER_W] */
   int32_t rx_node;                   /**< node data came from during the last step, or UAVJAM_NO_NODE */
-  float rx_data;                     /**< data received from it (bit/Hz), >= 0 */
+  float rx_data;                     /**< data received from it (bit/Hz), in [0, UAVJAM_MAX_RX_DATA] */
 } uavjam_radio_t;
 
 /* Observation flags. */
@@ -79,6 +123,8 @@ typedef struct {
 #define UAVJAM_OBS_LATE 0x04u           /**< elapsed time is past the deadline */
 #define UAVJAM_OBS_JAMMER_ESTIMATED 0x08u /**< jammer position comes from the velocity filter */
 #define UAVJAM_OBS_SCHED_BELOW_THRESHOLD 0x10u /**< scheduled node's SINR is below the threshold */
+#define UAVJAM_OBS_RADIO_REPEAT 0x20u   /**< radio seq not newer than the last counted: rx_data not counted */
+#define UAVJAM_OBS_TIME_JUMP 0x40u      /**< more than UAVJAM_TIME_JUMP_STEPS * dt_s since the last report */
 
 typedef struct {
   uint32_t n;                 /**< number of features, uavjam_features_size(layout) */
@@ -97,6 +143,10 @@ typedef struct {
 #define UAVJAM_CMD_ARRIVED 0x04u    /**< copied from the observation */
 #define UAVJAM_CMD_ALL_COLLECTED 0x08u
 #define UAVJAM_CMD_JAMMER_ESTIMATED 0x10u
+#define UAVJAM_CMD_HELD 0x20u       /**< held command: less than dt_s since the last decision */
+#define UAVJAM_CMD_RADIO_REPEAT 0x40u /**< the radio report repeated a seq (not counted) */
+#define UAVJAM_CMD_TIME_JUMP 0x80u  /**< the report came after a time jump */
+#define UAVJAM_CMD_OUTSIDE_ENVELOPE 0x100u /**< mission outside the policy's envelope (UAVJAM_ENVELOPE_REPORT) */
 
 typedef struct {
   float vel_mps[2];          /**< commanded velocity (world frame) */
@@ -108,6 +158,7 @@ typedef struct {
   float value;               /**< V of the state (0 without a policy) */
   uint32_t flags;            /**< UAVJAM_CMD_* */
   int32_t status;            /**< UAVJAM_OK or the error that made this command safe */
+  uint32_t detail;           /**< UAVJAM_FIELD_* the error is about (UAVJAM_FIELD_NONE if OK): uavjam_field_name() */
 } uavjam_cmd_t;
 
 /** Onboard context. Transparent for inspection; change it only through the calls. */
@@ -123,40 +174,102 @@ typedef struct {
   float last_t_s;
   float heading_unit[2];     /**< heading at the last observation */
   uavjam_obs_t obs;          /**< the last observation */
+  uint32_t radio_seq;        /**< seq of the last radio report whose data was counted */
+  uint32_t n_decisions;      /**< policy decisions by uavjam_step so far */
+  float t_decision_s;        /**< t_s of the last decision */
+  uavjam_cmd_t held;         /**< the command of the last decision */
+  int32_t envelope_status;   /**< UAVJAM_OK, or UAVJAM_EENVELOPE for a mission accepted in REPORT mode */
+  uint32_t envelope_field;   /**< the envelope field it is outside of */
   uavjam_policy_scratch_t scratch; /**< forward-pass working memory */
 } uavjam_ctx_t;
 
 /**
- * @brief Fill a mission with the DESIGN.md defaults: no nodes, destination
- * (0, 0), arrival 2.5 m, deadline 100 s, threshold 3.5, dt 1 s, 3 m/s, 60 deg per
- * step, 4 speeds x 9 headings, radius 1.5 m, sensing 25 m, no no-fly zones, layout base.
+ * @brief Fill a mission with the scenario defaults (DESIGN.md, "Scenario
+ * defaults"): no nodes, destination (0, 0), arrival 2.5 m, deadline 100 s,
+ * threshold 3.5, dt 1 s, 3 m/s, 60 deg per step, 4 speeds x 9 headings, radius
+ * 1.5 m, sensing 25 m, no no-fly zones, layout base, envelope mode REFUSE.
+ * The committed policies were trained with two no-fly zones, nodes in
+ * [-30, 30]^2 and the destination in [-50, 50]^2: copy a model's envelope into
+ * the mission with uavjam_mission_from_envelope.
  * @return UAVJAM_OK or UAVJAM_EINVAL (NULL).
  */
 int uavjam_mission_default(uavjam_mission_t *mission);
 
 /**
- * @brief Validate a mission, copy it into ctx and start the ledger and track.
- * @param model NULL (hover only) or a model that passes uavjam_model_check for
- *        the mission's layout and action count.
- * @return UAVJAM_OK; UAVJAM_EINVAL, UAVJAM_ERANGE, UAVJAM_ENONFINITE for a bad
- *         mission; the uavjam_model_check error for a bad model. On error ctx
- *         is not initialised (later calls return UAVJAM_ESTATE).
+ * @brief Set the fields of a mission that a model's envelope fixes: deadline,
+ * dt, vmax, turn and the no-fly zones (the nodes and destination stay the
+ * caller's).
+ * @return UAVJAM_OK; UAVJAM_EINVAL (NULL, or a model without an envelope);
+ *         UAVJAM_ERANGE (more zones than UAVJAM_MAX_NFZ).
  */
-int uavjam_init(uavjam_ctx_t *ctx, const uavjam_mission_t *mission, const uavjam_model_t *model);
+int uavjam_mission_from_envelope(uavjam_mission_t *mission, const uavjam_model_t *model);
 
 /**
- * @brief Take one sensor and radio report: update ledger (subtract rx_data from
- * rx_node), jammer track (observe, or predict by the velocity filter), the
- * schedule for the next step (largest SINR among active nodes) and build the
- * observation.
+ * @brief Validate a mission (and a model for it) without touching any context:
+ * what uavjam_init checks, in the same order.
+ * @param model NULL or the model to fly; its envelope is checked when present
+ *        and the mission's envelope_mode is UAVJAM_ENVELOPE_REFUSE.
+ * @param field out (may be NULL): UAVJAM_FIELD_* of the refused field, or
+ *        UAVJAM_FIELD_NONE.
+ * @return UAVJAM_OK; UAVJAM_EINVAL (NULL or a value outside its domain);
+ *         UAVJAM_ENONFINITE; UAVJAM_ERANGE (counts); the uavjam_model_check
+ *         error; UAVJAM_EENVELOPE (outside the model's envelope).
+ */
+int uavjam_mission_check(const uavjam_mission_t *mission, const uavjam_model_t *model, uint32_t *field);
+
+/**
+ * @brief Check a mission against a model's envelope (the "checked" fields of
+ * uavjam_envelope_t; positions within 1 mm, dt, vmax, turn and deadline within
+ * 0.1%, the no-fly zones as a set within 1 mm).
+ * @param field out (may be NULL): the first field outside it.
+ * @return UAVJAM_OK (also for a model without an envelope); UAVJAM_EINVAL
+ *         (NULL); UAVJAM_EENVELOPE.
+ */
+int uavjam_envelope_check(const uavjam_model_t *model, const uavjam_mission_t *mission, uint32_t *field);
+
+/**
+ * @brief Validate a mission, copy it into ctx and start the ledger and track.
+ * Call it through the uavjam_init macro, which passes the caller's ABI
+ * fingerprint and sizeof(uavjam_ctx_t): a caller compiled with other limits
+ * (config.h) or another version is refused with UAVJAM_EABI.
+ * @param model NULL (hover only) or a model that passes uavjam_model_check for
+ *        the mission's layout and action count.
+ * @return UAVJAM_OK; UAVJAM_EABI; otherwise the uavjam_mission_check error. A
+ *         refused init leaves *ctx exactly as it was (a running mission keeps
+ *         flying); uavjam_mission_check names the refused field.
+ */
+int uavjam_init_abi(uavjam_ctx_t *ctx, const uavjam_mission_t *mission, const uavjam_model_t *model,
+                    uint32_t abi_hash, size_t ctx_bytes);
+
+/** @brief uavjam_init_abi with this compilation's ABI fingerprint and context size. */
+#define uavjam_init(ctx, mission, model) \
+  uavjam_init_abi((ctx), (mission), (model), UAVJAM_ABI_HASH, sizeof(uavjam_ctx_t))
+
+/**
+ * @brief Check a sensor and radio report against the context without changing
+ * it: what uavjam_observe and uavjam_step check.
+ * @param field out (may be NULL): UAVJAM_FIELD_* of the refused field.
+ * @return as uavjam_observe.
+ */
+int uavjam_reports_check(const uavjam_ctx_t *ctx, const uavjam_sensor_t *sensor,
+                         const uavjam_radio_t *radio, uint32_t *field);
+
+/**
+ * @brief Take one sensor and radio report: update the ledger (subtract rx_data
+ * from rx_node, once per radio seq), the jammer track (observe, or predict by
+ * the velocity filter), the schedule for the next step (largest SINR among
+ * active nodes) and build the observation.
  * @param obs out (may be NULL): copy of the new observation (also kept in ctx).
- * @return UAVJAM_OK; UAVJAM_ESTATE (ctx not initialised); UAVJAM_EINVAL (NULL
- *         reports, in_w <= 0, negative power or data, data without a node);
- *         positions, velocities or headings outside the input domain of
- *         config.h, also for neighbours and the jammer, and node positions);
- *         UAVJAM_ENONFINITE (NaN/Inf in any field read); UAVJAM_ERANGE (counts,
- *         node index); UAVJAM_ETIME (t_s earlier than the last accepted report).
- *         On error nothing in ctx changes and *obs is not written.
+ * @return UAVJAM_OK, or one of:
+ *   - UAVJAM_ESTATE: ctx not initialised;
+ *   - UAVJAM_EINVAL: NULL reports, in_w <= 0, a negative power or data, data
+ *     without a node, or a time, position, velocity, heading, power or data
+ *     outside the input domain of config.h (also for neighbours and the jammer);
+ *   - UAVJAM_ENONFINITE: NaN or Inf in any field read;
+ *   - UAVJAM_ERANGE: a count or node index out of range;
+ *   - UAVJAM_ETIME: t_s earlier than the last accepted report.
+ * On error nothing in ctx changes and *obs is not written;
+ * uavjam_reports_check names the refused field.
  */
 int uavjam_observe(uavjam_ctx_t *ctx, const uavjam_sensor_t *sensor, const uavjam_radio_t *radio,
                    uavjam_obs_t *obs);
@@ -169,12 +282,18 @@ int uavjam_observe(uavjam_ctx_t *ctx, const uavjam_sensor_t *sensor, const uavja
 int uavjam_act(uavjam_ctx_t *ctx, uint32_t action, uavjam_cmd_t *cmd);
 
 /**
- * @brief Observe, run the policy, act. Without a model the command is hover
- * with UAVJAM_CMD_NO_POLICY (and UAVJAM_OK). On any error the command is a safe
- * hover with UAVJAM_CMD_SAFE and cmd->status set, and the context is unchanged.
+ * @brief Observe, run the policy, act, under the rate contract above (a step
+ * between decisions returns the held command). Without a model the command is
+ * hover with UAVJAM_CMD_NO_POLICY (and UAVJAM_OK). On any error the command is
+ * a safe hover with UAVJAM_CMD_SAFE, cmd->status and cmd->detail set, and the
+ * context is unchanged.
  * @return as uavjam_observe.
  */
 int uavjam_step(uavjam_ctx_t *ctx, const uavjam_sensor_t *sensor, const uavjam_radio_t *radio,
                 uavjam_cmd_t *cmd);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* UAVJAM_UAVJAM_H */
