@@ -5,13 +5,24 @@ import csv
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from tools.paper import ground as pg
+from tools.paper import numbers
 from tools.paper import power as pp
 from tools.paper import report as rp
 
 POLICIES = Path(__file__).resolve().parents[2] / "training" / "policies"
+
+# Paper Table V, node power 10^-1.8 W, as printed in the paper's LaTeX source (lines 634-637), with the
+# row and the policy of ours it is printed under: checks the report against the paper, not against our data.
+TABLE5_P18 = [
+    ("no jammer", "none", r"\multirow{4}{*}{$P^n=10^{-1.8}$}  & No-Jammer    & 99.8 & 100  & 126.09 \\ \cline{2-5}"),
+    ("1e-3 W", "none", r"& $P^J= 10^{-3}$    & 91 & 96.8  & 31.8 \\ \cline{2-5}"),
+    ("2e-3 W", "none", r"& $P^J= 2*10^{-3}$    & 85.4 & 93.3  & -1.21 \\ \cline{2-5}"),
+    ("2e-3 W", "hst", r"& Defense &99  & 99.7  & 110.6 \\ \hline"),
+]
 
 
 def _have_policies(power: str) -> bool:
@@ -32,8 +43,21 @@ def test_table5_smoke(tmp_path: Path) -> None:
                for r in rec["results"])
     assert len(rec["results"]) == 9 and all(r["metrics"]["episodes"] == 20 for r in rec["results"])
     md = (tmp_path / "power_study.md").read_text()
-    assert "| 10^-1.8 W | 2e-3 W | paper (\"Defense\") | 99 | 99.7 |" in md
     assert "Shape of the paper's Table V" in md and "Reliable-transmission radii" in md
+    text = md.splitlines()
+    head = text.index(next(ln for ln in text if ln.startswith("| node power | jammer at (0, 0) | who |")))
+    end = text.index("", head)
+    lines = text[head + 2:end]                  # the rows of the Table V table
+    cells = [[c.strip() for c in ln.strip("|").split("|")] for ln in lines]
+    paper = [(i, c) for i, c in enumerate(cells) if c[2].startswith("paper")]
+    assert len(paper) == len(TABLE5_P18) and len(cells) == 9 + len(TABLE5_P18)
+    for (i, c), (row, who, tex) in zip(paper, TABLE5_P18):
+        above = cells[i - 1]                    # the paper's line sits under our row of the same jammer and policy
+        assert c[1] == above[1] == row and above[2] == rec["sources"][who]["label"]
+        sr, dr, reward = numbers.tex_cells(tex)
+        assert c[3:] == [f"{sr:g}", f"{dr:g}", "-", "-", "-", f"{reward:g}"]
+        ours = [float(x.split()[0]) for x in above[3:5]]   # our SR and DR point estimates are in the row above
+        assert all(0.0 <= v <= 100.0 for v in ours)
 
 
 def test_policy_of_another_scenario_is_refused() -> None:
@@ -65,10 +89,12 @@ def _write(path: Path, rows: list[dict[str, float]]) -> None:
 
 
 def _fake_run(root: Path, algo: str, seed: int, reach_at: int | None, finished: bool = True) -> None:
-    """Validation every 50k env steps (3125 updates); SR jumps to 0.97 at validation index reach_at."""
+    """Validation every 50k env steps (3125 updates); SR jumps to 0.97 at validation index reach_at.
+    Training returns rise linearly, 40 apart per algorithm (so the curves do not hide each other)."""
     d = root / f"fig9_{algo}_s{seed}"
-    prog = [{"env_steps": 10_000 * i, "updates": 625 * i, "mean_return": -100.0 + 2.0 * i + seed, "wall_s": 10.0 * i}
-            for i in range(1, 51)]
+    up = 40.0 * ("dqn", "ddqn", "d3qn").index(algo)
+    prog = [{"env_steps": 10_000 * i, "updates": 625 * i, "mean_return": -100.0 + 2.0 * i + seed + up,
+             "wall_s": 10.0 * i} for i in range(1, 51)]
     val = [{"env_steps": 50_000 * i, "updates": 3125 * i, "wall_s": 50.0 * i,
             "sr": 0.97 if reach_at is not None and i >= reach_at else 0.5, "score": 0.1 * i} for i in range(1, 11)]
     _write(d / "progress.csv", prog)
@@ -76,6 +102,20 @@ def _fake_run(root: Path, algo: str, seed: int, reach_at: int | None, finished: 
     if finished:
         (d / "provenance.json").write_text(json.dumps({"env_steps": 500_000, "updates": 31_250, "wall_s": 500.0,
                                                        "stop_reason": "total_steps"}))
+
+
+FIG9_COLOURS = {"dqn": (0x1F, 0x77, 0xB4), "ddqn": (0xFF, 0x7F, 0x0E), "d3qn": (0x2C, 0xA0, 0x2C)}  # C0, C1, C2
+
+
+def _png(path: Path) -> np.ndarray:
+    from PIL import Image
+    with Image.open(path) as im:
+        assert im.format == "PNG" and im.size == (1440, 432)       # figsize 16 x 4.8 in at 90 dpi
+        return np.asarray(im.convert("RGB"), dtype=np.int16)
+
+
+def _colour_pixels(img: np.ndarray, rgb: tuple[int, int, int]) -> int:
+    return int((np.abs(img - np.array(rgb)).sum(axis=2) < 40).sum())
 
 
 def test_fig9_synthetic(tmp_path: Path) -> None:
@@ -86,7 +126,10 @@ def test_fig9_synthetic(tmp_path: Path) -> None:
             _fake_run(logs, algo, seed, at, finished=not (algo == "d3qn" and seed == 3))
     assert pp.main(["--parts", "fig9", "--fig9-dir", str(logs), "--out", str(out)]) == 0
     rec = json.loads((out / "power" / "fig9.json").read_text())
-    assert (out / "fig9_convergence.png").stat().st_size > 10_000
+    img = _png(out / "fig9_convergence.png")
+    for algo, rgb in FIG9_COLOURS.items():      # every algorithm drawn in each of the three panels
+        got = [_colour_pixels(img[:, k * 480:(k + 1) * 480], rgb) for k in range(3)]
+        assert got[0] > 300 and got[1] > 300 and got[2] > 60, (algo, got)   # a legend entry alone is ~40
     a = rec["algos"]
     assert a["dqn"]["reached"] == 3 and a["dqn"]["mean_updates"] == pytest.approx(3125 * 7 / 3)
     assert a["ddqn"]["reached"] == 2 and a["d3qn"]["mean_updates"] == pytest.approx(3125 * 6)
@@ -98,6 +141,14 @@ def test_fig9_synthetic(tmp_path: Path) -> None:
     assert rec["ranking_secondary"]["0.9"]["order"] == ["dqn", "d3qn", "ddqn"]
     assert a["dqn"]["secondary"]["0.8"]["mean_updates"] == pytest.approx(3125 * 7 / 3)
     assert rec["runs"][0]["mean_validation_sr"] == pytest.approx((0.5 + 9 * 0.97) / 10)
+    # other logs draw another figure: DDQN's runs removed, its colour is gone and the rest moves
+    for seed in (1, 2, 3):
+        for f in (logs / f"fig9_ddqn_s{seed}").iterdir():
+            f.unlink()
+    assert pp.main(["--parts", "fig9", "--fig9-dir", str(logs), "--out", str(out)]) == 0
+    img2 = _png(out / "fig9_convergence.png")
+    assert _colour_pixels(img2, FIG9_COLOURS["ddqn"]) < 50 <= _colour_pixels(img2, FIG9_COLOURS["d3qn"])
+    assert np.abs(img2 - img).sum(axis=2).astype(bool).mean() > 0.01
 
 
 def test_sections_are_kept(tmp_path: Path) -> None:

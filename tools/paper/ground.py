@@ -525,21 +525,23 @@ def channel_facts() -> dict[str, Any]:
     """Reliable-transmission radii (libuavjam) that explain the defences' behaviour."""
     from uavjam_rl.libuavjam import load as load_channel
 
-    scn, ch = rp.typed_scenario(DEFAULT_SCENARIO), load_channel()
-    thr, thr_hst = scn.sinr_threshold, rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold_train_hst
+    scn, ch = rp.typed_scenario(DEFAULT_SCENARIO).channel, load_channel()
+    facts = rp.scenario_facts(DEFAULT_SCENARIO)
+    thr, thr_hst = facts.sinr_threshold, facts.sinr_threshold_train_hst
+    alpha, h = scn.path_loss_exponent, scn.uav_altitude_m
 
     def radius(threshold: float, p_jam: float = 0.0, d: float = 0.0) -> float:
-        i = scn.noise_w + (ch.jammer_interference_w(p_jam, scn.alpha, d, scn.uav_altitude_m, 0.0) if p_jam else 0.0)
-        return ch.reliable_radius_m(scn.node_power_w, scn.alpha, scn.uav_altitude_m, threshold, i)
+        i = scn.noise_w + (ch.jammer_interference_w(p_jam, alpha, d, h, 0.0) if p_jam else 0.0)
+        return ch.reliable_radius_m(scn.node_power_w, alpha, h, threshold, i)
 
-    pc = scn.ground_power_w
+    pc = facts.continuous_power_w
     r_hst = radius(thr_hst)
     rows = [{"case": f"no jammer, threshold {thr:g}", "radius_m": radius(thr)},
             {"case": f"no jammer, threshold {thr_hst:g} (HST training)", "radius_m": r_hst}]
     for d in (0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0):
         rows.append({"case": f"continuous 1e-3/3 W jammer {d:g} m from the node, threshold {thr:g}",
                      "radius_m": radius(thr, pc, d)})
-    for pw, on in sorted(scn.periodic, reverse=True):
+    for pw, on in sorted(facts.periodic, reverse=True):
         for d in (0.0, 10.0, 20.0, 30.0):
             rows.append({"case": f"periodic 1e-3/{1e-3 / pw:.2g} W jammer while on, {d:g} m from the node, "
                                  f"threshold {thr:g}", "radius_m": radius(thr, pw, d)})
@@ -567,11 +569,11 @@ FIG3 = {"none": [("fig3a_no_jammer.png", False), ("fig3b_jammer_0_0.png", True)]
 
 def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) -> list[Path]:
     from tools.paper.draw_episode import draw, episode_title, run_episode  # matplotlib only when drawing
-    from tools.paper.region_map import draw_named_figure
+    from tools.paper.region_map import draw_named_figure, load_scenario  # the view the drawing modules take
     from uavjam_rl.libuavjam import load as load_channel
     from uavjam_rl.evaluate import load_policy, network_policy
 
-    scn, ch = rp.typed_scenario(DEFAULT_SCENARIO), load_channel()
+    scn, ch = load_scenario(DEFAULT_SCENARIO), load_channel()
     base = base_config()
     paths, recs = [], []
     for name in policies:

@@ -287,13 +287,15 @@ def agreement_markdown(recs: Sequence[Record]) -> str:
 
 # ---------------------------------------------------------------- radii
 def _radius(ch: Any, scn: Any, node_w: float, thr: float, p_jam: float, d: float) -> float:
-    i = scn.noise_w + (ch.jammer_interference_w(p_jam, scn.alpha, d, scn.uav_altitude_m, 0.0) if p_jam else 0.0)
-    return float(ch.reliable_radius_m(node_w, scn.alpha, scn.uav_altitude_m, thr, i))
+    c = scn.channel
+    i = c.noise_w + (ch.jammer_interference_w(p_jam, c.path_loss_exponent, d, c.uav_altitude_m, 0.0) if p_jam else 0.0)
+    return float(ch.reliable_radius_m(node_w, c.path_loss_exponent, c.uav_altitude_m, thr, i))
 
 
 def _peak(ch: Any, scn: Any, node_w: float, p_jam: float) -> float:
-    i = ch.jammer_interference_w(p_jam, scn.alpha, 0.0, scn.uav_altitude_m, 0.0) if p_jam else 0.0
-    return float(ch.sinr(ch.rx_power_w(node_w, scn.alpha, 0.0, scn.uav_altitude_m), scn.noise_w, i))
+    c = scn.channel
+    i = ch.jammer_interference_w(p_jam, c.path_loss_exponent, 0.0, c.uav_altitude_m, 0.0) if p_jam else 0.0
+    return float(ch.sinr(ch.rx_power_w(node_w, c.path_loss_exponent, 0.0, c.uav_altitude_m), c.noise_w, i))
 
 
 def equivalent_power(ch: Any, scn: Any, node_w: float, target_r: float, thr: float) -> float:
@@ -308,8 +310,9 @@ def equivalent_power(ch: Any, scn: Any, node_w: float, target_r: float, thr: flo
 def equivalent_threshold(ch: Any, scn: Any, thr: float, p_jam: float) -> float:
     """Training threshold that, with no jammer, cuts a node's SINR margin as a jammer at the node does:
     thr * (noise + interference) / noise (the SINR over the node scales by noise / (noise + interference))."""
-    i = ch.jammer_interference_w(p_jam, scn.alpha, 0.0, scn.uav_altitude_m, 0.0)
-    return float(thr * (scn.noise_w + i) / scn.noise_w)
+    c = scn.channel
+    i = ch.jammer_interference_w(p_jam, c.path_loss_exponent, 0.0, c.uav_altitude_m, 0.0)
+    return float(thr * (c.noise_w + i) / c.noise_w)
 
 
 def radii_facts() -> Record:
@@ -318,15 +321,15 @@ def radii_facts() -> Record:
 
     ch = load_channel()
     dflt = rp.typed_scenario(DEFAULT_SCENARIO)
-    thr = dflt.sinr_threshold
-    thr_hst = rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold_train_hst
-    settings = [("default", "0.01 W (Tables II-IV)", DEFAULT_SCENARIO, (dflt.ground_power_w,))]
+    facts = rp.scenario_facts(DEFAULT_SCENARIO)
+    thr, thr_hst, pc = facts.sinr_threshold, facts.sinr_threshold_train_hst, facts.continuous_power_w
+    settings = [("default", "0.01 W (Tables II-IV)", DEFAULT_SCENARIO, (pc,))]
     settings += [(p.key, p.label, p.scenario, p.jammers_w) for p in POWERS]
-    target = _radius(ch, dflt, dflt.node_power_w, thr, dflt.ground_power_w, 0.0)
+    target = _radius(ch, dflt, facts.node_power_w, thr, pc, 0.0)
     out = []
     for key, label, path, jams in settings:
         scn = rp.typed_scenario(path)
-        w = scn.node_power_w
+        w = scn.channel.node_power_w
         cases = [{"jammer_w": 0.0, "distance_m": None, "threshold": t, "radius_m": _radius(ch, scn, w, t, 0.0, 0.0)}
                  for t in (thr, thr_hst)]
         for pj in jams:
@@ -340,8 +343,8 @@ def radii_facts() -> Record:
                                   **{jam_label(pj): _peak(ch, scn, w, pj) for pj in jams}},
                     "equivalent_jammer_w": equivalent_power(ch, scn, w, target, thr),
                     "equivalent_threshold": {jam_label(pj): equivalent_threshold(ch, scn, thr, pj) for pj in jams}})
-    return {"settings": out, "threshold": thr, "threshold_hst": thr_hst, "default_jammer_w": dflt.ground_power_w,
-            "noise_w": dflt.noise_w, "altitude_m": dflt.uav_altitude_m, "channel_lib": str(ch.path),
+    return {"settings": out, "threshold": thr, "threshold_hst": thr_hst, "default_jammer_w": pc,
+            "noise_w": dflt.channel.noise_w, "altitude_m": dflt.channel.uav_altitude_m, "channel_lib": str(ch.path),
             "equivalent_rule": f"jammer power at the node that leaves the reliable radius at threshold {thr:g} of the "
                                f"default attack (0.01 W node, 1e-3/3 W jammer at the node): {target:.2f} m"}
 

@@ -30,6 +30,7 @@ import numpy.typing as npt
 from uavjam_rl import provenance as prov
 from uavjam_rl.env import outcome_arrays
 from uavjam_rl.metrics import data_ratio, summarize
+from uavjam_rl.scenario import Scenario, load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, WorldConfig, load_library
 
 REPO = Path(__file__).resolve().parents[2]
@@ -89,18 +90,18 @@ class ScenarioFacts:
     sinr_threshold_train_hst: float                     # the HST defence's training threshold
 
 
-def typed_scenario(path: str | Path = DEFAULT_SCENARIO) -> Any:
-    """The scenario file's typed view (channel, areas, jammers), as the channel-model figures take it."""
-    from tools.paper.region_map import load_scenario
+def typed_scenario(path: str | Path = DEFAULT_SCENARIO) -> Scenario:
+    """The scenario file's typed view (uavjam_rl.scenario: the values the world's own loader validated)."""
     return load_scenario(path)
 
 
 def scenario_facts(path: str | Path = DEFAULT_SCENARIO) -> ScenarioFacts:
     """The one place the paper scripts read their facts from the scenario file (through its typed view)."""
     scn = typed_scenario(path)
-    doc = json.loads(Path(path).read_text())
-    return ScenarioFacts(Path(path), tuple(scn.ground_positions_m), tuple(scn.periodic), scn.ground_power_w,
-                         scn.node_power_w, scn.sinr_threshold, float(doc["channel"]["sinr_threshold_train_hst"]))
+    ch, jam = scn.channel, scn.jammers
+    return ScenarioFacts(Path(path), tuple(jam.ground_positions_test_m),
+                         tuple((p.power_w, p.on_s_per_min) for p in jam.periodic), jam.ground_continuous_power_w,
+                         ch.node_power_w, ch.sinr_threshold, ch.sinr_threshold_train_hst)
 
 
 # ---------------------------------------------------------------- provenance
