@@ -1,10 +1,19 @@
-"""Greedy evaluation of a trained policy (or the scripted pilot) over a fixed list of episodes.
+"""Greedy evaluation of any policy (or the scripted pilot) over a fixed list of episodes.
 
 Usage:
   python -m uavjam_rl.evaluate --policy training/runs/x/policy.pt --episodes 5000 --seed 1000 \
       --jammer none|continuous|periodic [--jammer-pos X Y] [--jammer-power W] [--jammer-on S] \
       [--threshold 3.5] [--deadline 100] [--json out.json] [--per-episode out.csv] [--pilot]
       [--engine torch|c [--c-policy NAME]]
+  python -m uavjam_rl.evaluate --onnx model.onnx ...        # any ONNX policy, through onnxruntime
+  python -m uavjam_rl.evaluate --callable mypkg.agents:act ...   # any Python function
+
+The policy is one of: `--policy` (this project's policy.pt or a training checkpoint),
+`--onnx` (a model with one float32 input (B, obs_size) whose first output is Q values
+(B, n_actions), greedy argmax, or integer actions (B,); uavjam_rl.onnx_export writes such
+files), `--callable module:function` (function(obs) -> actions, obs float32 (B, obs_size),
+actions integers (B,) in [0, n_actions); the module is imported as `import module`, so it
+must be on sys.path), or `--pilot`. Every one gets the same episodes, metrics and records.
 
 Episodes 0..N-1 of world seed `--seed` (default 1000; training uses seeds >= 1_000_000,
 see uavjam_rl.provenance) are played in a world of `--batch` slots (default: all episodes
@@ -32,6 +41,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import importlib
 import json
 import sys
 import time
@@ -97,6 +107,64 @@ def run_episodes(policy: Any, n_episodes: int, seed: int, config: WorldConfig, b
     return play(n_episodes, seed, config, batch, scenario, lib, policy=fn, progress=progress, onboard=onboard)
 
 
+def _integer_actions(a: Any, n: int, who: str) -> npt.NDArray[np.int64]:
+    arr = np.asarray(a)
+    if arr.dtype == np.bool_ or not np.issubdtype(arr.dtype, np.integer):
+        raise TypeError(f"{who} returned actions of dtype {arr.dtype}; integers (B,) are needed")
+    arr = arr.reshape(-1)
+    if arr.shape != (n,):
+        raise ValueError(f"{who} returned {arr.shape[0]} actions for {n} observations")
+    return arr.astype(np.int64, copy=False)
+
+
+def obs_policy(fn: Any, who: str = "policy"):
+    """policy(obs, world) for the rollout loop from fn(obs) -> actions; refuses non-integer actions."""
+    def policy(obs: npt.NDArray[np.float32], world: World) -> npt.NDArray[np.int64]:
+        return _integer_actions(fn(obs), obs.shape[0], who)
+    return policy
+
+
+def load_callable(spec: str) -> Any:
+    """The function named by 'module:function' (attribute paths such as 'mod:Agent.act' too)."""
+    module, sep, attr = spec.partition(":")
+    if not sep or not module or not attr:
+        raise ValueError(f"a callable is named 'module:function', got {spec!r}")
+    obj: Any = importlib.import_module(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part)
+    if not callable(obj):
+        raise TypeError(f"{spec} is not callable")
+    return obj
+
+
+def onnx_actions(path: str | Path):
+    """fn(obs) -> greedy actions of an ONNX policy through onnxruntime (CPU, one thread).
+
+    The model's first input takes float32 (B, obs_size); its first output is either Q values
+    (B, n_actions), whose argmax is taken (first maximum on ties, as torch), or integer
+    actions (B,). A model whose batch axis is fixed to 1 is run one row at a time."""
+    import onnxruntime as ort
+
+    so = ort.SessionOptions()
+    so.intra_op_num_threads, so.inter_op_num_threads = 1, 1
+    so.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
+    sess = ort.InferenceSession(str(path), sess_options=so, providers=["CPUExecutionProvider"])
+    inp, out = sess.get_inputs()[0], sess.get_outputs()[0]
+    one_row = inp.shape[0] == 1
+
+    def run(x: npt.NDArray[np.float32]) -> npt.NDArray[Any]:
+        y = sess.run([out.name], {inp.name: np.ascontiguousarray(x, np.float32)})[0]
+        if y.ndim == 2 and np.issubdtype(y.dtype, np.floating):
+            return np.argmax(y, axis=1)
+        return y.reshape(-1)
+
+    def act(obs: npt.NDArray[np.float32]) -> npt.NDArray[Any]:
+        if one_row and obs.shape[0] != 1:
+            return np.concatenate([run(obs[i:i + 1]) for i in range(obs.shape[0])])
+        return run(obs)
+    return act
+
+
 def c_policy_name(policy_path: Path) -> str:
     """Default header name of a committed policy: its folder's name (training/policies/<name>/policy.pt)."""
     return Path(policy_path).resolve().parent.name
@@ -128,6 +196,20 @@ def write_per_episode(path: Path, rows: npt.NDArray[Any]) -> None:
             w.writerow(r)
 
 
+def onnx_metadata(path: Path) -> dict[str, str]:
+    """metadata_props of an ONNX file (uavjam_rl.onnx_export writes its provenance there)."""
+    import onnx
+
+    return {q.key: q.value for q in onnx.load(str(path), load_external_data=False).metadata_props}
+
+
+def callable_record(spec: str) -> dict[str, Any]:
+    """'module:function' with the module's file and its sha256 (when it has a file)."""
+    module = importlib.import_module(spec.partition(":")[0])
+    f = getattr(module, "__file__", None)
+    return {"callable": spec, "module_file": f, "sha256": prov.sha256_file(f) if f else None}
+
+
 def describe(config: WorldConfig) -> str:
     jam = config.jammer.value
     if config.jammer is not JammerKind.NONE:
@@ -142,6 +224,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--policy", type=Path, help="policy.pt (state dict) or a training checkpoint")
     src.add_argument("--pilot", action="store_true", help="evaluate the world's scripted pilot")
+    src.add_argument("--onnx", type=Path, help="an ONNX policy (input obs (B, obs_size); Q (B, n_actions) or actions (B,))")
+    src.add_argument("--callable", dest="callable_", metavar="MODULE:FUNCTION",
+                     help="a Python function(obs) -> actions, imported from MODULE")
     p.add_argument("--episodes", type=int, default=5000)
     p.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT,
                    help=f"world seed of the episode list (training uses >= {prov.TRAIN_SEED_BASE})")
@@ -164,9 +249,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     config = config_from_args(args)
     meta = None
     onboard: str | None = None  # the committed header that flies, with --engine c
+    if args.engine == "c" and (args.onnx is not None or args.callable_ is not None):
+        p.error("--engine c flies a committed policy header: it needs --policy")
     if args.pilot:
         who = "scripted pilot"
         policy: Any = "pilot"
+    elif args.onnx is not None:
+        who = f"ONNX policy {args.onnx}"
+        try:
+            policy = obs_policy(onnx_actions(args.onnx), who)
+            layout = onnx_metadata(args.onnx).get("layout_name")  # set by uavjam_rl.onnx_export
+        except Exception as e:  # onnx and onnxruntime report a bad file in their own exception types
+            p.error(f"--onnx {args.onnx}: {e}")
+        if layout is not None:
+            config = WorldConfig(**{**vars(config), "layout": Layout(layout)})
+    elif args.callable_ is not None:
+        who = f"callable {args.callable_}"
+        try:
+            policy = obs_policy(load_callable(args.callable_), who)
+        except (ValueError, TypeError, ImportError, AttributeError) as e:
+            p.error(f"--callable {args.callable_}: {e}")
     else:
         net, meta = load_policy(args.policy)
         if meta is not None:
@@ -199,8 +301,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"  wall {wall:.2f} s")
 
     if args.json is not None:
+        what = ("pilot" if args.pilot else "onnx" if args.onnx is not None
+                else "callable" if args.callable_ is not None else "policy")
         rec: dict[str, Any] = {
-            "what": "pilot" if args.pilot else "policy",
+            "what": what,
             "episodes": args.episodes, "seed": args.seed, "episode_indices": [0, args.episodes - 1],
             "world_config": {k: (v.value if hasattr(v, "value") else v) for k, v in vars(config).items()},
             "metrics": m.as_dict(),
@@ -211,7 +315,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "git": prov.git_record(), "software": prov.software_record(), "wall_s": wall,
             },
         }
-        if not args.pilot:
+        if what == "onnx":
+            rec["provenance"]["policy"] = {"onnx": str(args.onnx), "sha256": prov.sha256_file(args.onnx),
+                                           "metadata": onnx_metadata(args.onnx)}
+        elif what == "callable":
+            rec["provenance"]["policy"] = callable_record(args.callable_)
+        elif what == "policy":
             rec["provenance"]["policy"] = {"path": str(args.policy), "sha256": prov.sha256_file(args.policy),
                                            "training": meta}
             rec["engine"] = args.engine
