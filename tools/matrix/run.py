@@ -1,0 +1,439 @@
+"""Run a matrix on Ray: train what the store lacks, evaluate what it lacks, one Ray task per training or row.
+
+Usage: python -m tools.matrix.run [--matrix tools/matrix/matrix.toml] [--store results/matrix] [--dry-run]
+       [--lib build/release/libujworld.so] [--seeds N] [--only REGEX] [--num-cpus N] [--max-retries 2]
+       [--no-live]
+
+RAY_ADDRESS set: connect to that running cluster (every node needs this repository at the same code version,
+built with `make deps world-release`, at the same path; a task on a node whose code version differs fails
+with a message saying so). Unset: a local Ray started here with the machine's cores (--num-cpus to use fewer);
+its workers run this working tree, so do not edit the code while a local run goes (the results would be filed
+under the code version of the start).
+
+Each task runs the project's own entry point in a subprocess (`python -m uavjam_rl.train` or
+`python -m uavjam_rl.evaluate --json`), with one torch thread, and its log kept. Results travel back to the
+driver through Ray's object store (a policy is ~0.3 MB) and the driver writes them into the store, atomically
+(tools/matrix/store.py), so the store needs no shared file system and a killed run leaves nothing
+half-written; the next run skips what exists (content addresses: tools/matrix/spec.py) and does the rest.
+An evaluation waits for its training through Ray's dependencies, so evaluations start as soon as their
+policy exists. A task whose worker process dies is retried by Ray (--max-retries); a task whose command
+fails is reported with its log path and the rest of the matrix goes on (evaluations of a failed training
+are reported as blocked). Exit status 0 when every task is done, 1 otherwise.
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import datetime as dt
+import json
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence, TextIO
+
+from tools.matrix import spec
+from tools.matrix.spec import Matrix, Task
+from tools.matrix.store import Store
+
+REPO = spec.REPO
+DEFAULT_MATRIX = REPO / "tools/matrix/matrix.toml"
+DEFAULT_STORE = REPO / "results/matrix"
+DEFAULT_LIB = REPO / "build/release/libujworld.so"
+KEEP_OUT = ("checkpoint.pt",)        # trainer files not brought back (resume state, ~4x the policy)
+LOG_TAIL = 2000
+STATES = ("queued", "running", "done", "failed", "blocked")
+Result = dict[str, Any]
+
+
+# ---------------------------------------------------------------- worker side (plain functions, no Ray)
+def _die_with_parent() -> None:
+    """In the child: get SIGKILL when the worker that started it dies (Linux prctl PR_SET_PDEATHSIG)."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)
+    except (OSError, AttributeError):
+        pass
+
+
+def _inject_crash(task: Mapping[str, Any], opts: Mapping[str, Any], proc: subprocess.Popen[bytes]) -> None:
+    """Fault injection for the tests: the first attempt of task `crash_once` kills its own worker mid-task."""
+    key = opts.get("crash_once")
+    if key != task["key"]:
+        return
+    marker = Path(opts["crash_marker_dir"]) / f"{task['key']}.crashed"
+    if marker.exists():
+        return
+    marker.parent.mkdir(parents=True, exist_ok=True)
+    marker.write_text(f"pid {os.getpid()}\n")
+    time.sleep(float(opts.get("crash_after_s", 1.0)))
+    proc.kill()
+    os._exit(1)
+
+
+def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mapping[str, Any],
+            board: Any = None) -> Result:
+    """Run one task (a dict of spec.Task) here; returns the result (never raises for a failing command)."""
+    t0 = time.time()
+    host = socket.gethostname()
+    if board is not None:
+        board.started.remote(task["key"], host, os.getpid(), t0)
+    base: Result = {"key": task["key"], "address": task["address"], "host": host, "pid": os.getpid(),
+                    "started": t0, "ok": False, "blocked": False, "files": {}, "record": None, "log": b""}
+    repo = Path(opts.get("repo", REPO))
+    want = task["spec"]["code"]
+    if opts.get("check_code", True):
+        have = spec.code_version(repo)
+        if have != want:
+            return {**base, "wall_s": time.time() - t0,
+                    "log": f"code version here ({host}:{repo}) is {have}, the matrix's is {want}\n".encode()}
+    if task["kind"] == "eval" and (dep is None or not dep.get("ok")):
+        return {**base, "blocked": True, "wall_s": time.time() - t0,
+                "log": f"blocked: training {task['needs']} did not finish\n".encode()}
+    with tempfile.TemporaryDirectory(prefix=f"uavjam-matrix-{task['address']}-") as work_s:
+        work = Path(work_s)
+        py = [sys.executable, "-m"]
+        if task["kind"] == "train":
+            out = work / "out"
+            cmd = [*py, "uavjam_rl.train", *task["argv"], "--out", str(out), "--lib", str(opts["lib"])]
+        else:
+            assert dep is not None
+            pol = work / "policy"
+            pol.mkdir()
+            for name, data in dep["files"].items():
+                (pol / name).write_bytes(data)
+            out = work / "record.json"
+            cmd = [*py, "uavjam_rl.evaluate", "--policy", str(pol / task["spec"]["policy_file"]), *task["argv"],
+                   "--json", str(out), "--lib", str(opts["lib"])]
+        log_path = work / "log.txt"
+        with open(log_path, "wb") as log:
+            log.write(("$ " + " ".join(cmd) + "\n").encode())
+            log.flush()
+            proc = subprocess.Popen(cmd, cwd=repo, stdout=log, stderr=subprocess.STDOUT,
+                                    preexec_fn=_die_with_parent)
+            _inject_crash(task, opts, proc)
+            rc = proc.wait()
+        res = {**base, "returncode": rc, "log": log_path.read_bytes(), "wall_s": time.time() - t0}
+        if rc != 0:
+            return res
+        if task["kind"] == "train":
+            res["files"] = {p.name: p.read_bytes() for p in sorted(out.iterdir())
+                            if p.is_file() and p.name not in KEEP_OUT}
+            res["ok"] = any(n in res["files"] for n in spec.POLICY_FILES)
+        else:
+            res["record"] = json.loads(out.read_text())
+            res["ok"] = True
+        return res
+
+
+# ---------------------------------------------------------------- progress
+@dataclass
+class Entry:
+    task: Task
+    state: str = "queued"
+    host: str = ""
+    started: float | None = None
+    wall_s: float | None = None
+    attempts: int = 0
+    note: str = ""
+
+
+@dataclass
+class Progress:
+    """The live table: counts per state, the running tasks, the failures, the last finished."""
+
+    entries: dict[str, Entry]
+    t0: float = field(default_factory=time.time)
+    out: TextIO = sys.stdout
+    live: bool = True
+    _drawn: int = 0
+
+    def count(self) -> dict[str, int]:
+        c = {s: 0 for s in STATES}
+        for e in self.entries.values():
+            c[e.state] += 1
+        return c
+
+    def lines(self, finished_shown: int = 6) -> list[str]:
+        now = time.time()
+        c = self.count()
+        head = (f"matrix: {len(self.entries)} tasks  " + "  ".join(f"{s} {c[s]}" for s in STATES)
+                + f"  wall {now - self.t0:7.1f} s")
+        rows = [head, f"  {'task':44s} {'state':8s} {'try':>3s} {'wall s':>8s}  host"]
+        running = [e for e in self.entries.values() if e.state == "running"]
+        failed = [e for e in self.entries.values() if e.state in ("failed", "blocked")]
+        done = sorted((e for e in self.entries.values() if e.state == "done" and e.started is not None),
+                      key=lambda e: (e.started or 0) + (e.wall_s or 0))[-finished_shown:]
+        queued = [e for e in self.entries.values() if e.state == "queued"][:3]
+        for e in [*running, *failed, *done, *queued]:
+            wall = (e.wall_s if e.wall_s is not None else (now - e.started) if e.started else None)
+            w = f"{wall:8.1f}" if wall is not None else f"{'':8s}"
+            rows.append(f"  {e.task.key[:44]:44s} {e.state:8s} {e.attempts:3d} {w}  {e.host} {e.note}".rstrip())
+        more = c["queued"] - len(queued)
+        if more > 0:
+            rows.append(f"  ... {more} more queued")
+        return rows
+
+    def draw(self) -> None:
+        if not self.live:
+            return
+        lines = self.lines()
+        if self._drawn:
+            self.out.write(f"\x1b[{self._drawn}F\x1b[J")
+        self.out.write("\n".join(lines) + "\n")
+        self.out.flush()
+        self._drawn = len(lines)
+
+    def event(self, e: Entry) -> None:
+        """One line per change of state when the output is not a terminal."""
+        if self.live:
+            return
+        wall = f" {e.wall_s:.1f} s" if e.wall_s is not None else ""
+        self.out.write(f"[{time.time() - self.t0:7.1f} s] {e.task.key}: {e.state}{wall}"
+                       f"{' on ' + e.host if e.host else ''}{' (try ' + str(e.attempts) + ')' if e.attempts > 1 else ''}"
+                       f"{' ' + e.note if e.note else ''}\n")
+        self.out.flush()
+
+
+# ---------------------------------------------------------------- driver
+@dataclass
+class Options:
+    lib: Path = DEFAULT_LIB
+    max_retries: int = 2
+    num_cpus: int | None = None
+    live: bool | None = None          # None: when stdout is a terminal
+    crash_once: str | None = None     # tests: the first attempt of this task kills its worker
+    crash_marker_dir: Path | None = None
+    check_code: bool | None = None    # workers compare their code version with the driver's; None: on a cluster
+    out: TextIO = sys.stdout
+
+
+@dataclass
+class Outcome:
+    entries: dict[str, Entry]
+    wall_s: float
+    summary_path: Path | None
+
+    def keys(self, state: str) -> list[str]:
+        return [k for k, e in self.entries.items() if e.state == state]
+
+
+def _ray():
+    import ray  # only here: nothing outside tools/matrix imports Ray
+    return ray
+
+
+def ensure_ray(num_cpus: int | None = None) -> None:
+    """Connect to RAY_ADDRESS if set, else start a local Ray with num_cpus (default: the machine's cores)."""
+    ray = _ray()
+    if ray.is_initialized():
+        return
+    addr = os.environ.get("RAY_ADDRESS")
+    if addr:
+        ray.init(address=addr, log_to_driver=False)
+    else:
+        ray.init(num_cpus=num_cpus or os.cpu_count() or 1, include_dashboard=False, log_to_driver=False)
+
+
+def _make_remote(max_retries: int):
+    ray = _ray()
+    remote = ray.remote(num_cpus=1, max_retries=max_retries, retry_exceptions=False)(execute)
+
+    @ray.remote(num_cpus=0)
+    class Board:
+        """Where tasks say that they started (host, pid, time); the driver reads it for the live table."""
+
+        def __init__(self) -> None:
+            self.starts: dict[str, list[tuple[str, int, float]]] = {}
+
+        def started(self, key: str, host: str, pid: int, t: float) -> None:
+            self.starts.setdefault(key, []).append((host, pid, t))
+
+        def snapshot(self) -> dict[str, list[tuple[str, int, float]]]:
+            return self.starts
+
+    return remote, Board
+
+
+def task_record(t: Task, res: Mapping[str, Any], attempts: int, m: Matrix) -> dict[str, Any]:
+    return {"task": spec.as_dict(t), "matrix": {"name": m.name, "file": str(m.source.relative_to(REPO))
+                                                 if m.source.is_relative_to(REPO) else str(m.source)},
+            "host": res.get("host"), "attempts": attempts, "wall_s": round(float(res.get("wall_s", 0.0)), 3),
+            "finished_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")}
+
+
+def run_matrix(m: Matrix, store: Store, tasks: Sequence[Task], opts: Options) -> Outcome:
+    """Submit `tasks` (trainings and evaluations of `m` missing from `store`) to Ray and write what comes back."""
+    ray = _ray()
+    ensure_ray(opts.num_cpus)
+    remote, Board = _make_remote(opts.max_retries)
+    board = Board.remote()
+    check = opts.check_code if opts.check_code is not None else bool(os.environ.get("RAY_ADDRESS"))
+    wopts = {"lib": str(opts.lib), "repo": str(REPO), "check_code": check,
+             "crash_once": opts.crash_once,
+             "crash_marker_dir": str(opts.crash_marker_dir) if opts.crash_marker_dir else None}
+    entries = {t.key: Entry(t) for t in tasks}
+    live = opts.live if opts.live is not None else opts.out.isatty()
+    prog = Progress(entries, out=opts.out, live=live)
+    todo = {t.key for t in tasks}
+    refs: dict[str, Any] = {}
+    for t in tasks:                     # trainings come first in m.tasks, so their refs exist for the evaluations
+        dep: Any = None
+        if t.kind == "eval":
+            if t.needs in refs:
+                dep = refs[t.needs]
+            else:
+                tr = m.task(t.needs)
+                if not store.done(tr):
+                    raise RuntimeError(f"{t.key}: training {t.needs} is neither done nor scheduled")
+                pol = m.policies[t.policy]
+                names = (pol.evaluate, "provenance.json")
+                dep = ray.put({"ok": True, "files": store.train_files(tr, names)})
+        refs[t.key] = remote.remote(spec.as_dict(t), dep, wopts, board)
+    pending = {refs[k]: k for k in todo}
+    last_draw = 0.0
+    while pending:
+        ready, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
+        starts = ray.get(board.snapshot.remote())
+        for key, s in starts.items():
+            e = entries.get(key)
+            if e is None:
+                continue
+            e.attempts = len(s)
+            if e.state == "queued":
+                e.state, e.host, e.started = "running", s[-1][0], s[-1][2]
+                prog.event(e)
+            elif e.state == "running" and s[-1][2] != e.started:
+                e.host, e.started, e.note = s[-1][0], s[-1][2], "(retried: worker died)"
+                prog.event(e)
+        for ref in ready:
+            key = pending.pop(ref)
+            e = entries[key]
+            try:
+                res = ray.get(ref)
+            except Exception as exc:  # noqa: BLE001 - a worker that died more than max_retries times, a Ray error
+                blocked = e.task.kind == "eval" and e.task.needs in entries and entries[e.task.needs].state != "done"
+                res = {"ok": False, "blocked": blocked, "log": f"{type(exc).__name__}: {exc}\n".encode(),
+                       "wall_s": time.time() - (e.started or prog.t0), "host": e.host}
+            e.wall_s = float(res.get("wall_s", 0.0))
+            e.host = str(res.get("host") or e.host)
+            e.attempts = max(e.attempts, 1)
+            rec = task_record(e.task, res, e.attempts, m)
+            if res.get("ok"):
+                if e.task.kind == "train":
+                    store.put_train(e.task, res["files"], rec, res["log"])
+                else:
+                    store.put_eval(e.task, {**rec, "record": res["record"]}, res["log"])
+                e.state = "done"
+            else:
+                path = store.put_failed(e.task, {**rec, "returncode": res.get("returncode")}, res["log"])
+                e.state = "blocked" if res.get("blocked") else "failed"
+                e.note = f"log: {path}"
+            prog.event(e)
+        if time.time() - last_draw >= 1.0 or not pending:
+            prog.draw()
+            last_draw = time.time()
+    wall = time.time() - prog.t0
+    summary = write_summary(m, store, entries, wall)
+    return Outcome(entries, wall, summary)
+
+
+def write_summary(m: Matrix, store: Store, entries: Mapping[str, Entry], wall_s: float) -> Path:
+    stamp = dt.datetime.now(dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    rec = {"matrix": m.name, "code": m.code, "wall_s": round(wall_s, 3),
+           "tasks": [{"key": e.task.key, "kind": e.task.kind, "address": e.task.address, "state": e.state,
+                      "attempts": e.attempts, "wall_s": None if e.wall_s is None else round(e.wall_s, 3),
+                      "host": e.host} for e in entries.values()]}
+    path = store.root / "runs" / f"{stamp}-{os.getpid()}.json"
+    store.write_json(path, rec)
+    return path
+
+
+def summary_lines(out: Outcome) -> list[str]:
+    es = list(out.entries.values())
+    c = {s: sum(e.state == s for e in es) for s in STATES}
+    busy = sum(e.wall_s or 0.0 for e in es)
+    lines = [f"summary: {len(es)} tasks: " + ", ".join(f"{c[s]} {s}" for s in STATES if c[s])
+             + f"; matrix wall {out.wall_s:.1f} s, task time {busy:.1f} s"
+             + (f" (x{busy / out.wall_s:.2f} parallel)" if out.wall_s > 0 else "")]
+    for kind in ("train", "eval"):
+        w = sorted(e.wall_s for e in es if e.task.kind == kind and e.state == "done" and e.wall_s is not None)
+        if w:
+            lines.append(f"  {kind}: {len(w)} done, wall per task min {w[0]:.1f} s, median {w[len(w) // 2]:.1f} s, "
+                         f"max {w[-1]:.1f} s")
+    for e in es:
+        if e.state in ("failed", "blocked"):
+            lines.append(f"  {e.state.upper()} {e.task.key} (tries {e.attempts}): {e.note}")
+    retried = [e.task.key for e in es if e.attempts > 1]
+    if retried:
+        lines.append(f"  retried after a worker died: {', '.join(retried)}")
+    if out.summary_path is not None:
+        lines.append(f"  run record: {out.summary_path}")
+    return lines
+
+
+def plan_lines(m: Matrix, store: Store, todo: Sequence[Task]) -> list[str]:
+    done = [t.key for t in m.tasks if store.done(t)]
+    lines = [spec.describe(m, done), f"store {store.root}"]
+    for p in m.policies.values():
+        n_done = sum(store.done(m.task(f"{p.name}_s{s}")) for s in p.seeds)
+        lines.append(f"  {p.name:16s} recipe {p.recipe:10s} seeds {p.n_seeds} ({n_done} trained)  {p.group}")
+    train_s = [t.expect_s for t in todo if t.kind == "train" and t.expect_s]
+    if train_s:
+        lines.append(f"  missing trainings bounded by --max-wall-s: {len(train_s)}, {sum(train_s) / 3600:.1f} core-h")
+    return lines
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m tools.matrix.run", description=__doc__.splitlines()[0])
+    p.add_argument("--matrix", type=Path, default=DEFAULT_MATRIX)
+    p.add_argument("--store", type=Path, default=DEFAULT_STORE)
+    p.add_argument("--lib", type=Path, default=DEFAULT_LIB, help="libujworld.so the tasks use")
+    p.add_argument("--dry-run", action="store_true", help="print the plan (what is missing) and stop")
+    p.add_argument("--seeds", type=int, default=None, help="seeds per policy for every policy (overrides the file)")
+    p.add_argument("--only", default=None, help="regex on task keys: run only the matching missing tasks "
+                                                 "(and the trainings they need)")
+    p.add_argument("--num-cpus", type=int, default=None, help="local Ray: cores to use (default: all)")
+    p.add_argument("--max-retries", type=int, default=2, help="retries of a task whose worker died")
+    p.add_argument("--no-live", action="store_true", help="one line per event instead of the redrawn table")
+    p.add_argument("--list", action="store_true", help="with --dry-run: every missing task")
+    a = p.parse_args(argv)
+    m = spec.load(a.matrix, seeds=a.seeds)
+    store = Store(a.store)
+    cleaned = store.clean_tmp()
+    todo = [t for t in m.tasks if not store.done(t)]
+    if a.only:
+        rx = re.compile(a.only)
+        keep = {t.key for t in todo if rx.search(t.key)}
+        keep |= {t.needs for t in todo if t.key in keep and t.needs}
+        todo = [t for t in todo if t.key in keep]
+    for line in plan_lines(m, store, todo):
+        print(line)
+    if cleaned:
+        print(f"  removed {cleaned} half-written entries of a killed run from {store.root / 'tmp'}")
+    print(f"  to run: {sum(t.kind == 'train' for t in todo)} trainings, {sum(t.kind == 'eval' for t in todo)} evaluations")
+    if a.dry_run:
+        if a.list:
+            for t in todo:
+                print(f"    {t.kind:5s} {t.key:44s} {t.address}")
+        return 0
+    if not todo:
+        print("nothing to do")
+        return 0
+    if not a.lib.is_file():
+        print(f"no {a.lib}: build it with `make world-release` (or pass --lib)", file=sys.stderr)
+        return 2
+    out = run_matrix(m, store, todo, Options(lib=a.lib.resolve(), max_retries=a.max_retries, num_cpus=a.num_cpus,
+                                             live=False if a.no_live else None))
+    for line in summary_lines(out):
+        print(line)
+    return 0 if all(e.state == "done" for e in out.entries.values()) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,252 @@
+"""The matrix file (TOML) -> a list of tasks with content addresses, and what a store is missing.
+
+No Ray here: the plan (`python -m tools.matrix.run --dry-run`) and the statistics read this module alone.
+
+Content address of a task = sha256 of the canonical JSON of everything its result depends on:
+  training   recipe name, the trainer's flags (recipe + seed), the scenario file's sha256, the seed, the
+             code version;
+  evaluation the address of the training it evaluates, which policy file of it, the row's settings
+             (jammer, position, power, on-time, deadline, threshold, scenario and its sha256), the number
+             of episodes, the episode seed, the code version.
+Code version = sha256 over (path, sha256 of the content) of every file, tracked or untracked but not
+ignored, under CODE_PATHS, as they are in the working tree (an uncommitted edit counts): the library,
+the world simulator and the Python package, i.e. everything a trained policy or a metric can depend on.
+Documentation (*.md), the committed policy headers (libuavjam/policies/*.h: data, not code) and tests are
+left out, so a re-export or a README edit does not retrain anything.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import subprocess
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from tools.matrix import recipes
+
+REPO = Path(__file__).resolve().parents[2]
+CODE_PATHS: tuple[str, ...] = ("libuavjam/src", "libuavjam/include", "firmware_sim/world", "training/uavjam_rl",
+                               "tools/matrix/recipes.py")
+POLICY_FILES = ("policy_best.pt", "policy.pt")
+ROW_KEYS = ("jammer", "pos", "power_w", "on_s", "deadline_s", "threshold", "scenario")
+ADDRESS_LEN = 16
+
+
+def canonical(obj: Any) -> bytes:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":")).encode()
+
+
+def address(obj: Any) -> str:
+    """The content address of a task description (first ADDRESS_LEN hex digits of its sha256)."""
+    return hashlib.sha256(canonical(obj)).hexdigest()[:ADDRESS_LEN]
+
+
+def sha256_file(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _code_files(repo: Path) -> list[str]:
+    out = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard", "--", *CODE_PATHS],
+                         cwd=repo, check=True, capture_output=True).stdout
+    names = sorted({n for n in out.decode().split("\0") if n})
+    return [n for n in names if not n.endswith(".md") and (repo / n).is_file()
+            and not n.startswith("libuavjam/policies/")]
+
+
+def code_version(repo: Path = REPO) -> str:
+    """sha256 (16 hex) over the files that affect results (see the module docstring)."""
+    h = hashlib.sha256()
+    for name in _code_files(repo):
+        h.update(name.encode() + b"\0" + bytes.fromhex(sha256_file(repo / name)) + b"\n")
+    return h.hexdigest()[:ADDRESS_LEN]
+
+
+# ---------------------------------------------------------------- the matrix
+@dataclass(frozen=True)
+class Policy:
+    """A configuration trained over several seeds: name, trainer recipe, seeds 1..n_seeds."""
+
+    name: str
+    recipe: str
+    n_seeds: int
+    extra: tuple[str, ...] = ()     # flags after the recipe's (overrides, e.g. a shorter wall limit)
+    evaluate: str = POLICY_FILES[0]  # which file of the training is evaluated
+    group: str = ""                  # what it is for (Table II, Fig. 9, ...)
+
+    @property
+    def seeds(self) -> list[int]:
+        return list(range(1, self.n_seeds + 1))
+
+
+@dataclass(frozen=True)
+class Row:
+    """One evaluation setting: jammer kind, position (m), power (W), on-time (s per 60 s), deadline, threshold."""
+
+    name: str
+    settings: Mapping[str, Any]
+
+    def evaluate_args(self) -> list[str]:
+        """Flags of `python -m uavjam_rl.evaluate` for this row."""
+        s = self.settings
+        out = ["--jammer", str(s.get("jammer", "none"))]
+        if "pos" in s:
+            out += ["--jammer-pos", *(repr(float(v)) for v in s["pos"])]
+        for key, flag in (("power_w", "--jammer-power"), ("on_s", "--jammer-on"), ("deadline_s", "--deadline"),
+                          ("threshold", "--threshold")):
+            if key in s:
+                out += [flag, repr(float(s[key]))]
+        if "scenario" in s:
+            out += ["--scenario", str(s["scenario"])]
+        return out
+
+
+@dataclass(frozen=True)
+class EvalGroup:
+    """Policies x rows, each over `episodes` episodes 0..N-1 of world seed `seed`."""
+
+    name: str
+    policies: tuple[str, ...]
+    rows: tuple[str, ...]
+    episodes: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class Task:
+    kind: str                        # "train" | "eval"
+    key: str                         # readable and unique in the matrix: none_d100_s1, none_d100_s1@c_0_0_e5000
+    address: str
+    spec: Mapping[str, Any]          # what the address was computed from
+    argv: tuple[str, ...]            # entry point flags (without --out/--json/--policy/--lib)
+    policy: str
+    seed: int
+    row: str = ""
+    episodes: int = 0
+    needs: str = ""                  # key of the training an evaluation needs
+    expect_s: float | None = None    # known bound on the wall time (a trainer's --max-wall-s)
+
+    @property
+    def entry(self) -> str:
+        return f"{self.kind}/{self.key}-{self.address}"
+
+
+@dataclass
+class Matrix:
+    name: str
+    policies: dict[str, Policy]
+    rows: dict[str, Row]
+    evals: list[EvalGroup]
+    source: Path
+    code: str = ""
+    tasks: list[Task] = field(default_factory=list)
+
+    def task(self, key: str) -> Task:
+        for t in self.tasks:
+            if t.key == key:
+                return t
+        raise KeyError(key)
+
+
+def _scenario_hash(repo: Path, scenario: str, cache: dict[str, str]) -> str:
+    if scenario not in cache:
+        cache[scenario] = sha256_file(repo / scenario)
+    return cache[scenario]
+
+
+def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | None = None) -> Matrix:
+    """Read a matrix file and expand it into tasks (trainings first, then evaluations).
+
+    `seeds` overrides every policy's seed count (a quick way to ask for more or fewer seeds).
+    Raises ValueError on an inconsistent file (unknown recipe, policy or row; duplicate names).
+    """
+    doc = tomllib.loads(Path(path).read_text())
+    top = doc.get("matrix", {})
+    default_seeds = int(top.get("seeds", 3))
+    policies: dict[str, Policy] = {}
+    for p in doc.get("policy", []):
+        if p["name"] in policies:
+            raise ValueError(f"{path}: policy {p['name']} twice")
+        if p["recipe"] not in recipes.RECIPES:
+            raise ValueError(f"{path}: policy {p['name']}: unknown recipe {p['recipe']!r}")
+        n = int(seeds if seeds is not None else p.get("seeds", default_seeds))
+        if n < 1:
+            raise ValueError(f"{path}: policy {p['name']}: seeds must be >= 1")
+        policies[p["name"]] = Policy(p["name"], p["recipe"], n, tuple(str(a) for a in p.get("extra_args", [])),
+                                     str(p.get("evaluate", POLICY_FILES[0])), str(p.get("group", "")))
+    rows: dict[str, Row] = {}
+    for name, s in doc.get("row", {}).items():
+        bad = set(s) - set(ROW_KEYS)
+        if bad:
+            raise ValueError(f"{path}: row {name}: unknown settings {sorted(bad)} (known: {ROW_KEYS})")
+        rows[name] = Row(name, dict(s))
+    evals: list[EvalGroup] = []
+    for e in doc.get("eval", []):
+        for p in e["policies"]:
+            if p not in policies:
+                raise ValueError(f"{path}: eval {e.get('name', '')}: unknown policy {p}")
+        for r in e["rows"]:
+            if r not in rows:
+                raise ValueError(f"{path}: eval {e.get('name', '')}: unknown row {r}")
+        evals.append(EvalGroup(str(e.get("name", "")), tuple(e["policies"]), tuple(e["rows"]),
+                               int(e.get("episodes", top.get("episodes", 5000))),
+                               int(e.get("seed", top.get("eval_seed", 1000)))))
+    m = Matrix(str(top.get("name", Path(path).stem)), policies, rows, evals, Path(path))
+    m.code = code if code is not None else code_version(repo)
+    m.tasks = expand(m, repo)
+    return m
+
+
+def expand(m: Matrix, repo: Path = REPO) -> list[Task]:
+    """Tasks of a matrix with their addresses; an evaluation listed twice is kept once."""
+    hashes: dict[str, str] = {}
+    trains: dict[str, Task] = {}
+    for p in m.policies.values():
+        for seed in p.seeds:
+            argv = recipes.trainer_args(p.recipe, seed, p.extra)
+            scenario = recipes.scenario_of(argv)
+            spec = {"kind": "train", "recipe": p.recipe, "argv": argv, "scenario": scenario,
+                    "scenario_sha256": _scenario_hash(repo, scenario, hashes), "seed": seed, "code": m.code}
+            key = f"{p.name}_s{seed}"
+            trains[key] = Task("train", key, address(spec), spec, tuple(argv), p.name, seed,
+                               expect_s=recipes.wall_limit_s(argv))
+    evals: dict[str, Task] = {}
+    for g in m.evals:
+        for pname in g.policies:
+            p = m.policies[pname]
+            for seed in p.seeds:
+                tr = trains[f"{pname}_s{seed}"]
+                for rname in g.rows:
+                    row = m.rows[rname]
+                    argv = [*row.evaluate_args(), "--episodes", str(g.episodes), "--seed", str(g.seed),
+                            "--threads", "1", "--no-progress"]
+                    scenario = str(row.settings.get("scenario", recipes.DEFAULT_SCENARIO))
+                    spec = {"kind": "eval", "train": tr.address, "policy_file": p.evaluate,
+                            "row": {k: row.settings[k] for k in sorted(row.settings)}, "argv": argv,
+                            "scenario": scenario, "scenario_sha256": _scenario_hash(repo, scenario, hashes),
+                            "episodes": g.episodes, "seed": g.seed, "code": m.code}
+                    key = f"{pname}_s{seed}@{rname}_e{g.episodes}"
+                    evals.setdefault(key, Task("eval", key, address(spec), spec, tuple(argv), pname, seed,
+                                               rname, g.episodes, needs=tr.key))
+    return [*trains.values(), *evals.values()]
+
+
+def as_dict(t: Task) -> dict[str, Any]:
+    return dataclasses.asdict(t)
+
+
+def describe(m: Matrix, done: Sequence[str]) -> str:
+    """A few lines: how many trainings and evaluations, how many are missing."""
+    done_set = set(done)
+    n_train = sum(t.kind == "train" for t in m.tasks)
+    n_eval = len(m.tasks) - n_train
+    miss_train = sum(t.kind == "train" and t.key not in done_set for t in m.tasks)
+    miss_eval = sum(t.kind == "eval" and t.key not in done_set for t in m.tasks)
+    return (f"matrix {m.name} ({m.source.name}), code version {m.code}: {len(m.policies)} policies, "
+            f"{n_train} trainings ({miss_train} missing), {n_eval} evaluations ({miss_eval} missing)")
