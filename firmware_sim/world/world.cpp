@@ -67,6 +67,9 @@ World::World(const Scenario& s, const uj_config_t& cfg, uint32_t n_envs)
                                              {s.nfz[k].max[0], s.nfz[k].max[1]}};
   }
   mission_template_.layout = cfg.layout;
+  // The simulator also flies policies outside their training envelope (generalisation tables):
+  // accepted, and every command flagged UAVJAM_CMD_OUTSIDE_ENVELOPE.
+  mission_template_.envelope_mode = UAVJAM_ENVELOPE_REPORT;
   obs_size_ = uavjam_features_size(cfg.layout);
   uavjam_actions_t set;
   if (uavjam_actions_init(&set, s.vmax_mps, mission_template_.max_turn_rad, mission_template_.n_speeds,
@@ -259,14 +262,21 @@ void World::reset(uint32_t i, uint64_t seed, uint64_t episode, float* obs) {
   observe(s, obs);
 }
 
-void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs, float* reward,
-                 uint8_t* terminated, uint8_t* truncated, uj_info_t* info) {
-  Slot& s = slots_[i];
-  if (!s.live) throw std::runtime_error("step on a slot whose episode ended: reset it first");
-  if (action < 0 || static_cast<uint32_t>(action) >= n_actions_) throw std::runtime_error("action out of range");
-  const float dt = scn_.dt_s;
+// What the command makes of the UAV's motion this step (the world re-enforces the limits).
+struct World::Motion {
+  Vec2 vel;          // velocity over the step, m/s
+  Vec2 new_heading;  // unit heading at the end of the step
+};
 
-  // 1. the command, through libuavjam's action decoder; the world re-enforces the limits
+// What happened to the UAV during the step, for the reward and the counters.
+struct World::Contacts {
+  float dmin_m;  // continuous minimum distance to another UAV's centre
+  bool nfz;      // the straight path crossed a no-fly zone (or left the area where that is one)
+  Vec2 end_m;    // the UAV's position at the end of the step
+};
+
+// 1. the command, through libuavjam's action decoder; the world re-enforces the limits
+World::Motion World::command_motion(Slot& s, int32_t action) const {
   uavjam_cmd_t cmd;
   if (uavjam_act(&s.ctx, static_cast<uint32_t>(action), &cmd) != UAVJAM_OK) {
     throw std::runtime_error("uavjam_act refused a valid action");
@@ -288,8 +298,12 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
     }
     new_heading = h.normalized();
   }
+  return Motion{v, new_heading};
+}
 
-  // 2. other UAVs: ORCA, with the typical UAV as a neighbour with its true velocity
+// 2. other UAVs: ORCA, with the typical UAV as a neighbour with its true velocity
+std::array<Vec2, kMaxOther> World::other_velocities(const Slot& s) const {
+  const float dt = scn_.dt_s;
   const int no = s.ep.n_other;
   std::array<Vec2, kMaxOther> onew;
   if (no > 0) {
@@ -313,17 +327,24 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
     }
     for (int k = 0; k < no; ++k) onew[k] = nv[k];
   }
+  return onew;
+}
 
-  // 3. UAV jammer velocity from outside
+// 3. UAV jammer velocity from outside (slot i of the batch), clipped to its top speed
+Vec2 World::uav_jammer_velocity(uint32_t i, const float* jammer_vel) const {
   Vec2 jv = Vec2::Zero();
   if (cfg_.jammer_kind == UJ_JAMMER_UAV && jammer_vel) {
     jv = Vec2(jammer_vel[2 * i], jammer_vel[2 * i + 1]);
     const float n = jv.norm();
     if (!(n <= scn_.jam_uav_vmax_mps)) jv = n > 0.0f && std::isfinite(n) ? Vec2(jv * (scn_.jam_uav_vmax_mps / n)) : Vec2::Zero();
   }
+  return jv;
+}
 
-  // 4. data over sub-steps with the scheduled node at the true SINR and the threshold in force
-  const int32_t sched = s.ctx.obs.sched_node;
+// 4. data over sub-steps with the scheduled node at the true SINR and the threshold in force;
+// the world's ledger takes it. Returns the amount received.
+float World::collect_data(Slot& s, int32_t sched, const Vec2& v, const Vec2& jv) const {
+  const float dt = scn_.dt_s;
   float amount = 0.0f;
   if (sched != UAVJAM_NO_NODE && uavjam_ledger_is_active(&s.ledger, static_cast<uint32_t>(sched))) {
     const int K = scn_.substeps;
@@ -340,24 +361,32 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
     if (amount > left) amount = left;
   }
   (void)uavjam_ledger_apply(&s.ledger, sched, amount);
+  return amount;
+}
 
-  // 5. collisions (continuous minimum distance) and no-fly zones during the step
+// 5. collisions (continuous minimum distance) and no-fly zones during the step
+World::Contacts World::contacts(const Slot& s, const Vec2& v, const std::array<Vec2, kMaxOther>& onew) const {
+  const float dt = scn_.dt_s;
   float dmin = INFINITY;
-  const float rsum = scn_.radius_m + scn_.other_radius_m, rcol = rsum - scn_.collision_tolerance_m;
-  for (int k = 0; k < no; ++k) {
+  for (int k = 0; k < s.ep.n_other; ++k) {
     dmin = std::min(dmin, min_distance(s.opos[k] - s.pos, onew[k] - v, dt));
   }
   const Vec2 p1 = s.pos + v * dt;
   bool nfz = false;
   for (const Rect& r : scn_.nfz) nfz = nfz || segment_hits(r, s.pos, p1);
   if (scn_.area_outside_is_no_fly && !inside(scn_.area, p1)) nfz = true;
+  return Contacts{dmin, nfz, p1};
+}
 
-  // 6. advance
-  s.pos = p1;
-  s.vel = v;
-  s.heading = new_heading;
-  s.heading_rad = uavjam_atan2f(new_heading.y(), new_heading.x());
-  for (int k = 0; k < no; ++k) {
+// 6. advance the UAV, the other UAVs (new goals where they arrived), the UAV jammer and the clock
+void World::advance(Slot& s, const Motion& m, const Vec2& end_m, const std::array<Vec2, kMaxOther>& onew,
+                    const Vec2& jv) const {
+  const float dt = scn_.dt_s;
+  s.pos = end_m;
+  s.vel = m.vel;
+  s.heading = m.new_heading;
+  s.heading_rad = uavjam_atan2f(m.new_heading.y(), m.new_heading.x());
+  for (int k = 0; k < s.ep.n_other; ++k) {
     s.opos[k] += onew[k] * dt;
     s.ovel[k] = onew[k];
     if ((s.ogoal[k] - s.opos[k]).norm() <= scn_.other_goal_reached_m) s.ogoal[k] = new_other_goal(s, k);
@@ -366,42 +395,72 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
   s.jvel = jv;
   s.t_s += dt;
   s.info.steps++;
+}
 
-  // 7. reward (paper eqs. 9-14, and the jammer term of Section V)
+// 7. reward (paper eqs. 9-14, and the jammer term of Section V), on the slot after the step:
+// data, collision (inside the tolerance: full; within the buffer: linear), no-fly zone, time
+// (the goal no longer reachable by the deadline at top speed), goal, step, UAV jammer proximity.
+float World::reward(const Slot& s, float amount, const Contacts& c, float dgoal_m, bool arrived) const {
+  const float rsum = scn_.radius_m + scn_.other_radius_m, rcol = rsum - scn_.collision_tolerance_m;
+  const float dmin = c.dmin_m;
   float r = scn_.a1_data * amount;
   if (dmin < rcol) r -= scn_.a2_collision;
   else if (dmin <= rsum + scn_.collision_buffer_m) {
     r -= scn_.a2_collision * (1.0f - std::max(dmin - rsum, 0.0f) / scn_.collision_buffer_m);
   }
-  if (nfz) r -= scn_.a3_nfz;
-  const float dgoal = (s.ep.goal - s.pos).norm();
-  const float left_s = cfg_.deadline_s - s.t_s, tmin = dgoal / scn_.vmax_mps;
+  if (c.nfz) r -= scn_.a3_nfz;
+  const float left_s = cfg_.deadline_s - s.t_s, tmin = dgoal_m / scn_.vmax_mps;
   if (left_s < tmin) r += scn_.a4_time * (left_s - tmin);
-  const bool arrived = dgoal <= scn_.arrival_radius_m;
   if (arrived && (!scn_.goal_reward_on_time_only || s.t_s <= cfg_.deadline_s + 1e-4f)) r += scn_.a5_goal;
   r -= scn_.a6_step;
   if (cfg_.jammer_reward && cfg_.jammer_kind == UJ_JAMMER_UAV) {
     const float dj = (s.jpos - s.pos).norm();
     if (dj <= scn_.jammer_buffer_m) r -= scn_.a7_jammer * (1.0f - dj / scn_.jammer_buffer_m);
   }
+  return r;
+}
 
+// 8. the episode's counters and its end: arrival (terminated) or the horizon (truncated).
+// Returns whether it was truncated.
+bool World::account(Slot& s, float r, float amount, const Contacts& c, bool arrived) const {
+  const float rsum = scn_.radius_m + scn_.other_radius_m, rcol = rsum - scn_.collision_tolerance_m;
   s.info.ret += r;
   s.info.t_s = s.t_s;
   s.info.collected += amount;
-  if (dmin < rcol) s.info.n_collisions++;
-  if (nfz) s.info.n_nfz++;
+  if (c.dmin_m < rcol) s.info.n_collisions++;
+  if (c.nfz) s.info.n_nfz++;
   const bool trunc = !arrived && s.t_s >= horizon_s_ - 1e-4f;
   if (arrived) {
     s.info.arrived = 1;
     s.info.on_time = s.t_s <= cfg_.deadline_s + 1e-4f;
   }
   s.info.done = arrived || trunc;
+  return trunc;
+}
 
-  // 8. the radio reports what arrived from the scheduled node; the onboard ledger subtracts it
+void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs, float* reward_out,
+                 uint8_t* terminated, uint8_t* truncated, uj_info_t* info) {
+  Slot& s = slots_[i];
+  if (!s.live) throw std::runtime_error("step on a slot whose episode ended: reset it first");
+  if (action < 0 || static_cast<uint32_t>(action) >= n_actions_) throw std::runtime_error("action out of range");
+
+  const Motion m = command_motion(s, action);
+  const std::array<Vec2, kMaxOther> onew = other_velocities(s);
+  const Vec2 jv = uav_jammer_velocity(i, jammer_vel);
+  const int32_t sched = s.ctx.obs.sched_node;
+  const float amount = collect_data(s, sched, m.vel, jv);
+  const Contacts c = contacts(s, m.vel, onew);
+  advance(s, m, c.end_m, onew, jv);
+  const float dgoal = (s.ep.goal - s.pos).norm();
+  const bool arrived = dgoal <= scn_.arrival_radius_m;
+  const float r = reward(s, amount, c, dgoal, arrived);
+  const bool trunc = account(s, r, amount, c, arrived);
+
+  // 9. the radio reports what arrived from the scheduled node; the onboard ledger subtracts it
   s.rx_node = sched;
   s.rx_data = amount;
   observe(s, obs);
-  reward[i] = r;
+  reward_out[i] = r;
   terminated[i] = arrived;
   truncated[i] = trunc;
   info[i] = s.info;

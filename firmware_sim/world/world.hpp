@@ -64,6 +64,9 @@ class World {
   uint32_t n_envs() const { return static_cast<uint32_t>(slots_.size()); }
   int n_other() const { return scn_.n_other; }
   void reset(uint32_t i, uint64_t seed, uint64_t episode, float* obs);
+  // One step of slot i: the command's motion, the other UAVs (ORCA), the UAV jammer, data
+  // received, collisions and no-fly zones, the advance, the reward (World::reward), the
+  // episode's end, the next observation. Outputs at index i of the batched arrays.
   void step(uint32_t i, int32_t action, const float* jammer_vel, float* obs, float* reward,
             uint8_t* terminated, uint8_t* truncated, uj_info_t* info);
   int32_t pilot_action(uint32_t i) const;
@@ -84,6 +87,19 @@ class World {
   float interference_w(const Slot& s, const Vec2& p, float t_s, Vec2 jpos) const;
 
  private:
+  // The parts of step, in order (world.cpp).
+  struct Motion;
+  struct Contacts;
+  Motion command_motion(Slot& s, int32_t action) const;  // Slot: uavjam_act takes the context
+  std::array<Vec2, kMaxOther> other_velocities(const Slot& s) const;
+  Vec2 uav_jammer_velocity(uint32_t i, const float* jammer_vel) const;
+  float collect_data(Slot& s, int32_t sched, const Vec2& v, const Vec2& jv) const;
+  Contacts contacts(const Slot& s, const Vec2& v, const std::array<Vec2, kMaxOther>& onew) const;
+  void advance(Slot& s, const Motion& m, const Vec2& end_m, const std::array<Vec2, kMaxOther>& onew,
+               const Vec2& jv) const;
+  float reward(const Slot& s, float amount, const Contacts& c, float dgoal_m, bool arrived) const;
+  bool account(Slot& s, float r, float amount, const Contacts& c, bool arrived) const;
+
   void sense(Slot& s, uavjam_sensor_t& sensor, uavjam_radio_t& radio) const;
   void observe(Slot& s, float* obs);
   Vec2 new_other_goal(Slot& s, int k) const;
