@@ -88,8 +88,8 @@ $(BUILD)/$(1)/libujpolicies.a: $(BUILD)/$(1)/policies/registry.o
 $(BUILD)/$(1)/libujworld.so: $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a
 	$(CXX) -shared $(LDFLAGS_$(1)) -o $$@ $$^
 
-$(BUILD)/$(1)/tests/%: tests/world/%.cpp tests/world/tap.hpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
-	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) $(INC_WORLD) $$< $$(filter %.o %.a,$$^) $(LDFLAGS_$(1)) -o $$@
+$(BUILD)/$(1)/tests/%: tests/world/%.cpp tests/world/cmocka_cxx.hpp $(patsubst firmware_sim/world/%.cpp,$(BUILD)/$(1)/world/%.o,$(WORLD_SRCS)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
+	$(CXX) $(WARN_CXX) $(DETERMINISM) $(OPT_$(1)) $(INC_WORLD) $$< $$(filter %.o %.a,$$^) -lcmocka $(LDFLAGS_$(1)) -o $$@
 
 $(BUILD)/$(1)/obj $(BUILD)/$(1)/tests $(BUILD)/$(1)/world $(BUILD)/$(1)/policies:
 	mkdir -p $$@
@@ -189,8 +189,8 @@ $(BUILD)/release/bench_step: tools/bench/step.c $(BUILD)/release/libuavjam.a $(B
 
 paper: paper-ground paper-power ## Every paper table and figure from the committed policies and logs (5000 episodes per row)
 
-paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000)
-	$(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES))
+paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000 OUT=results)
+	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES)) $(if $(OUT),--out $(OUT))
 
 policy-record: deps all world-release ## Per-episode records of each committed policy (none, vj, hst) on 200 episodes (tests/data), checked by make test
 	@set -e; for p in none vj hst; do \
@@ -255,7 +255,8 @@ export: deps all world-release ## Regenerate every committed policy header, gold
 	  $(PY) -m uavjam_rl.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 \
 	    --out $(BUILD)/export/$$n.h --agreement 100000 --agreement-json results/export/$$n.json || exit 1; done
 	$(PY) -m uavjam_rl.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 \
-	  --golden tests/data/golden_test_q8.h
+	  --out tests/data/test_q8.h --golden tests/data/golden_test_q8.h
+	@$(MAKE) --no-print-directory blobs
 
 POLICY ?= training/policies/none_d100/policy.pt
 NAME ?= custom

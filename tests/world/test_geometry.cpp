@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "geometry.hpp"
-#include "tap.hpp"
+#include "cmocka_cxx.hpp"
 
 using uj::Rect;
 using uj::Vec2;
@@ -55,7 +55,9 @@ static void test_segment_crosses_rectangle() {
 }
 
 int main() {
-  run_test("collision between the ends of a step (continuous minimum distance)", test_min_distance_mid_step);
-  run_test("no-fly zone crossed with both ends outside", test_segment_crosses_rectangle);
-  return tap_finish();
+  const struct CMUnitTest tests[] = {
+      WT_TEST("collision between the ends of a step (continuous minimum distance)", test_min_distance_mid_step),
+      WT_TEST("no-fly zone crossed with both ends outside", test_segment_crosses_rectangle),
+  };
+  return cmocka_run_group_tests_name("world geometry", tests, nullptr, nullptr);
 }

@@ -3,9 +3,9 @@
 //
 // Usage: test_orca [DATA_DIR]   (default $UAVJAM_ORCA_DATA, else tests/data/orca
 //        relative to the working directory: run it from the repo root)
-// Output: one TAP line per test ("ok N - ..." / "not ok N - ..."), diagnostics
-// as "# ..." lines, the count of individual checks, and a closing line
-// "N passed, N failed" counting the tests; exits 1 if any check failed.
+// Output: CMocka's report (TAP with CMOCKA_MESSAGE_OUTPUT=TAP), diagnostics as
+// "# ..." lines, the count of individual checks per test (tests/world/cmocka_cxx.hpp);
+// exits non-zero if any check failed.
 //
 // Build without FP contraction (-ffp-contract=off, no -ffast-math), as the
 // project's DETERMINISM flags do: the oracle matches RVO2 bit for bit then.
@@ -47,7 +47,7 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
-#include "tap.hpp"
+#include "cmocka_cxx.hpp"
 
 static const float kTol = 1e-3F;  // m/s, the acceptance bound against RVO2
 
@@ -432,19 +432,29 @@ static void test_degenerate_and_invalid() {
   CHECK(uj::orca_step(pair, 2, 1.0F, ctl, pv) == uj::ORCA_EINVAL, "uncontrolled agent's velocity is checked");
 }
 
+// The oracle's data directory (main sets it) and the parametrised cases as plain test bodies.
+static std::string g_dir;
+static void test_oracle_circle250() { check_oracle_file(g_dir, "circle250.csv", false); }
+static void test_oracle_circle100() { check_oracle_file(g_dir, "circle100.csv", false); }
+static void test_oracle_random() { check_oracle_file(g_dir, "random.csv", true); }
+static void test_head_on_025() { test_head_on_swap(0.25F, 0.0F); }
+static void test_head_on_1() { test_head_on_swap(1.0F, 0.0F); }
+static void test_head_on_1_offset() { test_head_on_swap(1.0F, 0.5F); }
+
 int main(int argc, char** argv) {
   const char* env = std::getenv("UAVJAM_ORCA_DATA");
-  const std::string dir = argc > 1 ? argv[1] : (env != nullptr && *env ? env : "tests/data/orca");
-  std::printf("TAP version 13\n1..10\n");
-  run_test("RVO2 oracle: Circle example, 250 agents", [&] { check_oracle_file(dir, "circle250.csv", false); });
-  run_test("RVO2 oracle: Circle example, 100 agents", [&] { check_oracle_file(dir, "circle100.csv", false); });
-  run_test("RVO2 oracle: random scenes", [&] { check_oracle_file(dir, "random.csv", true); });
-  run_test("single agent: preferred velocity clipped to max speed", test_single_agent);
-  run_test("head-on swap, dt 0.25 s", [] { test_head_on_swap(0.25F, 0.0F); });
-  run_test("head-on swap, dt 1 s", [] { test_head_on_swap(1.0F, 0.0F); });
-  run_test("head-on swap, dt 1 s, 0.5 m offset", [] { test_head_on_swap(1.0F, 0.5F); });
-  run_test("uncontrolled neighbour (typical UAV)", test_uncontrolled_neighbor);
-  run_test("neighbour selection", test_neighbor_selection);
-  run_test("degenerate and invalid input", test_degenerate_and_invalid);
-  return tap_finish();
+  g_dir = argc > 1 ? argv[1] : (env != nullptr && *env ? env : "tests/data/orca");
+  const struct CMUnitTest tests[] = {
+      WT_TEST("RVO2 oracle: Circle example, 250 agents", test_oracle_circle250),
+      WT_TEST("RVO2 oracle: Circle example, 100 agents", test_oracle_circle100),
+      WT_TEST("RVO2 oracle: random scenes", test_oracle_random),
+      WT_TEST("single agent: preferred velocity clipped to max speed", test_single_agent),
+      WT_TEST("head-on swap, dt 0.25 s", test_head_on_025),
+      WT_TEST("head-on swap, dt 1 s", test_head_on_1),
+      WT_TEST("head-on swap, dt 1 s, 0.5 m offset", test_head_on_1_offset),
+      WT_TEST("uncontrolled neighbour (typical UAV)", test_uncontrolled_neighbor),
+      WT_TEST("neighbour selection", test_neighbor_selection),
+      WT_TEST("degenerate and invalid input", test_degenerate_and_invalid),
+  };
+  return cmocka_run_group_tests_name("world ORCA", tests, nullptr, nullptr);
 }

@@ -5,9 +5,9 @@
 // Usage: test_world   (run it from the repo root: it reads
 //        firmware_sim/world/scenario_default.json and writes temporary
 //        scenario copies into /tmp)
-// Output: one TAP line per test ("ok N - ..." / "not ok N - ..."), diagnostics
-// as "# ..." lines, the count of individual checks, and a closing line
-// "N passed, N failed" counting the tests; exits 1 if any check failed.
+// Output: CMocka's report (TAP with CMOCKA_MESSAGE_OUTPUT=TAP), diagnostics as
+// "# ..." lines, the count of individual checks per test (tests/world/cmocka_cxx.hpp);
+// exits non-zero if any check failed.
 // Expected values are computed here independently (double precision, own
 // geometry), not by calling the world's own helpers.
 #include "world.hpp"
@@ -44,7 +44,7 @@ using uj::Vec2;
 
 static const char* kScenario = "firmware_sim/world/scenario_default.json";
 
-#include "tap.hpp"
+#include "cmocka_cxx.hpp"
 
 // ------------------------------------------------------------ helpers
 static uj_config_t default_config() {
@@ -602,19 +602,21 @@ static void test_nfz_collisions() {
 
 int main() {
   const auto t0 = std::chrono::steady_clock::now();
-  std::printf("TAP version 13\n1..6\n");
   std::printf("# build: %s\n", UJ_TEST_ASAN ? "sanitizers (fewer episodes)" : "release");
-  run_test("ledger: onboard == world bit for bit (no jammer, HST, continuous jammer)", test_ledger);
-  run_test("episode generation: reproducible, constraints, batch-position independence", test_episodes);
-  run_test("periodic jammer: on during [phase, phase + on_s) of every 60 s", test_periodic);
-  run_test("deadline and horizon: hover-only episodes truncate at horizon_factor x deadline", test_horizon);
-  run_test("reward terms: step, time, goal, data", test_rewards);
-  run_test("no-fly zones counted; no collisions without other UAVs", test_nfz_collisions);
+  const struct CMUnitTest tests[] = {
+      WT_TEST("ledger: onboard == world bit for bit (no jammer, HST, continuous jammer)", test_ledger),
+      WT_TEST("episode generation: reproducible, constraints, batch-position independence", test_episodes),
+      WT_TEST("periodic jammer: on during [phase, phase + on_s) of every 60 s", test_periodic),
+      WT_TEST("deadline and horizon: hover-only episodes truncate at horizon_factor x deadline", test_horizon),
+      WT_TEST("reward terms: step, time, goal, data", test_rewards),
+      WT_TEST("no-fly zones counted; no collisions without other UAVs", test_nfz_collisions),
+  };
+  const int failed = cmocka_run_group_tests_name("world", tests, nullptr, nullptr);
   for (const char* tag : {"noother", "nodata"}) {
     const std::string p = "/tmp/test_world_" + std::to_string(static_cast<long>(getpid())) + "_" + tag + ".json";
     std::remove(p.c_str());
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("# wall %.2f s\n", secs);
-  return tap_finish();
+  return failed;
 }
