@@ -67,10 +67,10 @@ $(BUILD)/release/lcm_replay: firmware_sim/node/replay.c $(NODE_HDRS) $(BUILD)/re
 	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_release) $(LCM_INC) $(INC_LCM) $< $(filter %.a,$^) $(LCM_LIBS) -o $@
 lcm-release: $(BUILD)/release/lcm_replay
 
-# Node logic without a network (release and ASan/UBSan).
+# Node logic without a network (release and ASan/UBSan), a CMocka suite like tests/c/.
 define LCM_TEST_RULES
 $(BUILD)/$(1)/tests/test_lcm_node_core: tests/lcm/test_node_core.c $(NODE_HDRS) $(BUILD)/$(1)/lcm/libujlcm.a $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a | $(BUILD)/$(1)/tests
-	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) $$< $$(filter %.a,$$^) $(LCM_LIBS) $(LDFLAGS_$(1)) -o $$@
+	$(CC) $(WARN_LCM_C) $(DETERMINISM) $(OPT_$(1)) $(LCM_INC) $(INC_LCM) $$< $$(filter %.a,$$^) -lcmocka $(LCM_LIBS) $(LDFLAGS_$(1)) -o $$@
 endef
 $(foreach v,release asan,$(eval $(call LCM_TEST_RULES,$(v))))
 
@@ -86,7 +86,7 @@ TEST_EXTRA_BUILD += lcm-test-build
 TEST_EXTRA_BINS += $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core $(BUILD)/release/tests/lcm_net
 
 lcm-test: deps lcm-test-build ## LCM suites only: node logic (release, ASan) and the end-to-end network suite
-	@for t in $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core; do $$t | grep -v '^ok' ; done
+	@for t in $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core; do CMOCKA_MESSAGE_OUTPUT=TAP $$t | grep -v '^ok' ; done
 	$(BUILD)/release/tests/lcm_net
 
 lcm-record: deps lcm-release ## Re-record the committed log tests/data/lcm_run.lcmlog (after a policy or library change)

@@ -3,6 +3,8 @@
  * lcm-gen's encoder writes and refuses truncations and bad sizes. */
 #include "wire.h"
 
+#include <string.h>
+
 #include "uavjam/uavjam.h"
 #include "ujlcm_command_t.h"
 #include "ujlcm_mission_t.h"
@@ -70,11 +72,14 @@ static int finish(const cur_t *c, int invalid) {
   return invalid ? UJW_INVALID : UJW_OK;
 }
 
-/* An LCM string: int32 length including the NUL, the bytes, the NUL; at most 256. */
+/* An LCM string: int32 length including the NUL, the bytes, the NUL; at most 256. A NUL
+ * before the last byte is malformed: C would read a shorter string than the wire carries
+ * ("none_d100\0..." passing for none_d100). */
 static void string(cur_t *c) {
   const int32_t slen = rd_i32(c);
   if (!c->bad && (slen < 1 || slen > 256 || (size_t)slen > c->len - c->pos)) c->bad = 1;
   if (!c->bad && c->p[c->pos + (size_t)slen - 1] != 0) c->bad = 1;
+  if (!c->bad && memchr(c->p + c->pos, 0, (size_t)slen - 1) != NULL) c->bad = 1;
   if (!c->bad) skip(c, (size_t)slen);
 }
 

@@ -20,7 +20,7 @@ extern "C" {
 #endif
 
 #define UJW_OK 0
-#define UJW_MALFORMED (-1) /**< wrong fingerprint, truncated, trailing bytes, bad string */
+#define UJW_MALFORMED (-1) /**< wrong fingerprint, truncated, trailing bytes, bad string (no final NUL, a NUL inside, over 256 bytes) */
 #define UJW_INVALID (-2)   /**< well formed but a count is outside the onboard limits */
 
 int ujw_check_mission(const void *buf, size_t len);

@@ -1,21 +1,27 @@
 /* The onboard node's logic without a network: every faulty-message rule of
- * firmware_sim/README.md, fed encoded LCM bytes directly. TAP output. Built in the
- * release and the ASan/UBSan variants (every truncation of every message type is fed). */
+ * firmware_sim/README.md, fed encoded LCM bytes directly. CMocka suite (TAP output with
+ * CMOCKA_MESSAGE_OUTPUT=TAP); each test starts from a fresh core. Built in the release and
+ * the ASan/UBSan variants (every truncation of every message type is fed). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <cmocka.h>
 
 #include "node_core.h"
 #include "registry.h"
 #include "ujlcm_mission_t.h"
 #include "wire.h"
 
-static int g_n = 0, g_fail = 0;
-static void ok(int cond, const char *name) {
-  ++g_n;
-  if (!cond) ++g_fail;
-  printf("%sok %d - %s\n", cond ? "" : "not ", g_n, name);
-}
+/* One rule of the node: fails the test with the rule's name and the condition. */
+#define check(cond, name)                                     \
+  do {                                                        \
+    if (!(cond)) fail_msg("%s [%s]", name, #cond);            \
+  } while (0)
 
 typedef struct {
   int count;
@@ -126,88 +132,103 @@ static void sensor(int64_t seq, int64_t ut) { size_t n = enc_sensor(EID, seq, ut
 static void radio(int64_t seq, int64_t ut) { size_t n = enc_radio(EID, seq, ut, NN, 1e-6f); ujn_handle(&core, UJN_RADIO, buf, n, ut); }
 static void pair(int64_t seq, int64_t ut) { sensor(seq, ut); radio(seq, ut); }
 
-int main(void) {
-  size_t n, cut;
-  int64_t before;
+static void test_registry(void **state) {
+  (void)state;
+  check(uavjam_policy_find("none_d100") != NULL, "policy none_d100 is in the registry");
+}
 
-  ok(uavjam_policy_find("none_d100") != NULL, "policy none_d100 is in the registry");
-
+/* Admission and pairing: before a mission, duplicates, retransmissions, order, gaps, utime. */
+static void test_pairing(void **state) {
+  (void)state;
   fresh(1000000000, 0); /* max age 1000 s: the utime checks on, nothing late */
   pair(0, 10);
-  ok(sink.count == 0 && core.n.no_mission == 2, "reports before any mission: dropped, counted no_mission");
+  check(sink.count == 0 && core.n.no_mission == 2, "reports before any mission: dropped, counted no_mission");
   mission();
-  ok(core.flying && core.n.missions == 1 && core.status_dirty, "mission accepted (uavjam_init), status due");
+  check(core.flying && core.n.missions == 1 && core.status_dirty, "mission accepted (uavjam_init), status due");
   mission();
-  ok(core.n.mission_dup == 1 && core.n.missions == 1, "repeated mission: ignored, mission_dup");
+  check(core.n.mission_dup == 1 && core.n.missions == 1, "repeated mission: ignored, mission_dup");
   pair(0, 20);
-  ok(sink.count == 1 && sink.last.seq == 0 && (sink.last.node_flags & UJLCM_COMMAND_T_NODE_STEPPED) &&
-         !(sink.last.flags & UAVJAM_CMD_SAFE) && core.n.steps == 1,
-     "matched pair: one uavjam_step, one command");
+  check(sink.count == 1 && sink.last.seq == 0 && (sink.last.node_flags & UJLCM_COMMAND_T_NODE_STEPPED) &&
+            !(sink.last.flags & UAVJAM_CMD_SAFE) && core.n.steps == 1,
+        "matched pair: one uavjam_step, one command");
   radio(1, 30);
-  ok(sink.count == 0 + 1 && core.pr.has, "radio first: held until its sensor comes");
+  check(sink.count == 0 + 1 && core.pr.has, "radio first: held until its sensor comes");
   sensor(1, 31);
-  ok(sink.count == 2 && sink.last.seq == 1 && core.n.steps == 2, "then its sensor: stepped");
+  check(sink.count == 2 && sink.last.seq == 1 && core.n.steps == 2, "then its sensor: stepped");
   sensor(1, 32);
-  ok(sink.count == 2 && core.n.duplicate == 1, "one half of the last pair again: duplicate, no step, no command");
+  check(sink.count == 2 && core.n.duplicate == 1, "one half of the last pair again: duplicate, no step, no command");
   radio(1, 33);
-  ok(sink.count == 3 && sink.last.seq == 1 && (sink.last.node_flags & UJLCM_COMMAND_T_NODE_RESENT) &&
-         core.n.resent == 1 && core.n.steps == 2,
-     "both halves again (host retransmission): the last command re-published, no step");
+  check(sink.count == 3 && sink.last.seq == 1 && sink.last.node_flags == UJLCM_COMMAND_T_NODE_RESENT &&
+            core.n.resent == 1 && core.n.steps == 2,
+        "both halves again (host retransmission): the last command re-published, no step");
   pair(0, 40);
-  ok(sink.count == 3 && core.n.out_of_order == 2, "an older pair: out_of_order for each half, no step");
+  check(sink.count == 3 && core.n.out_of_order == 2, "an older pair: out_of_order for each half, no step");
   sensor(2, 50);
   sensor(2, 51);
-  ok(core.n.duplicate == 3 && core.ps.has, "the same pending half twice: the second is a duplicate");
+  check(core.n.duplicate == 3 && core.ps.has, "the same pending half twice: the second is a duplicate");
   sensor(3, 52);
-  ok(core.n.unpaired == 1 && core.ps.seq == 3, "a newer sensor supersedes the unpaired one: unpaired");
+  check(core.n.unpaired == 1 && core.ps.seq == 3, "a newer sensor supersedes the unpaired one: unpaired");
   radio(2, 53);
-  ok(core.n.out_of_order == 3 && sink.count == 3, "radio for the superseded seq: out_of_order");
+  check(core.n.out_of_order == 3 && sink.count == 3, "radio for the superseded seq: out_of_order");
   radio(3, 54);
-  ok(sink.count == 4 && sink.last.seq == 3 && core.n.seq_gap == 1, "pair 3 after 1: stepped, seq_gap");
+  check(sink.count == 4 && sink.last.seq == 3 && core.n.seq_gap == 1, "pair 3 after 1: stepped, seq_gap");
   pair(4, 45);
-  ok(sink.count == 4 && core.n.utime_backwards == 1, "pair whose utime went back: dropped, utime_backwards");
+  check(sink.count == 4 && core.n.utime_backwards == 1, "pair whose utime went back: dropped, utime_backwards");
   {
     size_t k = enc_sensor(EID + 1, 5, 60, 5.0f);
     ujn_handle(&core, UJN_SENSOR, buf, k, 60);
-    ok(core.n.no_mission == 3, "report of another episode: no_mission");
+    check(core.n.no_mission == 3, "report of another episode: no_mission");
   }
+}
 
-  /* refused by libuavjam: in_w = 0 -> safe hover, counted, context unchanged */
+/* Refused by libuavjam: in_w = 0 -> safe hover, counted, context unchanged. */
+static void test_refused(void **state) {
+  size_t n;
+  int64_t before;
+  (void)state;
+  fresh(1000000000, 0);
+  mission();
   before = core.n.steps;
   sensor(5, 70);
   n = enc_radio(EID, 5, 70, NN, 0.0f);
   ujn_handle(&core, UJN_RADIO, buf, n, 70);
-  ok(sink.count == 5 && (sink.last.flags & UAVJAM_CMD_SAFE) && sink.last.action == 0 &&
-         (sink.last.node_flags & UJLCM_COMMAND_T_NODE_SAFE_REFUSED) && core.n.refused == 1 && core.n.steps == before,
-     "pair refused by libuavjam: its safe hover published, refused counted");
+  check(sink.count == 1 && (sink.last.flags & UAVJAM_CMD_SAFE) && sink.last.action == 0 &&
+            (sink.last.node_flags & UJLCM_COMMAND_T_NODE_SAFE_REFUSED) && core.n.refused == 1 && core.n.steps == before,
+        "pair refused by libuavjam: its safe hover published, refused counted");
   sensor(6, 80);
   n = enc_radio(EID, 6, 80, NN + 1, 1e-6f);
   ujn_handle(&core, UJN_RADIO, buf, n, 80);
-  ok(sink.count == 6 && (sink.last.flags & UAVJAM_CMD_SAFE) && core.n.refused == 2,
-     "radio with the wrong node count: refused by libuavjam, safe hover");
+  check(sink.count == 2 && (sink.last.flags & UAVJAM_CMD_SAFE) && core.n.refused == 2,
+        "radio with the wrong node count: refused by libuavjam, safe hover");
   pair(7, 90);
-  ok(sink.count == 7 && !(sink.last.flags & UAVJAM_CMD_SAFE) && core.n.steps == before + 1,
-     "the next good pair steps normally");
+  check(sink.count == 3 && !(sink.last.flags & UAVJAM_CMD_SAFE) && core.n.steps == before + 1,
+        "the next good pair steps normally");
+}
 
-  /* invalid counts and malformed bytes */
+/* Invalid counts and malformed bytes never reach the decoder nor change the state. */
+static void test_malformed(void **state) {
+  size_t n, cut;
+  (void)state;
+  fresh(1000000000, 0);
+  mission();
   n = enc_radio(EID, 8, 100, UAVJAM_MAX_NODES + 1, 1e-6f);
   ujn_handle(&core, UJN_RADIO, buf, n, 100);
-  ok(core.n.invalid == 1 && !core.pr.has, "radio with n_nodes > UAVJAM_MAX_NODES: invalid");
+  check(core.n.invalid == 1 && !core.pr.has, "radio with n_nodes > UAVJAM_MAX_NODES: invalid");
   n = enc_radio(EID, 8, 100, NN, 1e-6f);
   buf[32] = 0xff; buf[33] = 0xff; buf[34] = 0xff; buf[35] = 0xfe; /* n_nodes = -2 */
   ujn_handle(&core, UJN_RADIO, buf, n, 100);
-  ok(core.n.malformed == 1, "radio with a negative n_nodes: malformed (never decoded)");
+  check(core.n.malformed == 1, "radio with a negative n_nodes: malformed (never decoded)");
   n = enc_radio(EID, 8, 100, NN, 1e-6f);
   buf[32] = 0x40; /* n_nodes = 2^30: would overflow the generated decoder's size arithmetic */
   ujn_handle(&core, UJN_RADIO, buf, n, 100);
-  ok(core.n.malformed == 2, "radio with n_nodes = 2^30: malformed");
+  check(core.n.malformed == 2, "radio with n_nodes = 2^30: malformed");
   n = enc_sensor(EID, 8, 100, 8.0f);
   buf[0] ^= 0x01;
   ujn_handle(&core, UJN_SENSOR, buf, n, 100);
-  ok(core.n.malformed == 3, "sensor with a wrong fingerprint: malformed");
+  check(core.n.malformed == 3, "sensor with a wrong fingerprint: malformed");
   n = enc_sensor(EID, 8, 100, 8.0f);
   ujn_handle(&core, UJN_SENSOR, buf, n + 3, 100);
-  ok(core.n.malformed == 4, "sensor with trailing bytes: malformed");
+  check(core.n.malformed == 4, "sensor with trailing bytes: malformed");
   {
     int64_t m0 = core.n.malformed, inv0 = core.n.invalid, total = 0;
     int kind;
@@ -222,8 +243,8 @@ int main(void) {
         total++;
       }
     }
-    ok(core.n.malformed - m0 == total && core.n.invalid == inv0 && core.flying && core.episode_id == EID,
-       "every truncation of mission, sensor and radio: malformed, nothing else changes");
+    check(core.n.malformed - m0 == total && core.n.invalid == inv0 && core.flying && core.episode_id == EID,
+          "every truncation of mission, sensor and radio: malformed, nothing else changes");
   }
   {
     int64_t m0 = core.n.malformed;
@@ -234,21 +255,80 @@ int main(void) {
       for (j = 0; j < (int)len; ++j) buf[j] = (uint8_t)rand_r(&seed);
       ujn_handle(&core, (ujn_kind_t)(k % 3), buf, len, 120);
     }
-    ok(core.n.malformed - m0 == 2000, "2000 random byte strings: all malformed");
+    check(core.n.malformed - m0 == 2000, "2000 random byte strings: all malformed");
   }
   pair(9, 130);
-  ok(sink.count == 8 && sink.last.seq == 9 && !(sink.last.flags & UAVJAM_CMD_SAFE),
-     "after all that the node steps the next pair");
+  check(sink.count == 1 && sink.last.seq == 9 && !(sink.last.flags & UAVJAM_CMD_SAFE),
+        "after all that the node steps the next pair");
+}
 
-  /* bad mission: refused, no flying; policy name mismatch refused */
+/* An LCM string with a NUL inside: its length says more than C sees, so "none_d100\0..." would
+ * pass for none_d100. Malformed, for the mission's policy and the status's. */
+static uint8_t *find(uint8_t *hay, size_t n, const char *needle) {
+  const size_t k = strlen(needle);
+  size_t i;
+  for (i = 0; i + k <= n; ++i)
+    if (memcmp(hay + i, needle, k) == 0) return hay + i;
+  return NULL;
+}
+
+static void test_embedded_nul(void **state) {
+  ujlcm_mission_t m;
+  ujlcm_node_status_t st;
+  uint8_t b2[4096];
+  size_t n;
+  int len;
+  (void)state;
+  fresh(1000000000, 0);
+  n = enc_mission(EID, "none_d100", NN);
+  check(ujw_check_mission(buf, n) == UJW_OK, "the encoder's mission passes");
+  (void)ujlcm_mission_t_decode(buf, 0, (int)n, &m);
+  {
+    /* the same mission with a policy string of 18 characters and its NUL, then a NUL at byte 9 */
+    char *keep = m.policy;
+    uint8_t *p;
+    m.policy = (char *)(uintptr_t)"none_d100xtrailing";
+    n = (size_t)ujlcm_mission_t_encode(buf, 0, sizeof buf, &m);
+    m.policy = keep;
+    p = find(buf, n, "none_d100xtrailing");
+    check(p != NULL && p[18] == 0, "policy string found in the encoding");
+    p[9] = 0; /* "none_d100\0trailing\0": the length still 19 */
+  }
+  ujlcm_mission_t_decode_cleanup(&m);
+  check(ujw_check_mission(buf, n) == UJW_MALFORMED, "mission whose policy has a NUL before its end: malformed");
+  ujn_handle(&core, UJN_MISSION, buf, n, 10);
+  check(core.n.malformed == 1 && !core.flying && core.n.missions == 0,
+        "the node drops it as malformed (it is not a mission for none_d100)");
+  ujn_status(&core, 1, 2, &st);
+  st.policy = (char *)(uintptr_t)"none_d100xtrailing";
+  len = ujlcm_node_status_t_encode(b2, 0, sizeof b2, &st);
+  check(len > 0 && ujw_check_status(b2, (size_t)len) == UJW_OK, "the encoder's status passes");
+  {
+    uint8_t *p = find(b2, (size_t)len, "none_d100xtrailing");
+    check(p != NULL, "status policy found in the encoding");
+    p[9] = 0;
+  }
+  check(ujw_check_status(b2, (size_t)len) == UJW_MALFORMED, "status whose policy has a NUL before its end: malformed");
+  mission();
+  check(core.flying && core.n.missions == 1, "then the real mission is accepted");
+}
+
+/* Missions the node refuses: another policy, values libuavjam refuses, too many nodes. */
+static void test_missions(void **state) {
+  size_t n;
+  int64_t nm0;
+  (void)state;
+  fresh(1000000000, 0);
+  mission();
   n = enc_mission(EID + 5, "some_other_policy", NN);
   ujn_handle(&core, UJN_MISSION, buf, n, 140);
-  ok(core.n.mission_refused == 1 && !core.flying, "mission for another policy: refused, node waits for a mission");
+  check(core.n.mission_refused == 1 && !core.flying, "mission for another policy: refused, node waits for a mission");
+  nm0 = core.n.no_mission;
   pair(10, 150);
-  ok(sink.count == 8 && core.n.no_mission > 3, "reports after a refused mission: no_mission");
+  check(sink.count == 0 && core.n.no_mission == nm0 + 2, "reports after a refused mission: no_mission");
   n = enc_mission(EID + 6, "", 0);
   ujn_handle(&core, UJN_MISSION, buf, n, 160);
-  ok(core.flying && core.n.missions == 2, "mission with no policy name and no nodes: accepted");
+  check(core.flying && core.n.missions == 2, "mission with no policy name and no nodes: accepted");
   {
     ujlcm_mission_t m;
     n = enc_mission(EID + 7, "", NN);
@@ -257,29 +337,33 @@ int main(void) {
     n = (size_t)ujlcm_mission_t_encode(buf, 0, sizeof buf, &m);
     ujlcm_mission_t_decode_cleanup(&m);
     ujn_handle(&core, UJN_MISSION, buf, n, 170);
-    ok(core.n.mission_refused == 2 && !core.flying, "mission libuavjam refuses (deadline < 0): mission_refused");
+    check(core.n.mission_refused == 2 && !core.flying, "mission libuavjam refuses (deadline < 0): mission_refused");
   }
   n = enc_mission(EID, "none_d100", UAVJAM_MAX_NODES + 1);
   ujn_handle(&core, UJN_MISSION, buf, n, 180);
-  ok(core.n.invalid == 2, "mission with too many nodes: invalid");
+  check(core.n.invalid == 1, "mission with too many nodes: invalid");
+}
 
-  /* late and pair timeout */
+/* Late reports, the pair timeout, times at the ends of int64, and the status message. */
+static void test_late_and_timeout(void **state) {
+  size_t n;
+  (void)state;
   fresh(1000, 500);
   mission();
   sensor(0, 0);
   n = enc_radio(EID, 0, 0, NN, 1e-6f);
   ujn_handle(&core, UJN_RADIO, buf, n, 5000);
-  ok(core.n.late == 1 && sink.count == 0, "radio received 5 ms after its utime (max age 1 ms): late, dropped");
-  ok(ujn_next_deadline(&core) == 500, "pending sensor: deadline at reception + pair timeout");
+  check(core.n.late == 1 && sink.count == 0, "radio received 5 ms after its utime (max age 1 ms): late, dropped");
+  check(ujn_next_deadline(&core) == 500, "pending sensor: deadline at reception + pair timeout");
   ujn_tick(&core, 400);
-  ok(sink.count == 0, "tick before the pair timeout: nothing");
+  check(sink.count == 0, "tick before the pair timeout: nothing");
   ujn_tick(&core, 501);
-  ok(sink.count == 1 && sink.last.seq == 0 && (sink.last.flags & UAVJAM_CMD_SAFE) &&
-         (sink.last.node_flags & UJLCM_COMMAND_T_NODE_SAFE_MISSING) && core.n.pair_timeout == 1 && core.n.steps == 0,
-     "half pair expired: safe hover for its seq, pair_timeout, no step");
-  ok(ujn_next_deadline(&core) == INT64_MAX, "nothing pending: no deadline");
+  check(sink.count == 1 && sink.last.seq == 0 && (sink.last.flags & UAVJAM_CMD_SAFE) &&
+            (sink.last.node_flags & UJLCM_COMMAND_T_NODE_SAFE_MISSING) && core.n.pair_timeout == 1 && core.n.steps == 0,
+        "half pair expired: safe hover for its seq, pair_timeout, no step");
+  check(ujn_next_deadline(&core) == INT64_MAX, "nothing pending: no deadline");
   pair(1, 600);
-  ok(sink.count == 2 && sink.last.seq == 1 && core.n.steps == 1, "next pair steps");
+  check(sink.count == 2 && sink.last.seq == 1 && core.n.steps == 1, "next pair steps");
 
   /* times from the wire at the ends of int64: no overflow (UBSan), defined outcome */
   {
@@ -290,35 +374,85 @@ int main(void) {
     ujn_handle(&core, UJN_SENSOR, buf, k, 700);
     k = enc_sensor(EID, 2, 700 + 5000, 2.0f);
     ujn_handle(&core, UJN_SENSOR, buf, k, 700);
-    ok(core.n.late - late0 == 3 && !core.ps.has, "utime INT64_MIN, INT64_MAX, 5 ms in the future: late (outside max age)");
+    check(core.n.late - late0 == 3 && !core.ps.has, "utime INT64_MIN, INT64_MAX, 5 ms in the future: late (outside max age)");
     k = enc_sensor(EID, 2, 700, 2.0f);
     ujn_handle(&core, UJN_SENSOR, buf, k, INT64_MAX);
-    ok(core.n.late - late0 == 4, "reception time INT64_MAX (a crafted log): late, no overflow");
+    check(core.n.late - late0 == 4, "reception time INT64_MAX (a crafted log): late, no overflow");
     ujn_tick(&core, INT64_MIN);
     ujn_tick(&core, INT64_MAX);
-    ok(ujn_next_deadline(&core) == INT64_MAX, "ticks at the ends of int64: nothing pending, no overflow");
+    check(ujn_next_deadline(&core) == INT64_MAX, "ticks at the ends of int64: nothing pending, no overflow");
   }
   {
     ujlcm_node_status_t st;
     ujn_status(&core, 1, 2, &st);
-    ok(st.steps == 1 && st.pair_timeout == 1 && st.late == 5 && st.state == UJLCM_NODE_STATUS_T_STATE_FLYING &&
-           st.episode_id == EID && strcmp(st.policy, "none_d100") == 0,
-       "status message carries the counters");
+    check(st.steps == 1 && st.pair_timeout == 1 && st.late == 5 && st.state == UJLCM_NODE_STATUS_T_STATE_FLYING &&
+              st.episode_id == EID && strcmp(st.policy, "none_d100") == 0,
+          "status message carries the counters");
   }
-  {
-    ujlcm_node_status_t st;
-    uint8_t b2[4096];
-    int len, cut2, bad = 0;
-    ujn_status(&core, 1, 2, &st);
-    len = ujlcm_node_status_t_encode(b2, 0, sizeof b2, &st);
-    for (cut2 = 0; cut2 < len; ++cut2) bad += ujw_check_status(b2, (size_t)cut2) != UJW_MALFORMED;
-    ok(len > 0 && ujw_check_status(b2, (size_t)len) == UJW_OK && bad == 0,
-       "status: the encoder's bytes pass the check, every truncation is malformed");
-    len = ujlcm_command_t_encode(b2, 0, sizeof b2, &sink.last);
-    for (cut2 = 0, bad = 0; cut2 < len; ++cut2) bad += ujw_check_command(b2, (size_t)cut2) != UJW_MALFORMED;
-    ok(len > 0 && ujw_check_command(b2, (size_t)len) == UJW_OK && bad == 0,
-       "command: the encoder's bytes pass the check, every truncation is malformed");
-  }
-  printf("1..%d\n", g_n);
-  return g_fail ? 1 : 0;
+}
+
+/* node_flags: a bit set. Exactly one of STEPPED, SAFE_MISSING, SAFE_REFUSED says how a command
+ * was made; a command published again for a host retransmission has RESENT in place of STEPPED
+ * (no step this time) and keeps SAFE_MISSING or SAFE_REFUSED (it is still that safe hover). */
+static void test_resent_flags(void **state) {
+  size_t n;
+  (void)state;
+  fresh(1000, 500);
+  mission();
+  pair(0, 10);
+  check(sink.last.node_flags == UJLCM_COMMAND_T_NODE_STEPPED, "a stepped command: STEPPED alone");
+  pair(0, 20);
+  check(sink.count == 2 && sink.last.node_flags == UJLCM_COMMAND_T_NODE_RESENT && core.n.resent == 1,
+        "that pair again: RESENT alone (no step this time)");
+  sensor(1, 30);
+  ujn_tick(&core, 531);
+  check(sink.count == 3 && sink.last.node_flags == UJLCM_COMMAND_T_NODE_SAFE_MISSING, "half pair expired: SAFE_MISSING alone");
+  radio(1, 540);
+  sensor(1, 541);
+  radio(1, 542);
+  check(sink.count == 4 && core.n.resent == 2 && (sink.last.flags & UAVJAM_CMD_SAFE) &&
+            sink.last.node_flags == (UJLCM_COMMAND_T_NODE_SAFE_MISSING | UJLCM_COMMAND_T_NODE_RESENT),
+        "the expired pair retransmitted: the safe hover again, SAFE_MISSING | RESENT");
+  sensor(2, 600);
+  n = enc_radio(EID, 2, 600, NN, 0.0f);
+  ujn_handle(&core, UJN_RADIO, buf, n, 600);
+  check(sink.count == 5 && sink.last.node_flags == UJLCM_COMMAND_T_NODE_SAFE_REFUSED, "refused pair: SAFE_REFUSED alone");
+  sensor(2, 610);
+  n = enc_radio(EID, 2, 600, NN, 0.0f);
+  ujn_handle(&core, UJN_RADIO, buf, n, 610);
+  check(sink.count == 6 && core.n.resent == 3 && (sink.last.flags & UAVJAM_CMD_SAFE) &&
+            sink.last.node_flags == (UJLCM_COMMAND_T_NODE_SAFE_REFUSED | UJLCM_COMMAND_T_NODE_RESENT),
+        "the refused pair retransmitted: SAFE_REFUSED | RESENT");
+}
+
+/* The node's own messages: what the encoder writes passes the check, every truncation fails. */
+static void test_encoders(void **state) {
+  ujlcm_node_status_t st;
+  uint8_t b2[4096];
+  int len, cut2, bad = 0;
+  (void)state;
+  fresh(1000, 500);
+  mission();
+  pair(0, 10);
+  check(sink.count == 1, "a command to encode");
+  ujn_status(&core, 1, 2, &st);
+  len = ujlcm_node_status_t_encode(b2, 0, sizeof b2, &st);
+  for (cut2 = 0; cut2 < len; ++cut2) bad += ujw_check_status(b2, (size_t)cut2) != UJW_MALFORMED;
+  check(len > 0 && ujw_check_status(b2, (size_t)len) == UJW_OK && bad == 0,
+        "status: the encoder's bytes pass the check, every truncation is malformed");
+  len = ujlcm_command_t_encode(b2, 0, sizeof b2, &sink.last);
+  for (cut2 = 0, bad = 0; cut2 < len; ++cut2) bad += ujw_check_command(b2, (size_t)cut2) != UJW_MALFORMED;
+  check(len > 0 && ujw_check_command(b2, (size_t)len) == UJW_OK && bad == 0,
+        "command: the encoder's bytes pass the check, every truncation is malformed");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_registry),     cmocka_unit_test(test_pairing),
+      cmocka_unit_test(test_refused),      cmocka_unit_test(test_malformed),
+      cmocka_unit_test(test_embedded_nul), cmocka_unit_test(test_missions),
+      cmocka_unit_test(test_late_and_timeout), cmocka_unit_test(test_resent_flags),
+      cmocka_unit_test(test_encoders),
+  };
+  return cmocka_run_group_tests_name("node_core", tests, NULL, NULL);
 }
