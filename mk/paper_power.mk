@@ -1,4 +1,4 @@
-# Paper Table V (node and jammer power) and the Fig. 9 counterpart (DQN / DDQN / D3QN), issue 6.
+# Paper Table V (node and jammer power) and the Fig. 9 counterpart (DQN / DDQN / D3QN).
 # Included at the end of the top-level Makefile: uses its PY and BUILD.
 #
 #   make paper-power               Table V (5000 episodes per row), radii, Fig. 9 and its table from the
@@ -7,8 +7,10 @@
 #                                  results/power/*.json, results/fig9_convergence.png and a marked section
 #                                  of results/ground_jamming.md
 #   make paper-power PARTS=fig9    one part (table5, radii, fig9); EPISODES=N for fewer episodes
+#   make paper-power OUT=/tmp/x    write there instead of results/ (a small trial run must not
+#                                  replace the committed results)
 
 .PHONY: paper-power
 
-paper-power: deps all world-release ## Paper Table V, radii and Fig. 9 (DQN/DDQN/D3QN) from committed policies and logs (PARTS=table5,radii,fig9 EPISODES=5000)
-	$(PY) -m tools.paper.power --episodes $(or $(EPISODES),5000) $(if $(PARTS),--parts $(PARTS))
+paper-power: deps all world-release ## Paper Table V, radii and Fig. 9 (DQN/DDQN/D3QN) from committed policies and logs (PARTS=table5,radii,fig9 EPISODES=5000 OUT=results)
+	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.power --episodes $(or $(EPISODES),5000) $(if $(PARTS),--parts $(PARTS)) $(if $(OUT),--out $(OUT))
