@@ -192,7 +192,7 @@ paper: paper-ground paper-power ## Every paper table and figure from the committ
 paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000 OUT=results)
 	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES)) $(if $(OUT),--out $(OUT))
 
-policy-record: deps all world-release ## Per-episode records of each committed policy (none, vj, hst) on 200 episodes (tests/data), checked by make test
+policy-record: deps all world-release ## Per-episode records of each committed policy (none, vj, hst) on 200 episodes and the scripted pilot's figure on 5000 (tests/data), checked by make test
 	@set -e; for p in none vj hst; do \
 	  echo "policy-record: $$p"; \
 	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
@@ -200,6 +200,7 @@ policy-record: deps all world-release ## Per-episode records of each committed p
 	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
 	    --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_$${p}_d100_jam00_seed1000_200.csv; \
 	done
+	$(PY) -m uavjam_rl.rollout --episodes 5000 --seed 1000 --no-progress --record tests/data/pilot_seed1000_5000.json
 
 SEED ?= 1
 TRAIN_COMMON = --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s $(TRAIN_WALL_S) \

@@ -16,7 +16,7 @@ from uavjam_rl.env import UavJamEnv, UavJamVectorEnv
 from uavjam_rl.metrics import mean_ci, summarize, wilson
 from uavjam_rl.world import (DEFAULT_SCENARIO, INFO_DTYPE, JammerKind, Layout, World, WorldConfig,
                             WorldError, load_library)
-from uavjam_rl.rollout import evaluate
+from uavjam_rl.rollout import evaluate, outcome_counts
 
 SEED = 20240
 
@@ -227,18 +227,24 @@ def test_autoreset_same_step(config: WorldConfig) -> None:
     ref.close()
 
 
-def test_scripted_pilot_arrives_and_collects(config: WorldConfig) -> None:
-    rows = evaluate(64, 1000, config, batch=64, progress=False)
-    assert sorted(rows["episode"].tolist()) == list(range(64))
-    arrived = float((rows["arrived"] != 0).mean())
-    assert arrived >= 0.8, (
-        f"scripted pilot arrived in {arrived:.0%} of 64 no-jammer episodes (DESIGN.md expects ~95% on time); "
-        "if the pilot ends hovering far from its target it is stuck facing away from it "
-        "(World::pilot_action's one-step greedy choice prefers hover when every reachable heading "
-        "moves away)")
-    assert (rows["collected"] / rows["total"]).mean() >= 0.8
-    m = summarize(rows)
-    assert m.tr.value >= 0.7 and m.dr.value >= 0.8
+PILOT_RECORD = Path(__file__).resolve().parents[1] / "data" / "pilot_seed1000_5000.json"
+
+
+def test_scripted_pilot_reproduces_its_recorded_figure(config: WorldConfig) -> None:
+    """The pilot's committed figure (`make policy-record`): episodes 0..4999 of seed 1000, no jammer.
+
+    It is expected on time in about 95% of episodes and to arrive in all of them; the record's
+    interval must hold that figure, and a re-run must reproduce the record exactly (the world is
+    deterministic), so any change of the pilot or the world shows here."""
+    rec = json.loads(PILOT_RECORD.read_text())
+    assert rec["episodes"] == 5000 and rec["seed"] == 1000 and rec["config"]["jammer"] == "none"
+    tr, arrived = rec["metrics"]["tr"], rec["arrived"]
+    assert tr["lo"] <= 0.95 <= tr["hi"] and tr["hi"] - tr["lo"] < 0.015
+    assert arrived["lo"] > 0.999 and rec["metrics"]["dr"]["value"] > 0.999
+    rows = evaluate(5000, 1000, config, batch=500, progress=False)
+    assert rows["episode"].tolist() == list(range(5000))
+    assert outcome_counts(rows) == rec["counts"]
+    assert json.loads(json.dumps(summarize(rows).as_dict())) == rec["metrics"]
 
 
 def test_pilot_eval_does_not_depend_on_the_batch() -> None:

@@ -1,4 +1,4 @@
-"""Evaluation metrics of DESIGN.md, with 95% confidence intervals.
+"""Evaluation metrics of the mission (the paper's SR, DR, TR, CR, NR), with 95% confidence intervals.
 
   SR  reached the goal by the deadline with no collision (fraction of episodes)
   TR  reached the goal by the deadline

@@ -184,7 +184,7 @@ def torch_q(net: QNetwork, x: npt.NDArray[np.float32]) -> npt.NDArray[np.float32
 
 
 def compare_q(q_ref: npt.NDArray[np.float32], q: npt.NDArray[np.float32]) -> dict[str, Any]:
-    """Errors of q against q_ref and greedy-action agreement, with the issue-7 tolerances."""
+    """Errors of q against q_ref and greedy-action agreement, with the export tolerances (RTOL, ATOL_REL)."""
     ref, got = q_ref.astype(np.float64), q.astype(np.float64)
     err = np.abs(got - ref)
     max_q = float(np.abs(ref).max())

@@ -2,7 +2,11 @@
 
 Usage: python -m uavjam_rl.rollout --episodes 1000 --jammer none|continuous|periodic
        [--jammer-pos 0 0] [--jammer-power W] [--jammer-on S] [--seed 1000] [--batch 256]
-       [--scenario PATH] [--lib PATH] [--json OUT]
+       [--scenario PATH] [--lib PATH] [--json OUT] [--record OUT]
+
+`--record` writes the reproducible part of `--json` (no wall time) with the outcome counts
+and the command that made it: tests/data/pilot_seed1000_5000.json (`make policy-record`) is
+the scripted pilot's committed figure that tests/py/test_env.py holds it to.
 
 Episodes 0..N-1 of the seed are played in a world of `batch` slots: a slot that
 finishes takes the next episode of the list (an episode does not depend on its
@@ -12,6 +16,7 @@ slot). Prints SR, DR, TR, CR, NR and the mean return with 95% intervals.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -107,6 +112,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=1000)
     p.add_argument("--batch", type=int, default=256)
     p.add_argument("--json", type=Path, default=None, help="write the metrics and settings here")
+    p.add_argument("--record", type=Path, default=None,
+                   help="write the reproducible record (metrics, counts, command; no wall time) here")
     p.add_argument("--no-progress", action="store_true")
     add_world_args(p)
     args = p.parse_args(argv)
@@ -141,7 +148,38 @@ def main(argv: Sequence[str] | None = None) -> int:
             "scenario": str(args.scenario), "metrics": m.as_dict(), "wall_s": wall}
         args.json.write_text(json.dumps(prov.portable(rec), indent=2))
         print(f"  wrote {args.json}")
+    if args.record is not None:
+        args.record.parent.mkdir(parents=True, exist_ok=True)
+        args.record.write_text(json.dumps(prov.portable(pilot_record(rows, args, config, argv)), indent=2) + "\n")
+        print(f"  wrote {args.record}")
     return 0
+
+
+COUNTED = ("arrived", "on_time", "success", "collided", "nfz")
+
+
+def outcome_counts(rows: npt.NDArray[Any]) -> dict[str, int]:
+    """Episodes with each outcome (arrived, on_time, success, collided, nfz), and the steps of all."""
+    out = outcome_arrays(rows)
+    counts = {k: int(out[k].sum()) for k in COUNTED}
+    counts["steps"] = int(out["steps"].sum())
+    return counts
+
+
+def pilot_record(rows: npt.NDArray[Any], args: argparse.Namespace, config: WorldConfig,
+                 argv: Sequence[str] | None) -> dict[str, Any]:
+    """The reproducible record of a rollout: settings, metrics with 95% intervals, counts, generator."""
+    out = outcome_arrays(rows)
+    return {
+        "generated_by": prov.command("uavjam_rl.rollout", list(sys.argv[1:] if argv is None else argv)),
+        "what": "scripted pilot", "episodes": args.episodes, "seed": args.seed,
+        "episode_indices": [0, args.episodes - 1],
+        "config": {k: (v.value if hasattr(v, "value") else v) for k, v in vars(config).items()},
+        "scenario": prov.scenario_record(args.scenario),
+        "metrics": summarize(rows).as_dict(),
+        "arrived": dataclasses.asdict(wilson(int(out["arrived"].sum()), args.episodes)),
+        "counts": outcome_counts(rows),
+    }
 
 
 if __name__ == "__main__":
