@@ -1,4 +1,7 @@
-"""pytest set-up: repo root on sys.path, and the libuavjam.so under test."""
+"""pytest set-up: repo root on sys.path, and the libraries under test.
+
+$UAVJAM_LIB names libuavjam.so and $UAVJAM_WORLD_LIB libujworld.so (defaults: build/release/),
+e.g. to run the suites on another build's libraries."""
 from __future__ import annotations
 
 import os

@@ -61,7 +61,15 @@ def test_missing_library_error_names_path_and_make(tmp_path: Path) -> None:
     missing = tmp_path / "nowhere" / "libuavjam.so"
     with pytest.raises(LibraryNotFoundError) as e:
         load(missing)
-    assert str(missing) in str(e.value) and "make all" in str(e.value)
+    assert str(missing) in str(e.value) and "make all" in str(e.value) and "UAVJAM_LIB" in str(e.value)
+
+
+def test_library_path_from_the_environment(lib_path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("UAVJAM_LIB", str(tmp_path / "elsewhere.so"))
+    with pytest.raises(LibraryNotFoundError, match="elsewhere.so"):
+        load()
+    monkeypatch.setenv("UAVJAM_LIB", str(lib_path))
+    assert load().path == lib_path.resolve()
 
 
 def test_prototypes_are_float(lib: UavJam) -> None:

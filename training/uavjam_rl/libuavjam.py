@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import ctypes
 import itertools
+import os
 from pathlib import Path
 
 import numpy as np
@@ -95,11 +96,11 @@ class UavJam:
 
 
 def load(path: str | Path | None = None) -> UavJam:
-    """Load libuavjam.so (default: build/release/libuavjam.so under the repo root)."""
-    lib_path = Path(path) if path is not None else DEFAULT_LIB
+    """Load libuavjam.so (default: $UAVJAM_LIB, then build/release/libuavjam.so under the repo root)."""
+    lib_path = Path(path) if path is not None else Path(os.environ.get("UAVJAM_LIB") or DEFAULT_LIB)
     if not lib_path.is_file():
         raise LibraryNotFoundError(
             f"libuavjam shared library not found at {lib_path}; "
-            f"build it with `make all` in {REPO_ROOT}"
+            f"build it with `make all` in {REPO_ROOT}, or set UAVJAM_LIB to its path"
         )
     return UavJam(lib_path.resolve())
