@@ -145,6 +145,7 @@ $(VENV)/.deps-stamp: requirements.txt requirements-test.txt pyproject.toml setup
 	$(PY) -m pip install -q --no-deps -r requirements-test.txt  # stable-baselines3 for tests/py/test_sb3.py, without touching torch
 	$(PY) -m pip install -q --no-deps --no-build-isolation -e .  # the uavjam_rl package (training/uavjam_rl), editable, with its gymnasium .pth hook
 	$(PY) -m pip install -q --no-deps pyrvo==0.4.3  # RVO2 as the ORCA test oracle only (its ir-sim dependency is not needed)
+	$(PY) -m pip install -q -r requirements-matrix.txt  # Ray and rliable for tools/matrix only (no torch download)
 	@touch $@
 
 ##@ Test
