@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 from pathlib import Path
 
@@ -38,7 +39,11 @@ def test_smoke_training_writes_policy_and_provenance(smoke_run: Path) -> None:
     net = QNetwork.from_state_dict(sd)
     assert (net.obs_size, net.n_actions, net.hidden, net.dueling) == (OBS, NA, (32, 32), True)
     p = json.loads((smoke_run / "provenance.json").read_text())
-    assert p["env_steps"] == 480 and p["updates"] == int(0.25 * (480 - 160 + 16))
+    # 30 batched steps of 16 slots; the 10th reaches env step 160 (learning starts), so 21 batched steps earn
+    # 0.25 x 16 = 4 updates each: 84, as counted apart by Adam's own step counter in the checkpoint
+    assert p["env_steps"] == 480 and p["updates"] == 84
+    ck = torch.load(smoke_run / "checkpoint.pt", weights_only=False)
+    assert {int(s["step"]) for s in ck["opt"]["state"].values()} == {84} and ck["updates"] == 84
     assert p["obs_size"] == OBS and p["n_actions"] == NA
     assert p["seeds"]["train_world_seed"] == 1_000_001
     assert p["agent_config"]["algo"] == "d3qn" and p["args"]["gamma"] == 0.99
@@ -48,6 +53,7 @@ def test_smoke_training_writes_policy_and_provenance(smoke_run: Path) -> None:
     assert p["software"]["torch"] == torch.__version__
     rows = list(csv.DictReader(open(smoke_run / "progress.csv")))
     assert [int(r["env_steps"]) for r in rows] == [160, 320, 480]
+    assert [int(r["updates"]) for r in rows] == [4, 44, 84]  # 1, 11 and 21 batched steps of 4 updates
 
 
 def _random_batch(n: int, seed: int = 0) -> dict[str, torch.Tensor]:
@@ -203,3 +209,63 @@ def test_n_step_collector_matches_a_direct_computation() -> None:
                     want.append((int(obs[k, e, 0]), k, round(float(r), 5), int(nxt[end, e, 0]), 0))
     assert sorted(got) == sorted(want)
     assert len(got) > 0
+
+
+# ---------------------------------------------------------------- recipes and flags
+REPO = Path(__file__).resolve().parents[2]
+COMMITTED = sorted((REPO / "training" / "policies").glob("*_d100/provenance.json")) + \
+    sorted((REPO / "training" / "logs" / "fig9").glob("*/provenance.json"))
+
+
+def _recipe_of(run: str) -> str:
+    return "fig9" if run.startswith("fig9_") else ("power-d100" if "_p1" in run else "ground-d100")
+
+
+@pytest.mark.parametrize("pj", COMMITTED, ids=lambda p: p.parent.name)
+def test_recipe_gives_the_committed_runs_arguments(pj: Path) -> None:
+    """--recipe plus what the Makefile still passes (defence, algo, seed, scenario, out) is how each committed
+    policy and Fig. 9 log was made: every argument its provenance records, the same value."""
+    rec = json.loads(pj.read_text())["args"]
+    argv = ["--recipe", _recipe_of(pj.parent.name), "--seed", str(rec["seed"]), "--out", rec["out"],
+            "--scenario", str(REPO / rec["scenario"]) if not Path(rec["scenario"]).is_absolute() else rec["scenario"],
+            "--algo", rec["algo"]]
+    if _recipe_of(pj.parent.name) != "fig9":
+        argv += ["--defence", rec["defence"]]
+    got = tr._jsonable(dataclasses.asdict(tr.parse_args(argv)))
+    diff = {k: (v, got.get(k)) for k, v in rec.items() if k != "scenario" and got.get(k) != v}
+    assert diff == {}
+    assert len(COMMITTED) >= 16
+
+
+def test_explicit_flags_override_the_recipe() -> None:
+    a = tr.parse_args(["--recipe", "ground-d100", "--n-step", "1", "--max-wall-s", "5"])
+    assert (a.n_step, a.max_wall_s, a.reward_scale, a.total_steps) == (1, 5.0, 0.1, 3_000_000)
+    assert a.recipe == "ground-d100"
+    b = tr.parse_args([])
+    assert (b.n_step, b.reward_scale, b.recipe) == (1, 1.0, "")
+    assert b.deadline == 100.0  # the scenario's time.deadline_s
+    with pytest.raises(SystemExit):
+        tr.parse_args(["--recipe", "no-such-recipe"])
+
+
+def test_every_flag_has_help(capsys: pytest.CaptureFixture[str]) -> None:
+    p = tr._parser({f.name: f.default for f in dataclasses.fields(tr.Args)})
+    flags = [a for a in p._actions if a.option_strings and a.dest != "help"]
+    assert len(flags) == len(dataclasses.fields(tr.Args))
+    assert all(a.help and len(a.help) > 8 for a in flags), [a.dest for a in flags if not a.help]
+    with pytest.raises(SystemExit):
+        tr.parse_args(["--help"])
+    text = capsys.readouterr().out
+    for name in tr.RECIPES:
+        assert name in text
+
+
+def test_recipe_is_recorded_in_provenance(tmp_path: Path) -> None:
+    rc = tr.main(["--recipe", "power-d100", "--out", str(tmp_path), "--total-steps", "96", "--n-envs", "16",
+                  "--learning-starts", "64", "--batch-size", "16", "--hidden", "16", "--eval-every", "0",
+                  "--eval-episodes", "4", "--checkpoint-every", "0", "--log-every", "32", "--no-progress"])
+    assert rc == 0
+    p = json.loads((tmp_path / "provenance.json").read_text())
+    assert p["recipe"]["name"] == "power-d100" and p["recipe"]["values"]["max_wall_s"] == 1200.0
+    assert p["args"]["recipe"] == "power-d100" and p["args"]["n_step"] == 3 and p["args"]["total_steps"] == 96
+    assert p["world_config"]["deadline_s"] == 100.0

@@ -1,11 +1,14 @@
 """Train the typical UAV's policy with D3QN (or DDQN / DQN) on the batched world.
 
-  python -m uavjam_rl.train --defence none|vj|hst --deadline 100 --seed 1 --total-steps N \
-      --out training/runs/<name> [--algo d3qn|ddqn|dqn] [--vj-pos X Y] [--vj-power W] \
-      [--hst-threshold 3.9] [--gamma ...] [--target-sync ...] [--replay-ratio ...] ...
+  python -m uavjam_rl.train --recipe ground-d100 --defence none|vj|hst --seed 1 --out training/runs/<name>
+  python -m uavjam_rl.train --defence hst --total-steps N [--algo d3qn|ddqn|dqn] [--vj-pos X Y] \
+      [--vj-power W] [--hst-threshold 3.9] [--gamma ...] [--target-sync ...] [--replay-ratio ...] ...
 
-CleanRL-style single file: one dataclass of arguments (every field is a flag), a seeding
-block, the loop, logging, and the artefacts. Evaluation on the test seeds is separate
+CleanRL-style single file: one dataclass of arguments (every field is a flag with its help
+text), named recipes (RECIPES: the defaults that made the committed policies; `--help` lists
+them, explicit flags override them, provenance.json records the recipe), a seeding block, the
+set-up, the loop, logging, and the artefacts. Deadline, VJ power and HST threshold default to
+the scenario's (read with the world's loader, uavjam_rl.scenario). Evaluation on the test seeds is separate
 (uavjam_rl.evaluate); during training a greedy validation on its own seed gives the curves
 and picks the best checkpoint.
 
@@ -50,70 +53,137 @@ from uavjam_rl.d3qn import ALGOS, LOSSES, Agent, AgentConfig, NStepCollector, Re
 from uavjam_rl.env import UavJamVectorEnv
 from uavjam_rl.evaluate import run_episodes
 from uavjam_rl.metrics import data_ratio, summarize
+from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, Layout, WorldConfig
+
+
+def _opt(default: Any, help: str) -> Any:
+    """A field of Args with its --help text."""
+    return dataclasses.field(default=default, metadata={"help": help})
+
+
+SCENARIO_VALUE = float("nan")  # a field left to the scenario file (resolved by parse_args)
 
 
 @dataclasses.dataclass
 class Args:
     # run
-    out: str = "training/runs/default"
-    seed: int = 1
-    total_steps: int = 2_000_000       # env steps (transitions), over all envs
-    max_wall_s: float = 0.0            # stop early after this wall time (0: no limit)
-    threads: int = 1                   # torch threads (1 measured faster than 2 on 2 cores)
+    out: str = _opt("training/runs/default", "output directory (progress.csv, policy.pt, provenance.json, ...)")
+    seed: int = _opt(1, "run seed: torch, numpy, replay sampling; training world seed 1_000_000 + seed, "
+                        "validation 2_000_000 + seed")
+    recipe: str = _opt("", "named recipe: a set of defaults for a committed policy family (see below); "
+                           "explicit flags still override it")
+    total_steps: int = _opt(2_000_000, "env steps (transitions) to train, over all envs")
+    max_wall_s: float = _opt(0.0, "stop early after this wall time in s (0: no limit)")
+    threads: int = _opt(1, "torch threads (1 measured faster than 2 on 2 cores)")
     # world
-    scenario: str = str(DEFAULT_SCENARIO)
-    lib: str = ""                      # libujworld.so ("" : default)
-    defence: str = "none"              # none | vj | hst
-    deadline: float = 100.0
-    layout: str = "base"
-    vj_pos: tuple[float, float] = (0.0, 0.0)
-    vj_power: float = float("nan")     # W; nan: the scenario's virtual_jammer.power_w
-    vj_random: bool = False            # VJ position uniform in the area per episode
-    hst_threshold: float = float("nan")  # nan: the scenario's sinr_threshold_train_hst
-    n_envs: int = 64
+    scenario: str = _opt(str(DEFAULT_SCENARIO), "scenario JSON of the world")
+    lib: str = _opt("", "libujworld.so (empty: uavjam_rl.world's default)")
+    defence: str = _opt("none", "none | vj (virtual jammer in training) | hst (higher SINR threshold in training)")
+    deadline: float = _opt(SCENARIO_VALUE, "mission deadline in s (default: the scenario's time.deadline_s)")
+    layout: str = _opt("base", "feature layout of the observation: base | ijdef")
+    vj_pos: tuple[float, float] = _opt((0.0, 0.0), "vj: the virtual jammer's position X Y in m")
+    vj_power: float = _opt(SCENARIO_VALUE, "vj: the virtual jammer's power in W (default: the scenario's "
+                                           "jammers.virtual_jammer.power_w)")
+    vj_random: bool = _opt(False, "vj: the virtual jammer's position uniform in the area per episode")
+    hst_threshold: float = _opt(SCENARIO_VALUE, "hst: the training SINR threshold (default: the scenario's "
+                                                "channel.sinr_threshold_train_hst)")
+    n_envs: int = _opt(64, "episodes run side by side in the vector env")
     # agent (paper values where given)
-    algo: str = "d3qn"
-    hidden: tuple[int, ...] = (256, 256, 128)
-    lr: float = 3e-4
-    weight_decay: float = 1e-4
-    batch_size: int = 256
-    gamma: float = 0.99
-    reward_scale: float = 1.0          # rewards are multiplied by this before they are stored
-    late_penalty: float = 0.0          # EXPERIMENTAL, training only: subtracted from the last reward of
-                                       # an episode that did not arrive by the deadline (not in the world)
-    loss: str = "huber"
-    grad_clip: float = 10.0
-    target_sync: int = 1000            # gradient updates between hard target syncs
-    buffer_capacity: int = 1_000_000   # clipped to total_steps
-    n_step: int = 1                    # n-step returns (paper: 1)
+    algo: str = _opt("d3qn", "d3qn | ddqn | dqn")
+    hidden: tuple[int, ...] = _opt((256, 256, 128), "hidden layer widths")
+    lr: float = _opt(3e-4, "Adam learning rate")
+    weight_decay: float = _opt(1e-4, "Adam weight decay")
+    batch_size: int = _opt(256, "transitions per gradient update")
+    gamma: float = _opt(0.99, "discount factor")
+    reward_scale: float = _opt(1.0, "rewards are multiplied by this before they are stored")
+    late_penalty: float = _opt(0.0, "EXPERIMENTAL, training only: subtracted from the last reward of an episode "
+                                    "that did not arrive by the deadline (not in the world)")
+    loss: str = _opt("huber", "TD loss: " + " | ".join(LOSSES))
+    grad_clip: float = _opt(10.0, "gradient norm clip")
+    target_sync: int = _opt(1000, "gradient updates between hard target syncs")
+    buffer_capacity: int = _opt(1_000_000, "replay buffer size (clipped to total_steps)")
+    n_step: int = _opt(1, "n-step returns (paper: 1)")
     # schedule
-    eps_start: float = 0.5
-    eps_end: float = 0.1
-    eps_decay_steps: int = 0           # env steps of the linear decay (0: half of total_steps)
-    replay_ratio: float = 0.125        # gradient updates per env step
-    learning_starts: int = 10_000      # env steps before the first update
+    eps_start: float = _opt(0.5, "epsilon at the start")
+    eps_end: float = _opt(0.1, "epsilon after the decay")
+    eps_decay_steps: int = _opt(0, "env steps of the linear epsilon decay (0: half of total_steps)")
+    replay_ratio: float = _opt(0.125, "gradient updates per env step")
+    learning_starts: int = _opt(10_000, "env steps before the first update")
     # logging
-    log_every: int = 10_000            # env steps between progress.csv rows
-    eval_every: int = 100_000          # env steps between validations (0: only at the end)
-    eval_episodes: int = 256
-    checkpoint_every: int = 250_000    # env steps between checkpoint.pt writes (0: off)
-    progress: bool = True
+    log_every: int = _opt(10_000, "env steps between progress.csv rows")
+    eval_every: int = _opt(100_000, "env steps between validations (0: only at the end)")
+    eval_episodes: int = _opt(256, "greedy validation episodes")
+    checkpoint_every: int = _opt(250_000, "env steps between checkpoint.pt writes (0: off)")
+    progress: bool = _opt(True, "progress bar on stderr")
+
+
+@dataclasses.dataclass(frozen=True)
+class Recipe:
+    """Named defaults of Args for one family of runs (the committed policies, a paper figure)."""
+
+    what: str
+    values: dict[str, Any]
+
+
+# The schedule of the committed policies (training/policies/*/provenance.json "args" records it).
+_COMMITTED = {"total_steps": 3_000_000, "max_wall_s": 1800.0, "eps_decay_steps": 400_000, "eval_every": 100_000,
+              "reward_scale": 0.1, "n_step": 3, "target_sync": 2000, "replay_ratio": 0.0625}
+RECIPES: dict[str, Recipe] = {
+    "ground-d100": Recipe("the committed no-defence / VJ / HST policies (none_d100, vj_d100, hst_d100): 30 min "
+                          "on one core, the scenario's deadline", dict(_COMMITTED)),
+    "power-d100": Recipe("the committed Table V policies (none/hst x p18/p16): as ground-d100 in 20 min, with "
+                         "--scenario firmware_sim/world/scenario_node_power_<p>.json",
+                         {**_COMMITTED, "max_wall_s": 1200.0}),
+    "fig9": Recipe("one Fig. 9 run (DQN / DDQN / D3QN, pick with --algo): the HST setting, 500k env steps",
+                   {**_COMMITTED, "defence": "hst", "total_steps": 500_000, "max_wall_s": 0.0, "eval_every": 50_000}),
+}
+
+
+def recipe_epilog() -> str:
+    lines = ["recipes (--recipe NAME sets these defaults; explicit flags override them):"]
+    for name, r in RECIPES.items():
+        vals = " ".join(f"--{k.replace('_', '-')} {v:g}" if isinstance(v, float) else f"--{k.replace('_', '-')} {v}"
+                        for k, v in r.values.items())
+        lines.append(f"  {name}: {r.what}\n      {vals}")
+    return "\n".join(lines)
+
+
+def _parser(defaults: dict[str, Any]) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m uavjam_rl.train", description=__doc__.splitlines()[0],
+                                epilog=recipe_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter)
+    for f in dataclasses.fields(Args):
+        flag = "--" + f.name.replace("_", "-")
+        default = defaults[f.name]
+        from_scenario = isinstance(default, float) and math.isnan(default)  # its help says where from
+        help_ = f.metadata["help"] if from_scenario else f"{f.metadata['help']} (default: %(default)s)"
+        if isinstance(f.default, bool):
+            p.add_argument(flag, action=argparse.BooleanOptionalAction, default=default, help=f.metadata["help"])
+        elif isinstance(f.default, tuple):
+            typ = type(f.default[0]) if f.default else float
+            p.add_argument(flag, type=typ, nargs="+", default=list(default), help=help_)
+        elif f.name == "recipe":
+            p.add_argument(flag, choices=[""] + list(RECIPES), default=default, help=help_)
+        else:
+            p.add_argument(flag, type=type(f.default), default=default, help=help_)
+    return p
 
 
 def parse_args(argv: Sequence[str] | None = None) -> Args:
-    """Every Args field is a --flag (underscores as dashes); tuples take several values."""
-    p = argparse.ArgumentParser(prog="python -m uavjam_rl.train", description=__doc__.splitlines()[0])
-    for f in dataclasses.fields(Args):
-        flag = "--" + f.name.replace("_", "-")
-        default = f.default
-        if isinstance(default, bool):
-            p.add_argument(flag, action=argparse.BooleanOptionalAction, default=default)
-        elif isinstance(default, tuple):
-            typ = type(default[0]) if default else float
-            p.add_argument(flag, type=typ, nargs="+", default=list(default))
-        else:
-            p.add_argument(flag, type=type(default), default=default)
+    """Every Args field is a --flag (underscores as dashes); tuples take several values.
+
+    --recipe NAME replaces the defaults by the recipe's values first, so a flag given on the
+    command line wins over the recipe. Fields left to the scenario (deadline, vj power, hst
+    threshold) are read from it with the world's loader."""
+    base = {f.name: f.default for f in dataclasses.fields(Args)}
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--recipe", default="")
+    known, _ = pre.parse_known_args(argv)
+    p = _parser(base)
+    if known.recipe:
+        if known.recipe not in RECIPES:
+            p.error(f"--recipe must be one of {', '.join(RECIPES)}, got {known.recipe!r}")
+        p = _parser({**base, **RECIPES[known.recipe].values})
     ns = p.parse_args(argv)
     a = Args(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in vars(ns).items()})
     if a.defence not in ("none", "vj", "hst"):
@@ -124,19 +194,20 @@ def parse_args(argv: Sequence[str] | None = None) -> Args:
         p.error(f"--loss must be one of {LOSSES}")
     if len(a.vj_pos) != 2:
         p.error("--vj-pos takes X Y")
+    if math.isnan(a.deadline):
+        a = dataclasses.replace(a, deadline=load_scenario(a.scenario, a.lib or None).time.deadline_s)
     return a
 
 
 def world_config(a: Args) -> WorldConfig:
     """The training world: no jammer; VJ adds a virtual continuous jammer; HST raises the threshold."""
-    scn = json.loads(Path(a.scenario).read_text())
+    scn = load_scenario(a.scenario, a.lib or None)
     over: dict[str, Any] = {"deadline_s": a.deadline, "layout": Layout(a.layout)}
     if a.defence == "vj":
-        vj = scn["jammers"]["virtual_jammer"]
         over.update(vj_enabled=True, vj_random_pos=a.vj_random, vj_pos=tuple(a.vj_pos),
-                    vj_power_w=float(vj["power_w"]) if math.isnan(a.vj_power) else a.vj_power)
+                    vj_power_w=scn.jammers.virtual_jammer.power_w if math.isnan(a.vj_power) else a.vj_power)
     elif a.defence == "hst":
-        thr = scn["channel"]["sinr_threshold_train_hst"] if math.isnan(a.hst_threshold) else a.hst_threshold
+        thr = scn.channel.sinr_threshold_train_hst if math.isnan(a.hst_threshold) else a.hst_threshold
         over["sinr_threshold"] = float(thr)
     return WorldConfig.from_scenario(a.scenario, a.lib or None, **over)
 
@@ -206,22 +277,35 @@ def plot_curves(out: Path, progress: list[dict[str, Any]], valid: list[dict[str,
     plt.close(fig)
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    a = parse_args(argv)
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    t_start = time.time()
+# ---------------------------------------------------------------- seeding, world, agent, buffer
+@dataclasses.dataclass
+class Setup:
+    """What a run trains with: its world, agent, replay buffer, exploration RNG and world seeds."""
 
-    # ---- seeding
+    wcfg: WorldConfig
+    env: UavJamVectorEnv
+    acfg: AgentConfig
+    agent: Agent
+    rb: ReplayBuffer
+    nstep: NStepCollector
+    rng: np.random.Generator
+    train_seed: int
+    valid_seed: int
+    obs_size: int
+    n_actions: int
+
+
+def seed_everything(a: Args) -> np.random.Generator:
+    """Python, numpy and torch seeds, torch threads; the exploration RNG."""
     random.seed(a.seed)
     np.random.seed(a.seed)
     torch.manual_seed(a.seed)
     torch.set_num_threads(a.threads)
-    rng = np.random.default_rng(a.seed)
-    train_seed = prov.TRAIN_SEED_BASE + a.seed
-    valid_seed = prov.VALID_SEED_BASE + a.seed
+    return np.random.default_rng(a.seed)
 
-    # ---- world, agent, buffer
+
+def build(a: Args, rng: np.random.Generator) -> Setup:
+    """The training world (UavJamVectorEnv), the agent, the replay buffer and the n-step collector."""
     wcfg = world_config(a)
     env = UavJamVectorEnv(a.n_envs, wcfg, a.scenario, a.lib or None)
     obs_size, n_actions = env.single_observation_space.shape[0], int(env.single_action_space.n)
@@ -229,94 +313,159 @@ def main(argv: Sequence[str] | None = None) -> int:
     agent = Agent(obs_size, n_actions, acfg)
     rb = ReplayBuffer(acfg.buffer_capacity, obs_size, seed=a.seed)
     nstep = NStepCollector(a.n_step, env.num_envs, obs_size, a.gamma)
-    print(f"train: {a.algo} defence {a.defence}, {obs_size} features ({a.layout}), {n_actions} actions, "
-          f"{a.n_envs} envs, world seed {train_seed}, {a.total_steps} env steps, replay ratio "
-          f"{a.replay_ratio}, gamma {a.gamma}, target sync {a.target_sync}, threads {a.threads}",
+    su = Setup(wcfg, env, acfg, agent, rb, nstep, rng, prov.TRAIN_SEED_BASE + a.seed, prov.VALID_SEED_BASE + a.seed,
+               obs_size, n_actions)
+    print(f"train: {a.algo} defence {a.defence}{f' (recipe {a.recipe})' if a.recipe else ''}, {obs_size} features "
+          f"({a.layout}), {n_actions} actions, {a.n_envs} envs, world seed {su.train_seed}, {a.total_steps} env "
+          f"steps, replay ratio {a.replay_ratio}, gamma {a.gamma}, target sync {a.target_sync}, threads {a.threads}",
           file=sys.stderr)
+    return su
 
-    static_prov = {
-        "scenario": prov.scenario_record(a.scenario),
-        "feature_layout": prov.layout_record(a.layout, a.lib or None),
-        "git": prov.git_record(),
-        "software": prov.software_record(),
-    }
 
-    # ---- logging
-    prog_f = open(out / "progress.csv", "w", newline="")
-    prog_fields = ["env_steps", "updates", "episodes", "mean_return", "sr", "dr", "tr", "cr", "nr",
+# ---------------------------------------------------------------- logging
+PROGRESS_FIELDS = ["env_steps", "updates", "episodes", "mean_return", "sr", "dr", "tr", "cr", "nr",
                    "loss", "q_mean", "epsilon", "wall_s", "env_steps_per_s", "updates_per_s"]
-    prog_w = csv.DictWriter(prog_f, fieldnames=prog_fields)
-    prog_w.writeheader()
-    val_f = open(out / "validation.csv", "w", newline="")
-    val_fields = ["env_steps", "updates", "wall_s", "episodes", "sr", "dr", "tr", "cr", "nr", "return", "score"]
-    val_w = csv.DictWriter(val_f, fieldnames=val_fields)
-    val_w.writeheader()
-    progress_rows: list[dict[str, Any]] = []
-    valid_rows: list[dict[str, Any]] = []
+VALIDATION_FIELDS = ["env_steps", "updates", "wall_s", "episodes", "sr", "dr", "tr", "cr", "nr", "return", "score"]
+
+
+class Logs:
+    """progress.csv and validation.csv (flushed per row), the rows kept for the curves, the best validation."""
+
+    def __init__(self, out: Path, t_start: float) -> None:
+        self.out, self.t_start = out, t_start
+        self._prog_f = open(out / "progress.csv", "w", newline="")
+        self._prog_w = csv.DictWriter(self._prog_f, fieldnames=PROGRESS_FIELDS)
+        self._prog_w.writeheader()
+        self._val_f = open(out / "validation.csv", "w", newline="")
+        self._val_w = csv.DictWriter(self._val_f, fieldnames=VALIDATION_FIELDS)
+        self._val_w.writeheader()
+        self.progress_rows: list[dict[str, Any]] = []
+        self.valid_rows: list[dict[str, Any]] = []
+        self.best: dict[str, Any] = {"score": -math.inf, "env_steps": None, "updates": None}
+
+    def progress(self, row: dict[str, Any]) -> None:
+        self._prog_w.writerow(row)
+        self._prog_f.flush()
+        self.progress_rows.append(row)
+
+    def validation(self, row: dict[str, Any]) -> None:
+        self._val_w.writerow(row)
+        self._val_f.flush()
+        self.valid_rows.append(row)
+
+    def close(self) -> None:
+        self._prog_f.close()
+        self._val_f.close()
+
+
+def validate(a: Args, su: Setup, logs: Logs, step: int) -> dict[str, Any]:
+    """Greedy episodes of the validation seed; a better SR x DR score saves policy_best.pt."""
+    rows = run_episodes(su.agent.q, a.eval_episodes, su.valid_seed, su.wcfg, a.eval_episodes,
+                        a.scenario, a.lib or None)
+    m = summarize(rows)
+    ok = (rows["on_time"] != 0) & (rows["n_collisions"] == 0)
+    score = float((ok * data_ratio(rows["collected"], rows["total"])).mean())  # SR x DR, jointly
+    r = {"env_steps": step, "updates": su.agent.updates, "wall_s": round(time.time() - logs.t_start, 2),
+         "episodes": a.eval_episodes, "sr": m.sr.value, "dr": m.dr.value, "tr": m.tr.value,
+         "cr": m.cr.value, "nr": m.nr.value, "return": m.reward.value, "score": score}
+    logs.validation(r)
+    if score > logs.best["score"]:
+        logs.best.update(score=score, env_steps=step, updates=su.agent.updates)
+        torch.save(su.agent.q.state_dict(), logs.out / "policy_best.pt")
+    return r
+
+
+def checkpoint(a: Args, su: Setup, out: Path, step: int, episodes: int) -> None:
+    torch.save({**su.agent.state(), "env_steps": step, "episodes": episodes, "args": dataclasses.asdict(a),
+                "rng": su.rng.bit_generator.state, "rb_rng": su.rb.rng.bit_generator.state},
+               out / "checkpoint.pt")
+
+
+def _valid_text(r: dict[str, Any]) -> str:
+    return (f"SR {100 * r['sr']:.1f}% DR {100 * r['dr']:.1f}% TR {100 * r['tr']:.1f}% "
+            f"CR {100 * r['cr']:.1f}% NR {100 * r['nr']:.1f}% ret {r['return']:.1f}")
+
+
+# ---------------------------------------------------------------- loop
+def _finished_episodes(info: dict[str, Any], recent: deque[dict[str, float]]) -> int:
+    """Outcomes of the episodes that ended in this step, into `recent`; their count."""
+    if "final_info" not in info:
+        return 0
+    fi, mask = info["final_info"], info["_final_info"]
+    n = 0
+    for i in np.flatnonzero(mask):
+        recent.append({"return": float(fi["return"][i]), "success": bool(fi["success"][i]),
+                       "on_time": bool(fi["on_time"][i]), "collided": bool(fi["collided"][i]),
+                       "nfz": bool(fi["nfz"][i]),
+                       "ratio": float(fi["collected"][i] / fi["total"][i]) if fi["total"][i] > 0 else 1.0})
+        n += 1
+    return n
+
+
+def _progress_row(step: int, updates: int, episodes: int, recent: deque[dict[str, float]], losses: list[float],
+                  qs: list[float], eps: float, now: float, t_start: float, last: tuple[float, int, int]
+                  ) -> dict[str, Any]:
+    """One progress.csv row: scalars over the last 100 training episodes and the updates since the last row."""
+    last_t, last_step, last_upd = last
+    succ = [e for e in recent if e["success"]]
+    row = {
+        "env_steps": step, "updates": updates, "episodes": episodes,
+        "mean_return": np.mean([e["return"] for e in recent]) if recent else "",
+        "sr": np.mean([e["success"] for e in recent]) if recent else "",
+        "dr": np.mean([e["ratio"] for e in succ]) if succ else "",
+        "tr": np.mean([e["on_time"] for e in recent]) if recent else "",
+        "cr": np.mean([e["collided"] for e in recent]) if recent else "",
+        "nr": np.mean([e["nfz"] for e in recent]) if recent else "",
+        "loss": np.mean(losses) if losses else "", "q_mean": np.mean(qs) if qs else "",
+        "epsilon": eps, "wall_s": round(now - t_start, 2),
+        "env_steps_per_s": round((step - last_step) / max(now - last_t, 1e-9), 1),
+        "updates_per_s": round((updates - last_upd) / max(now - last_t, 1e-9), 1),
+    }
+    return {k: (round(float(v), 5) if isinstance(v, (float, np.floating)) else v) for k, v in row.items()}
+
+
+def _bar_text(row: dict[str, Any], eps: float, updates: int) -> str:
+    fmt = lambda v, pc=True: "-" if v == "" else (f"{100 * v:.0f}%" if pc else f"{v:.3g}")  # noqa: E731
+    return (f"ret {fmt(row['mean_return'], False)} SR {fmt(row['sr'])} DR {fmt(row['dr'])} "
+            f"CR {fmt(row['cr'])} loss {fmt(row['loss'], False)} eps {eps:.2f} upd {updates}")
+
+
+def train_loop(a: Args, su: Setup, logs: Logs, out: Path) -> tuple[int, int, str]:
+    """Act, step, store, update, log, validate and checkpoint until total_steps (or max_wall_s).
+
+    Returns (env steps, training episodes ended, stop reason)."""
+    env, agent, t_start = su.env, su.agent, logs.t_start
     recent: deque[dict[str, float]] = deque(maxlen=100)
     losses: list[float] = []
     qs: list[float] = []
-    best = {"score": -math.inf, "env_steps": None, "updates": None}
-
-    def validate(step: int) -> dict[str, Any]:
-        rows = run_episodes(agent.q, a.eval_episodes, valid_seed, wcfg, a.eval_episodes,
-                            a.scenario, a.lib or None)
-        m = summarize(rows)
-        ok = (rows["on_time"] != 0) & (rows["n_collisions"] == 0)
-        score = float((ok * data_ratio(rows["collected"], rows["total"])).mean())  # SR x DR, jointly
-        r = {"env_steps": step, "updates": agent.updates, "wall_s": round(time.time() - t_start, 2),
-             "episodes": a.eval_episodes, "sr": m.sr.value, "dr": m.dr.value, "tr": m.tr.value,
-             "cr": m.cr.value, "nr": m.nr.value, "return": m.reward.value, "score": score}
-        val_w.writerow(r)
-        val_f.flush()
-        valid_rows.append(r)
-        if score > best["score"]:
-            best.update(score=score, env_steps=step, updates=agent.updates)
-            torch.save(agent.q.state_dict(), out / "policy_best.pt")
-        return r
-
-    def checkpoint(step: int, episodes: int) -> None:
-        torch.save({**agent.state(), "env_steps": step, "episodes": episodes, "args": dataclasses.asdict(a),
-                    "rng": rng.bit_generator.state, "rb_rng": rb.rng.bit_generator.state},
-                   out / "checkpoint.pt")
-
-    # ---- loop
-    obs, _ = env.reset(seed=train_seed)
+    obs, _ = env.reset(seed=su.train_seed)
     step, episodes, update_credit = 0, 0, 0.0
     next_log, next_eval, next_ckpt = a.log_every, (a.eval_every or math.inf), (a.checkpoint_every or math.inf)
-    last_log_t, last_log_step, last_log_upd = time.time(), 0, 0
+    last = (time.time(), 0, 0)
     stop_reason = "total_steps"
     bar = tqdm(total=a.total_steps, unit="step", unit_scale=True, disable=not a.progress,
                file=sys.stderr, mininterval=2.0, smoothing=0.05)
     while step < a.total_steps:
         eps = epsilon_at(step, a)
-        actions = agent.act(obs, eps, rng)
+        actions = agent.act(obs, eps, su.rng)
         next_obs, rewards, term, trunc, info = env.step(actions)
         done = term | trunc
         real_next = info["final_obs"] if "final_obs" in info else next_obs
         if a.late_penalty and "final_info" in info:
             late = info["_final_info"] & ~info["final_info"]["on_time"]
             rewards = rewards - a.late_penalty * late
-        tr = nstep.push(obs, actions, rewards * a.reward_scale, real_next, done)
+        tr = su.nstep.push(obs, actions, rewards * a.reward_scale, real_next, done)
         if tr[0].shape[0]:
-            rb.add(*tr)
+            su.rb.add(*tr)
         obs = next_obs
         step += env.num_envs
         bar.update(env.num_envs)
-
-        if "final_info" in info:
-            fi, mask = info["final_info"], info["_final_info"]
-            for i in np.flatnonzero(mask):
-                recent.append({"return": float(fi["return"][i]), "success": bool(fi["success"][i]),
-                               "on_time": bool(fi["on_time"][i]), "collided": bool(fi["collided"][i]),
-                               "nfz": bool(fi["nfz"][i]),
-                               "ratio": float(fi["collected"][i] / fi["total"][i]) if fi["total"][i] > 0 else 1.0})
-                episodes += 1
+        episodes += _finished_episodes(info, recent)
 
         if step >= a.learning_starts:
             update_credit += a.replay_ratio * env.num_envs
             while update_credit >= 1.0:
-                loss, qm = agent.update(rb.sample(acfg.batch_size))
+                loss, qm = agent.update(su.rb.sample(su.acfg.batch_size))
                 losses.append(loss)
                 qs.append(qm)
                 update_credit -= 1.0
@@ -324,80 +473,84 @@ def main(argv: Sequence[str] | None = None) -> int:
         if step >= next_log or step >= a.total_steps:
             next_log += a.log_every
             now = time.time()
-            succ = [e for e in recent if e["success"]]
-            row = {
-                "env_steps": step, "updates": agent.updates, "episodes": episodes,
-                "mean_return": np.mean([e["return"] for e in recent]) if recent else "",
-                "sr": np.mean([e["success"] for e in recent]) if recent else "",
-                "dr": np.mean([e["ratio"] for e in succ]) if succ else "",
-                "tr": np.mean([e["on_time"] for e in recent]) if recent else "",
-                "cr": np.mean([e["collided"] for e in recent]) if recent else "",
-                "nr": np.mean([e["nfz"] for e in recent]) if recent else "",
-                "loss": np.mean(losses) if losses else "", "q_mean": np.mean(qs) if qs else "",
-                "epsilon": eps, "wall_s": round(now - t_start, 2),
-                "env_steps_per_s": round((step - last_log_step) / max(now - last_log_t, 1e-9), 1),
-                "updates_per_s": round((agent.updates - last_log_upd) / max(now - last_log_t, 1e-9), 1),
-            }
-            row = {k: (round(float(v), 5) if isinstance(v, (float, np.floating)) else v) for k, v in row.items()}
-            prog_w.writerow(row)
-            prog_f.flush()
-            progress_rows.append(row)
+            row = _progress_row(step, agent.updates, episodes, recent, losses, qs, eps, now, t_start, last)
+            logs.progress(row)
             losses.clear()
             qs.clear()
-            last_log_t, last_log_step, last_log_upd = now, step, agent.updates
-            fmt = lambda v, pc=True: "-" if v == "" else (f"{100 * v:.0f}%" if pc else f"{v:.3g}")  # noqa: E731
-            bar.set_postfix_str(f"ret {fmt(row['mean_return'], False)} SR {fmt(row['sr'])} DR {fmt(row['dr'])} "
-                                f"CR {fmt(row['cr'])} loss {fmt(row['loss'], False)} eps {eps:.2f} "
-                                f"upd {agent.updates}", refresh=False)
+            last = (now, step, agent.updates)
+            bar.set_postfix_str(_bar_text(row, eps, agent.updates), refresh=False)
         if step >= next_eval:
             next_eval += a.eval_every
-            r = validate(step)
-            tqdm.write(f"[valid {step}] SR {100 * r['sr']:.1f}% DR {100 * r['dr']:.1f}% TR {100 * r['tr']:.1f}% "
-                       f"CR {100 * r['cr']:.1f}% NR {100 * r['nr']:.1f}% ret {r['return']:.1f}", file=sys.stderr)
+            tqdm.write(f"[valid {step}] {_valid_text(validate(a, su, logs, step))}", file=sys.stderr)
         if step >= next_ckpt:
             next_ckpt += a.checkpoint_every
-            checkpoint(step, episodes)
+            checkpoint(a, su, out, step, episodes)
         if a.max_wall_s > 0 and time.time() - t_start >= a.max_wall_s:
             stop_reason = "max_wall_s"
             break
     bar.close()
+    return step, episodes, stop_reason
 
-    # ---- final validation and artefacts
-    r = validate(step)
-    print(f"[valid final {step}] SR {100 * r['sr']:.1f}% DR {100 * r['dr']:.1f}% TR {100 * r['tr']:.1f}% "
-          f"CR {100 * r['cr']:.1f}% NR {100 * r['nr']:.1f}% ret {r['return']:.1f}", file=sys.stderr)
-    checkpoint(step, episodes)
-    torch.save(agent.q.state_dict(), out / "policy.pt")
-    prog_f.close()
-    val_f.close()
-    wall = time.time() - t_start
-    record = {
+
+# ---------------------------------------------------------------- final validation and artefacts
+def provenance_record(a: Args, su: Setup, logs: Logs, argv: Sequence[str] | None, static_prov: dict[str, Any],
+                      step: int, episodes: int, stop_reason: str, wall: float, final: dict[str, Any]
+                      ) -> dict[str, Any]:
+    out = logs.out
+    return {
         "command": prov.command("uavjam_rl.train", (sys.argv[1:] if argv is None else argv)),
         "args": _jsonable(dataclasses.asdict(a)),
-        "agent_config": _jsonable(dataclasses.asdict(acfg)),
-        "world_config": _jsonable(vars(wcfg)),
+        "recipe": ({"name": a.recipe, "what": RECIPES[a.recipe].what, "values": RECIPES[a.recipe].values}
+                   if a.recipe else None),
+        "agent_config": _jsonable(dataclasses.asdict(su.acfg)),
+        "world_config": _jsonable(vars(su.wcfg)),
         "seed": a.seed,
-        "seeds": {"train_world_seed": train_seed, "valid_world_seed": valid_seed,
+        "seeds": {"train_world_seed": su.train_seed, "valid_world_seed": su.valid_seed,
                   "convention": "training >= 1_000_000 + seed, validation 2_000_000 + seed, "
                                 "evaluation < 1_000_000 (default 1000)"},
         **static_prov,
         "git_at_end": prov.git_record(),
-        "obs_size": obs_size, "n_actions": n_actions,
-        "network": agent.q.arch(),
-        "env_steps": step, "updates": agent.updates, "episodes": episodes,
+        "obs_size": su.obs_size, "n_actions": su.n_actions,
+        "network": su.agent.q.arch(),
+        "env_steps": step, "updates": su.agent.updates, "episodes": episodes,
         "wall_s": round(wall, 1), "stop_reason": stop_reason,
         "policy": {"file": "policy.pt", "sha256": prov.sha256_file(out / "policy.pt"),
                    "what": "online net at the end of training"},
         "policy_best": {"file": "policy_best.pt", "sha256": prov.sha256_file(out / "policy_best.pt"),
                         "what": f"best validation score (mean of success x data ratio over "
-                                f"{a.eval_episodes} episodes of seed {valid_seed})", **best},
-        "final_validation": r,
+                                f"{a.eval_episodes} episodes of seed {su.valid_seed})", **logs.best},
+        "final_validation": final,
     }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    a = parse_args(argv)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t_start = time.time()
+    rng = seed_everything(a)
+    su = build(a, rng)
+    static_prov = {
+        "scenario": prov.scenario_record(a.scenario),
+        "feature_layout": prov.layout_record(a.layout, a.lib or None),
+        "git": prov.git_record(),
+        "software": prov.software_record(),
+    }
+    logs = Logs(out, t_start)
+    step, episodes, stop_reason = train_loop(a, su, logs, out)
+
+    final = validate(a, su, logs, step)
+    print(f"[valid final {step}] {_valid_text(final)}", file=sys.stderr)
+    checkpoint(a, su, out, step, episodes)
+    torch.save(su.agent.q.state_dict(), out / "policy.pt")
+    logs.close()
+    wall = time.time() - t_start
+    record = provenance_record(a, su, logs, argv, static_prov, step, episodes, stop_reason, wall, final)
     (out / "provenance.json").write_text(json.dumps(prov.portable(_jsonable(record)), indent=2))
-    plot_curves(out, progress_rows, valid_rows)
-    env.close()
-    print(f"done: {step} env steps, {agent.updates} updates, {episodes} episodes, {wall:.0f} s "
-          f"({step / wall:.0f} env steps/s, {agent.updates / wall:.1f} updates/s); wrote {out}", file=sys.stderr)
+    plot_curves(out, logs.progress_rows, logs.valid_rows)
+    su.env.close()
+    print(f"done: {step} env steps, {su.agent.updates} updates, {episodes} episodes, {wall:.0f} s "
+          f"({step / wall:.0f} env steps/s, {su.agent.updates / wall:.1f} updates/s); wrote {out}", file=sys.stderr)
     return 0
 
 
