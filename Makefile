@@ -203,29 +203,28 @@ policy-record: deps all world-release ## Per-episode records of each committed p
 	done
 	$(PY) -m uavjam_rl.rollout --episodes 5000 --seed 1000 --no-progress --record tests/data/pilot_seed1000_5000.json
 
+# Training recipes of the trainer (python -m uavjam_rl.train --help lists their values): ground-d100 made
+# none/vj/hst_d100, power-d100 the Table V policies, fig9 the Fig. 9 logs. TRAIN_WALL_S=s overrides the
+# recipe's wall-time limit, FIG9_STEPS=n the Fig. 9 env-step budget.
 SEED ?= 1
-TRAIN_COMMON = --deadline 100 --seed $(SEED) --total-steps 3000000 --max-wall-s $(TRAIN_WALL_S) \
-  --eps-decay-steps 400000 --eval-every 100000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625
-TRAIN_WALL_S ?= 1800
-train-none: deps world-release ## Train the no-defence D3QN policy (30 min, one core) into training/runs/none_d100_s$(SEED)
-	$(PY) -m uavjam_rl.train --defence none $(TRAIN_COMMON) --out training/runs/none_d100_s$(SEED)
+TRAIN_OPTS = --seed $(SEED) $(if $(TRAIN_WALL_S),--max-wall-s $(TRAIN_WALL_S))
+train-none: deps world-release ## Train the no-defence D3QN policy (recipe ground-d100: 30 min, one core) into training/runs/none_d100_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence none $(TRAIN_OPTS) --out training/runs/none_d100_s$(SEED)
 
-train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W jammer at (0,0) in training; 30 min) into training/runs/vj_d100_s$(SEED)
-	$(PY) -m uavjam_rl.train --defence vj $(TRAIN_COMMON) --out training/runs/vj_d100_s$(SEED)
+train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W jammer at (0,0) in training; recipe ground-d100) into training/runs/vj_d100_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence vj $(TRAIN_OPTS) --out training/runs/vj_d100_s$(SEED)
 
-train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; 30 min) into training/runs/hst_d100_s$(SEED)
-	$(PY) -m uavjam_rl.train --defence hst $(TRAIN_COMMON) --out training/runs/hst_d100_s$(SEED)
+train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; recipe ground-d100) into training/runs/hst_d100_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence hst $(TRAIN_OPTS) --out training/runs/hst_d100_s$(SEED)
 
 # Paper Table V: node power 10^-1.8 / 10^-1.6 W, no defence and HST, 20 min each.
-train-power: deps world-release ## Table V policies: no defence and HST for node power 10^-1.8 and 10^-1.6 W (P=p18|p16, DEF=none|hst; 20 min)
-	$(PY) -m uavjam_rl.train --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P).json \
-	  $(subst --max-wall-s $(TRAIN_WALL_S),--max-wall-s 1200,$(TRAIN_COMMON)) --out training/runs/$(DEF)_$(P)_d100_s$(SEED)
+train-power: deps world-release ## Table V policies: no defence and HST for node power 10^-1.8 and 10^-1.6 W (P=p18|p16, DEF=none|hst; recipe power-d100, 20 min)
+	$(PY) -m uavjam_rl.train --recipe power-d100 --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P).json \
+	  $(TRAIN_OPTS) --out training/runs/$(DEF)_$(P)_d100_s$(SEED)
 
 # Paper Fig. 9 counterpart: DQN / DDQN / D3QN in the HST setting, the same 500k env-step budget.
-FIG9_STEPS ?= 500000
-train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3, HST setting, $(FIG9_STEPS) env steps
-	$(PY) -m uavjam_rl.train --defence hst --algo $(ALGO) --deadline 100 --seed $(SEED) --total-steps $(FIG9_STEPS) \
-	  --eps-decay-steps 400000 --eval-every 50000 --reward-scale 0.1 --n-step 3 --target-sync 2000 --replay-ratio 0.0625 \
+train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3 (recipe fig9: HST setting, 500k env steps)
+	$(PY) -m uavjam_rl.train --recipe fig9 --algo $(ALGO) $(TRAIN_OPTS) $(if $(FIG9_STEPS),--total-steps $(FIG9_STEPS)) \
 	  --out training/runs/fig9_$(ALGO)_s$(SEED)
 
 # Quantisation-aware distillation (training/uavjam_rl/qat.py): training/policies/<name>/teacher.pt (the trained float
