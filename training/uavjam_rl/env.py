@@ -80,7 +80,8 @@ from gymnasium.envs.registration import EnvSpec
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from uavjam_rl.registration import ENV_ID, horizon_steps, register_envs
+from uavjam_rl.registration import ENV_ID, register_envs, steps_to_horizon
+from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, World, WorldConfig
 
 OBS_BOUND = 4.0  # every feature is clipped to [-4, 4] (uavjam/features.h)
@@ -133,6 +134,12 @@ def _check_max_episode_steps(max_episode_steps: int | None, horizon: int) -> Non
             f"(1.5 x the deadline): pass max_episode_steps={horizon}, or change the deadline in the config")
 
 
+def _horizon(scenario: str | Path, config: WorldConfig, lib: str | Path | None) -> int:
+    """Steps to the horizon of this world (the scenario's time block as the world loaded it)."""
+    t = load_scenario(scenario, lib).time
+    return steps_to_horizon(t.horizon_factor, config.deadline_s, t.dt_s)
+
+
 def _check_seed(seed: int) -> int:
     seed = int(seed)
     if not 0 <= seed < 2**64:
@@ -150,7 +157,7 @@ class UavJamVectorEnv(VectorEnv):
                  max_episode_steps: int | None = None) -> None:
         self.world = World(num_envs, config, scenario, lib)
         self.num_envs = self.world.n_envs
-        self.horizon_steps = horizon_steps(scenario, self.world.config.deadline_s)
+        self.horizon_steps = _horizon(scenario, self.world.config, lib)
         _check_max_episode_steps(max_episode_steps, self.horizon_steps)  # gymnasium.make_vec passes the spec's
         self.single_observation_space = _observation_space(self.world.obs_size)
         self.single_action_space = spaces.Discrete(self.world.n_actions)
@@ -218,10 +225,11 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.render_mode = render_mode
+        self._lib = lib
         self.world = World(1, config, scenario, lib)
         self.observation_space = _observation_space(self.world.obs_size)
         self.action_space = spaces.Discrete(self.world.n_actions)
-        self.horizon_steps = horizon_steps(scenario, self.world.config.deadline_s)
+        self.horizon_steps = _horizon(scenario, self.world.config, lib)
         self._seed: int | None = None
         self._episode = -1
         self._trace: Any = None  # uavjam_rl.render.EpisodeTrace while rendering
@@ -270,7 +278,7 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
         from uavjam_rl.render import EpisodeTrace, Geometry
 
         if self._geometry is None:
-            self._geometry = Geometry.from_scenario(self.world.scenario)
+            self._geometry = Geometry.from_scenario(self.world.scenario, self._lib)
         layout = self.world.nodes(0)
         self._trace = EpisodeTrace(layout.xy, layout.remaining.copy(), layout.goal)
         self._record(0.0, 0.0)

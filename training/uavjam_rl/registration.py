@@ -38,16 +38,19 @@ VECTOR_ENTRY_POINT = "uavjam_rl.env:UavJamVectorEnv"
 DEFAULT_SCENARIO = Path(__file__).resolve().parents[2] / "firmware_sim" / "world" / "scenario_default.json"
 
 
-def horizon_steps(scenario: str | Path = DEFAULT_SCENARIO, deadline_s: float | None = None) -> int:
-    """Steps after which the world truncates an episode: ceil(horizon_factor x deadline / dt).
+def steps_to_horizon(horizon_factor: float, deadline_s: float, dt_s: float) -> int:
+    """Steps after which the world truncates an episode: the first k with k dt >= factor x deadline.
 
-    Read from the scenario's "time" block (dt_s, deadline_s, horizon_factor); `deadline_s`
-    replaces the scenario's deadline (WorldConfig.deadline_s)."""
-    doc = json.loads(Path(scenario).read_text())
-    t = doc["time"]
-    deadline = float(t["deadline_s"] if deadline_s is None else deadline_s)
-    # the world truncates once t >= horizon - 1e-4 s (firmware_sim/world/world.cpp)
-    return int(math.ceil((float(t["horizon_factor"]) * deadline - 1e-4) / float(t["dt_s"])))
+    (firmware_sim/world/world.cpp truncates once t >= horizon - 1e-4 s.)"""
+    return int(math.ceil((float(horizon_factor) * float(deadline_s) - 1e-4) / float(dt_s)))
+
+
+def horizon_steps(scenario: str | Path = DEFAULT_SCENARIO, deadline_s: float | None = None) -> int:
+    """steps_to_horizon from a scenario file's "time" block (read as JSON: no C library needed).
+
+    `deadline_s` replaces the scenario's deadline (WorldConfig.deadline_s)."""
+    t = json.loads(Path(scenario).read_text())["time"]
+    return steps_to_horizon(t["horizon_factor"], t["deadline_s"] if deadline_s is None else deadline_s, t["dt_s"])
 
 
 def register_envs() -> None:

@@ -3,12 +3,11 @@
 The same picture as the episode figures of the reports (area, no-fly zones, start and goal
 areas, nodes with the data collected so far, the typical UAV's path, the other UAVs and the
 jammer), drawn with matplotlib's Agg canvas into an RGB array (no window, no pyplot state).
-Geometry comes from the scenario file; positions from uj_world_positions after every step.
+Geometry comes from the scenario (uavjam_rl.scenario); positions from uj_world_positions after every step.
 """
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 from typing import Any
 
@@ -30,15 +29,18 @@ class Geometry:
     goal_area: Box
 
     @classmethod
-    def from_scenario(cls, path: str | Path) -> Geometry:
-        doc = json.loads(Path(path).read_text())
+    def from_scenario(cls, path: str | Path, lib: str | Path | None = None) -> Geometry:
+        """From the typed scenario view (uavjam_rl.scenario: the file as the world validated it)."""
+        from uavjam_rl.scenario import load_scenario
 
-        def box(d: dict[str, Any]) -> Box:
-            return (float(d["min"][0]), float(d["min"][1])), (float(d["max"][0]), float(d["max"][1]))
+        scn = load_scenario(path, lib)
 
-        u = doc["typical_uav"]
-        return cls(box(doc["area_m"]), tuple(box(z) for z in doc["no_fly_zones_m"]),
-                   box(u["start_area_m"]), box(u["goal_area_m"]))
+        def box(r: Any) -> Box:
+            return (float(r.lo[0]), float(r.lo[1])), (float(r.hi[0]), float(r.hi[1]))
+
+        u = scn.typical_uav
+        return cls(box(scn.area_m), tuple(box(z) for z in scn.no_fly_zones_m),
+                   box(u.start_area_m), box(u.goal_area_m))
 
 
 @dataclasses.dataclass
