@@ -1,0 +1,93 @@
+# libuavjam for flight hardware: Cortex-M4F (hard float), built with Debian's
+# arm-none-eabi-gcc and newlib, tested in QEMU's mps2-an386 board (tests/m4/).
+#   make m4          libuavjam.a for the M4, its symbol check, the test images, and the
+#                    bit-identity image run in QEMU
+#   make m4-bitcheck the golden vectors of every committed policy, random models and a
+#                    closed-loop mission: the hashes of the x86 gcc, x86 clang, AVX2 and M4
+#                    builds must be equal (part of make test)
+#   make m4-bench    instructions per decision on the M4 (QEMU -icount: instructions, not cycles)
+#   make m4-size     flash of the library and of one linked policy, RAM of the context, stack
+#                    of uavjam_step on the M4 (part of make size)
+APT_PACKAGES += gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+
+M4_CC := arm-none-eabi-gcc
+M4_AR := arm-none-eabi-ar
+M4_NM := arm-none-eabi-nm
+M4_SIZE := arm-none-eabi-size
+M4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+M4_OPT ?= -O2
+M4_DIR := $(BUILD)/m4
+M4_LIBFLAGS = $(WARN_LIB) $(DETERMINISM) $(M4_OPT) $(M4_ARCH) -ffunction-sections -fdata-sections
+M4_TESTFLAGS = -std=c99 -Wall -Wextra -Werror -Wno-unused-const-variable $(DETERMINISM) $(M4_OPT) $(M4_ARCH) \
+  -ffunction-sections -fdata-sections $(INC) -Ilibuavjam/policies -Itests/m4
+M4_LDFLAGS := $(M4_ARCH) -nostartfiles -T tests/m4/m4.ld --specs=nano.specs -Wl,--gc-sections
+QEMU_M4 := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -chardev stdio,id=uj0 \
+  -semihosting-config enable=on,target=native,chardev=uj0
+# -icount shift=7: every instruction advances the virtual clock by 128 ns, which SysTick
+# (processor clock, 25 MHz on this board) reads: exact instruction counts, not cycles.
+QEMU_ICOUNT := -icount shift=7,align=off,sleep=off
+M4_TESTS := tests/m4/startup.c tests/m4/m4io.h tests/m4/golden.h tests/m4/m4.ld
+M4_GOLDEN := tests/data/golden_none_d100.h tests/data/golden_test_q8.h tests/data/test_q8.h
+
+$(M4_DIR)/obj/%.o: libuavjam/src/%.c $(LIB_HDRS) mk/m4.mk | $(M4_DIR)/obj
+	$(M4_CC) $(M4_LIBFLAGS) $(INC) -c $< -o $@
+
+$(M4_DIR)/libuavjam.a: $(patsubst libuavjam/src/%.c,$(M4_DIR)/obj/%.o,$(LIB_SRCS))
+	rm -f $@ && $(M4_AR) rcs $@ $^
+
+$(M4_DIR)/policies/registry.c: $(POLICY_HDRS) tools/build/gen_registry.sh | $(M4_DIR)/obj
+	mkdir -p $(dir $@) && bash tools/build/gen_registry.sh $(POLICY_HDRS) > $@
+
+$(M4_DIR)/t/%.o: tests/m4/%.c $(M4_TESTS) $(M4_GOLDEN) $(POLICY_HDRS) $(LIB_HDRS) | $(M4_DIR)/obj
+	mkdir -p $(dir $@) && $(M4_CC) $(M4_TESTFLAGS) -c $< -o $@
+
+$(M4_DIR)/t/registry.o: $(M4_DIR)/policies/registry.c $(POLICY_HDRS) $(LIB_HDRS)
+	mkdir -p $(dir $@) && $(M4_CC) $(M4_TESTFLAGS) -c $< -o $@
+
+M4_COMMON_OBJS := $(addprefix $(M4_DIR)/t/,startup.o golden_none_d100.o golden_test_q8.o registry.o)
+
+$(M4_DIR)/bitcheck.elf: $(M4_DIR)/t/bitcheck.o $(M4_COMMON_OBJS) $(M4_DIR)/libuavjam.a
+	$(M4_CC) $(M4_LDFLAGS) $^ -lc -lgcc -o $@
+
+$(M4_DIR)/bench.elf: $(M4_DIR)/t/bench.o $(M4_COMMON_OBJS) $(M4_DIR)/libuavjam.a
+	$(M4_CC) $(M4_LDFLAGS) $^ -lc -lgcc -o $@
+
+$(M4_DIR)/obj:
+	mkdir -p $@
+
+m4-check-symbols: $(M4_DIR)/libuavjam.a ## The M4 library needs nothing from outside but memcpy/memset/memmove
+	@NM=$(M4_NM) bash tools/build/check_symbols.sh $< $(ALLOWED_UNDEF)
+
+m4: $(M4_DIR)/libuavjam.a m4-check-symbols $(M4_DIR)/bitcheck.elf $(M4_DIR)/bench.elf ## Cortex-M4F: libuavjam.a, symbol check, test images; runs the bit-identity image in QEMU
+	timeout 300 $(QEMU_M4) -kernel $(M4_DIR)/bitcheck.elf
+
+# The bit-identity check as one TAP executable for tools/build/run_tests.sh (the AVX2 build
+# where the CPU has AVX2; mk/simd.mk is read after this file, so the test is repeated here).
+M4_HAVE_AVX2 := $(if $(filter x86_64,$(shell uname -m)),$(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo 1))
+M4_HOST_BITCHECK := $(BUILD)/release/bitcheck $(BUILD)/clang-release/bitcheck $(if $(M4_HAVE_AVX2),$(BUILD)/v3/bitcheck)
+$(M4_DIR)/tests/m4_bitcheck: tests/m4/compare.sh mk/m4.mk | $(M4_DIR)/obj
+	mkdir -p $(dir $@) && printf '#!/bin/sh\nexec bash tests/m4/compare.sh "%s" %s\n' \
+	  '$(QEMU_M4) -kernel $(M4_DIR)/bitcheck.elf' '$(M4_HOST_BITCHECK)' > $@ && chmod +x $@
+
+m4-test-build: m4-check-symbols $(M4_DIR)/bitcheck.elf $(M4_HOST_BITCHECK) $(M4_DIR)/tests/m4_bitcheck
+m4-bitcheck: m4-test-build ## Hashes of golden vectors, random models and a mission: x86 gcc = x86 clang = AVX2 = M4 (QEMU)
+	$(M4_DIR)/tests/m4_bitcheck
+TEST_EXTRA_BUILD += m4-test-build
+TEST_EXTRA_BINS += $(M4_DIR)/tests/m4_bitcheck
+
+# Host builds of the same program (x86 gcc release, x86-64-v3, clang): see mk/clang.mk for clang.
+define M4_HOST_BITCHECK_RULE
+$(BUILD)/$(1)/bitcheck: tests/m4/bitcheck.c tests/m4/golden_none_d100.c tests/m4/golden_test_q8.c tests/m4/host_io.c \
+  $(M4_TESTS) $(M4_GOLDEN) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a
+	$(2) -std=c99 -Wall -Wextra -Werror -Wno-unused-const-variable $(DETERMINISM) $(3) $(INC) -Ilibuavjam/policies -Itests/m4 \
+	  $$(filter-out tests/m4/startup.c,$$(filter %.c,$$^)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a -o $$@
+endef
+$(eval $(call M4_HOST_BITCHECK_RULE,release,$(CC),-O2))
+ifeq ($(M4_HAVE_AVX2),1)
+$(eval $(call M4_HOST_BITCHECK_RULE,v3,$(CC),-O2 -march=x86-64-v3))
+endif
+
+m4-bench: $(M4_DIR)/bench.elf ## Instructions per decision on the M4 in QEMU (-icount: instructions, not cycles)
+	@timeout 300 $(QEMU_M4) $(QEMU_ICOUNT) -kernel $<
+
+.PHONY: m4 m4-check-symbols m4-bitcheck m4-test-build m4-bench m4-size

@@ -1,0 +1,16 @@
+/* I/O of the test programs of tests/m4/: on the M4 (startup.c) semihosting output, exit,
+ * SysTick ticks and the stack high-water mark; on the host (host_io.c) stdout and stubs. */
+#ifndef UJ_M4IO_H
+#define UJ_M4IO_H
+
+#include <stdint.h>
+
+void uj_puts(const char *s);
+void uj_exit(int code);
+/** SysTick ticks (24 bits, wrapping) at the processor clock; 0 on the host. */
+uint32_t uj_ticks(void);
+void uj_stack_fill(void);
+/** Bytes of stack used since uj_stack_fill (0 on the host). */
+uint32_t uj_stack_used(void);
+
+#endif

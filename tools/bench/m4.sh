@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# make bench, M4 part (make m4-bench): instructions per decision of libuavjam on the
+# Cortex-M4F (arm-none-eabi-gcc -O2, hard float, the DSP kernel of policy.c), counted in QEMU
+# 7.2 (mps2-an386) by tests/m4/icount.sh: instructions executed in the library and the C
+# library's memory helpers, not cycles. K decisions of the inputs of tools/bench/step.c
+# (10 nodes, 2 neighbours, 2 no-fly zones), minus the same run without them.
+# Usage: tools/bench/m4.sh BENCH.elf [K]
+set -euo pipefail
+elf=$1; k=${2:-20}
+ic() { bash tests/m4/icount.sh "$elf" "$1" 2>/dev/null; }
+none=$(( $(ic "step none $k") - $(ic "setup none $k") ))
+echo "== one decision on the Cortex-M4F (QEMU mps2-an386, instructions counted by QEMU -singlestep -d exec: instructions, not cycles)"
+echo "   arm-none-eabi-gcc $(arm-none-eabi-gcc -dumpversion) -O2 -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffp-contract=off; mean of $k decisions"
+printf '\n| case (M4) | instructions / decision (uavjam_step) | of which forward pass | instructions / MAC |\n|---|---:|---:|---:|\n'
+printf '| base layout, none | %d | - | - |\n' $((none / k))
+for p in q16 q8; do
+  step=$(( $(ic "step $p $k") - $(ic "setup $p $k") ))
+  # fwd: K decisions without a policy (setup + none), then K forward passes
+  fwd=$(( $(ic "fwd $p $k") - $(ic "step none $k") ))
+  macs=141312
+  f=$((fwd / k))
+  printf '| base layout, %s | %d | %d | %s |\n' "$p" $((step / k)) "$f" "$(awk -v a="$f" -v b="$macs" 'BEGIN{printf "%.2f", a/b}')"
+  [ "$p" = q16 ] && q16f=$f
+done
+echo
+echo "M4 forward pass (q16): target <= 380000 instructions per decision (CMSIS-NN arm_fully_connected_s16, as measured for these layers): $([ "$q16f" -le 380000 ] && echo met || echo NOT met); goal < 300000: $([ "$q16f" -lt 300000 ] && echo met || echo NOT met)"
