@@ -127,7 +127,7 @@ size: $(BUILD)/release/libuavjam.a ## Code/data/bss of libuavjam.a and of one li
 	@$(CC) $(INC) $(BUILD)/size/sizeof.c -o $(BUILD)/size/sizeof && $(BUILD)/size/sizeof
 	@rm -rf $(BUILD)/size/su && mkdir -p $(BUILD)/size/su
 	@cd $(BUILD)/size/su && for f in $(abspath $(LIB_SRCS)); do $(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_release) $(LIB_VEC_release) -I$(abspath libuavjam/include) -fstack-usage -fcallgraph-info=su -c $$f -o $$(basename $$f .c).o || exit 1; done
-	@$(PY) -m tools.build.stack_usage $(BUILD)/size/su uavjam_step uavjam_init
+	@$(PY) -m tools.build.stack_usage $(BUILD)/size/su uavjam_step uavjam_init_abi
 
 ##@ Set-up
 deps: $(VENV)/.deps-stamp ## Install Debian packages (root) and the Python venv from requirements.txt (idempotent)
@@ -266,14 +266,7 @@ export-one: deps all world-release ## One header libuavjam/policies/$(NAME).h fr
 	$(PY) -m uavjam_rl.export --policy $(POLICY) --name $(NAME) --in-bits $(BITS) --agreement 100000 \
 	  --agreement-json results/export/$(NAME).json
 
-##@ Install
-install: all ## Install headers, libuavjam.a/.so and uavjam.pc under PREFIX (default /usr/local)
-	install -d $(DESTDIR)$(PREFIX)/include/uavjam $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 libuavjam/include/uavjam/*.h $(DESTDIR)$(PREFIX)/include/uavjam/
-	install -m 644 $(BUILD)/release/libuavjam.a $(DESTDIR)$(PREFIX)/lib/
-	install -m 755 $(BUILD)/release/libuavjam.so $(DESTDIR)$(PREFIX)/lib/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/^#define UAVJAM_VERSION_\(MAJOR\|MINOR\|PATCH\) //p' libuavjam/include/uavjam/config.h | paste -sd.)|' \
-	  libuavjam/uavjam.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/uavjam.pc
+##@ Install (mk/install.mk: install, uninstall)
 
 clean: ## Remove build/ (keeps the venv)
 	rm -rf $(BUILD)

@@ -13,3 +13,4 @@ blobs: $(BUILD)/release/write_blob ## Write libuavjam/policies/<name>.ujpb (load
 
 # The blob test reads the committed blobs and includes the headers.
 $(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_blob): $(POLICY_HDRS) $(BLOBS)
+$(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_contract): libuavjam/policies/none_d100.h

@@ -8,12 +8,40 @@
  * command: python -m uavjam_rl.export --policy training/policies/hst_d100/policy.pt --name hst_d100 --in-bits 16 --agreement 100000 --agreement-json results/export/hst_d100.json
  * kind Q16: int8 weights per output channel, int16 inputs (per-feature scale) and
  * hidden activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.
+ * operating envelope (uavjam_envelope_t): destination in [-50, 50] x [-50, 50] m, 5-10 nodes in [-30, 30] x [-30, 30] m,
+ * no-fly zones [-35, -20] x [10, 25]; [15, 30] x [-30, -15]; deadline 100 s, dt 1 s, vmax 3 m/s, turn 60 deg per step;
+ * altitude 50 m, node power 0.01 W, noise 1e-06 W, ground jammer 0.000333333 W, threshold 3.5 (training 3.9)
  */
 #ifndef UAVJAM_POLICY_HST_D100_H
 #define UAVJAM_POLICY_HST_D100_H
 
 #include "uavjam/policy.h"
 
+static const float uavjam_policy_hst_d100_envelope_nfz[8] = {
+  -0x1.18p+5f, 0x1.4p+3f, -0x1.4p+4f, 0x1.9p+4f,
+  0x1.ep+3f, -0x1.ep+4f, 0x1.ep+4f, -0x1.ep+3f
+};
+static const uavjam_envelope_t uavjam_policy_hst_d100_envelope = {
+  .area_min_m = {-0x1.9p+5f, -0x1.9p+5f},
+  .area_max_m = {0x1.9p+5f, 0x1.9p+5f},
+  .node_area_min_m = {-0x1.ep+4f, -0x1.ep+4f},
+  .node_area_max_m = {0x1.ep+4f, 0x1.ep+4f},
+  .n_nodes_min = 5u,
+  .n_nodes_max = 10u,
+  .n_nfz = 2u,
+  .nfz_m = uavjam_policy_hst_d100_envelope_nfz,
+  .deadline_s = 0x1.9p+6f, /* 100 */
+  .dt_s = 0x1p+0f, /* 1 */
+  .vmax_mps = 0x1.8p+1f, /* 3 */
+  .max_turn_rad = 0x1.0c1524p+0f, /* 1.04719755 */
+  .data_per_node = 0x1.4p+3f, /* 10 */
+  .altitude_m = 0x1.9p+5f, /* 50 */
+  .node_power_w = 0x1.47ae14p-7f, /* 0.01 */
+  .noise_w = 0x1.0c6f7ap-20f, /* 1e-06 */
+  .jammer_power_w = 0x1.5d867cp-12f, /* 0.00033333333 */
+  .sinr_threshold = 0x1.cp+1f, /* 3.5 */
+  .train_sinr_threshold = 0x1.f33334p+1f, /* 3.9 */
+};
 static const float uavjam_policy_hst_d100_in_scale_inv[149] = {
   0x1.734db4p+14f, 0x1.fffbfcp+14f, 0x1.fffcp+14f, 0x1.fffcp+14f, 0x1.fffcp+14f, 0x1.fffcp+14f,
   0x1.fffcp+14f, 0x1.e49778p+14f, 0x1.e87168p+14f, 0x1.aaa754p+16f, 0x1.aaa754p+15f, 0x1.fffcp+14f,
@@ -4689,7 +4717,8 @@ static const uavjam_model_t uavjam_policy_hst_d100 = {
   .in_scale_inv = uavjam_policy_hst_d100_in_scale_inv,
   .in_bits = 16u,
   .adv_scale = 0x1.683294p-24f, /* 8.38650323e-08 */
-  .value_scale = 0x1.acca38p-21f /* 7.98683459e-07 */
+  .value_scale = 0x1.acca38p-21f, /* 7.98683459e-07 */
+  .envelope = &uavjam_policy_hst_d100_envelope
 };
 
 #endif /* UAVJAM_POLICY_HST_D100_H */

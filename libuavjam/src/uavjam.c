@@ -47,7 +47,8 @@ const char *uavjam_version_string(void) {
 
 uint32_t uavjam_abi_hash(void) { return UAVJAM_ABI_HASH; }
 
-int uavjam_mission_default(uavjam_mission_t *m) {
+int uavjam_mission_default_abi(uavjam_mission_t *m, uint32_t abi_hash, size_t mission_bytes) {
+  if (abi_hash != UAVJAM_ABI_HASH || mission_bytes != sizeof(uavjam_mission_t)) return UAVJAM_EABI;
   if (!m) return UAVJAM_EINVAL;
   memset(m, 0, sizeof *m);
   m->arrival_radius_m = 2.5f;

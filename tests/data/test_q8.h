@@ -5,15 +5,43 @@
  * feature layout: base (hash 0x8f1439e7, size 149)
  * calibration: 4000 states of greedy rollouts, world seed 3000000, 32 episodes without jammer + 32 with a continuous jammer at (0,0), deadline 100.0 s
  * weight rounding: gptq, bias correction
- * command: python -m uavjam_rl.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 --golden tests/data/golden_test_q8.h
+ * command: python -m uavjam_rl.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 --out tests/data/test_q8.h --golden tests/data/golden_test_q8.h
  * kind Q8: int8 weights per output channel, int8 inputs (per-feature scale) and
  * hidden activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.
+ * operating envelope (uavjam_envelope_t): destination in [-50, 50] x [-50, 50] m, 5-10 nodes in [-30, 30] x [-30, 30] m,
+ * no-fly zones [-35, -20] x [10, 25]; [15, 30] x [-30, -15]; deadline 100 s, dt 1 s, vmax 3 m/s, turn 60 deg per step;
+ * altitude 50 m, node power 0.01 W, noise 1e-06 W, ground jammer 0.000333333 W, threshold 3.5 (training 3.5)
  */
 #ifndef UAVJAM_POLICY_TEST_Q8_H
 #define UAVJAM_POLICY_TEST_Q8_H
 
 #include "uavjam/policy.h"
 
+static const float uavjam_policy_test_q8_envelope_nfz[8] = {
+  -0x1.18p+5f, 0x1.4p+3f, -0x1.4p+4f, 0x1.9p+4f,
+  0x1.ep+3f, -0x1.ep+4f, 0x1.ep+4f, -0x1.ep+3f
+};
+static const uavjam_envelope_t uavjam_policy_test_q8_envelope = {
+  .area_min_m = {-0x1.9p+5f, -0x1.9p+5f},
+  .area_max_m = {0x1.9p+5f, 0x1.9p+5f},
+  .node_area_min_m = {-0x1.ep+4f, -0x1.ep+4f},
+  .node_area_max_m = {0x1.ep+4f, 0x1.ep+4f},
+  .n_nodes_min = 5u,
+  .n_nodes_max = 10u,
+  .n_nfz = 2u,
+  .nfz_m = uavjam_policy_test_q8_envelope_nfz,
+  .deadline_s = 0x1.9p+6f, /* 100 */
+  .dt_s = 0x1p+0f, /* 1 */
+  .vmax_mps = 0x1.8p+1f, /* 3 */
+  .max_turn_rad = 0x1.0c1524p+0f, /* 1.04719755 */
+  .data_per_node = 0x1.4p+3f, /* 10 */
+  .altitude_m = 0x1.9p+5f, /* 50 */
+  .node_power_w = 0x1.47ae14p-7f, /* 0.01 */
+  .noise_w = 0x1.0c6f7ap-20f, /* 1e-06 */
+  .jammer_power_w = 0x1.5d867cp-12f, /* 0.00033333333 */
+  .sinr_threshold = 0x1.cp+1f, /* 3.5 */
+  .train_sinr_threshold = 0x1.cp+1f, /* 3.5 */
+};
 static const float uavjam_policy_test_q8_in_scale_inv[149] = {
   0x1.74153p+6f, 0x1.fcp+6f, 0x1.fc0006p+6f, 0x1.fcp+6f, 0x1.fc0006p+6f, 0x1.fc0004p+6f,
   0x1.fc010ap+6f, 0x1.fca876p+6f, 0x1.fe2a8ep+6f, 0x1.a75554p+8f, 0x1.a75554p+7f, 0x1.fcp+6f,
@@ -4689,7 +4717,8 @@ static const uavjam_model_t uavjam_policy_test_q8 = {
   .in_scale_inv = uavjam_policy_test_q8_in_scale_inv,
   .in_bits = 8u,
   .adv_scale = 0x1.f718a2p-16f, /* 2.99868716e-05 */
-  .value_scale = 0x1.6420cep-12f /* 0.000339630264 */
+  .value_scale = 0x1.6420cep-12f, /* 0.000339630264 */
+  .envelope = &uavjam_policy_test_q8_envelope
 };
 
 #endif /* UAVJAM_POLICY_TEST_Q8_H */

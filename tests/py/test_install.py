@@ -14,7 +14,9 @@ def test_install_and_link_with_pkg_config(tmp_path: Path) -> None:
     assert (prefix / "include/uavjam/uavjam.h").is_file()
     assert (prefix / "lib/libuavjam.a").is_file()
     pc = (prefix / "lib/pkgconfig/uavjam.pc").read_text()
-    assert f"prefix={prefix}" in pc and "Version: 0.1.0" in pc
+    cfg = (ROOT / "libuavjam/include/uavjam/config.h").read_text()
+    version = ".".join(cfg.split(f"#define UAVJAM_VERSION_{k} ")[1].split()[0] for k in ("MAJOR", "MINOR", "PATCH"))
+    assert f"prefix={prefix}" in pc and f"Version: {version}" in pc
     env = dict(os.environ, PKG_CONFIG_PATH=str(prefix / "lib/pkgconfig"))
     flags = subprocess.run(["pkg-config", "--cflags", "--static", "--libs", "uavjam"], env=env,
                            check=True, capture_output=True, text=True).stdout.split()

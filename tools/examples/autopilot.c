@@ -1,6 +1,7 @@
 /* Minimal autopilot-side use of libuavjam, built against an installed copy
- * (make install + pkg-config) by tests/py/test_install.py. It flies a scripted
- * straight line past three nodes with no policy and prints one line per step. */
+ * (make install + pkg-config) by tests/integration/run.sh and tests/py/test_install.py.
+ * It flies a scripted straight line past three nodes with no policy and prints one
+ * line per step: cc autopilot.c $(pkg-config --cflags --libs uavjam) -o autopilot */
 #include <stdio.h>
 #include <string.h>
 
@@ -47,7 +48,9 @@ int main(void) {
     err = uavjam_step(&ctx, &s, &r, &cmd);
     printf("t=%u err=%d action=%u sched=%d flags=0x%x remaining=%.3f\n", k, err, cmd.action,
            cmd.sched_node, cmd.flags, (double)ctx.obs.remaining_total);
-    /* the node scheduled now sends during the next step: pretend 2 units arrive */
+    /* the node scheduled now sends during the next step: pretend 2 units arrive, in the next
+     * radio report (a new seq: the library counts the data of each report once) */
+    r.seq++;
     r.rx_node = cmd.sched_node;
     r.rx_data = cmd.sched_node >= 0 ? 2.0f : 0.0f;
   }

@@ -412,6 +412,59 @@ def kind_name(qm: dict[str, Any]) -> str:
     return "Q8" if qm["in_bits"] == 8 else "Q16"
 
 
+def envelope_record(scenario: Path, meta: dict[str, Any]) -> dict[str, Any]:
+    """The operating envelope of a policy (uavjam_envelope_t, policy.h) from its training scenario and
+    training arguments: the missions it was trained for, and the radio environment it assumed."""
+    sc = json.loads(Path(scenario).read_text())
+    uav, ch, nodes = sc["typical_uav"], sc["channel"], sc["nodes"]
+    thr = meta.get("sinr_threshold")
+    return {
+        "area_min_m": [float(v) for v in sc["area_m"]["min"]], "area_max_m": [float(v) for v in sc["area_m"]["max"]],
+        "node_area_min_m": [float(v) for v in nodes["area_m"]["min"]],
+        "node_area_max_m": [float(v) for v in nodes["area_m"]["max"]],
+        "n_nodes_min": int(nodes["count_min"]), "n_nodes_max": int(nodes["count_max"]),
+        "nfz_m": [[float(z["min"][0]), float(z["min"][1]), float(z["max"][0]), float(z["max"][1])]
+                  for z in sc.get("no_fly_zones_m", [])],
+        "deadline_s": float(meta.get("deadline", sc["time"]["deadline_s"])), "dt_s": float(sc["time"]["dt_s"]),
+        "vmax_mps": float(uav["max_speed_mps"]), "max_turn_rad": math.radians(float(uav["max_turn_deg"])),
+        "data_per_node": float(nodes["data_per_node"]), "altitude_m": float(ch["uav_altitude_m"]),
+        "node_power_w": float(ch["node_power_w"]), "noise_w": float(ch["noise_w"]),
+        "jammer_power_w": float(sc["jammers"]["ground_continuous_power_w"]),
+        "sinr_threshold": float(ch["sinr_threshold"]),
+        "train_sinr_threshold": float(ch["sinr_threshold"] if thr is None else thr),
+    }
+
+
+def envelope_c(p: str, env: dict[str, Any]) -> str:
+    """C definitions of `<p>_envelope` (and its no-fly zones) for a generated header."""
+    def pair(v: list[float]) -> str:
+        return "{" + ", ".join(c_float(x) for x in v) + "}"
+
+    zones = [c_float(x) for z in env["nfz_m"] for x in z]
+    out = c_array("float", f"{p}_envelope_nfz", zones, 4) if zones else ""
+    scal = ["deadline_s", "dt_s", "vmax_mps", "max_turn_rad", "data_per_node", "altitude_m", "node_power_w",
+            "noise_w", "jammer_power_w", "sinr_threshold", "train_sinr_threshold"]
+    fields = [f"  .area_min_m = {pair(env['area_min_m'])},", f"  .area_max_m = {pair(env['area_max_m'])},",
+              f"  .node_area_min_m = {pair(env['node_area_min_m'])},",
+              f"  .node_area_max_m = {pair(env['node_area_max_m'])},",
+              f"  .n_nodes_min = {env['n_nodes_min']}u,", f"  .n_nodes_max = {env['n_nodes_max']}u,",
+              f"  .n_nfz = {len(env['nfz_m'])}u,", f"  .nfz_m = {p + '_envelope_nfz' if zones else 'NULL'},"]
+    fields += [f"  .{k} = {c_float(env[k])}, /* {env[k]:.9g} */" for k in scal]
+    return out + f"static const uavjam_envelope_t {p}_envelope = {{\n" + "\n".join(fields) + "\n};\n"
+
+
+def envelope_comment(env: dict[str, Any]) -> str:
+    zones = "; ".join(f"[{z[0]:g}, {z[2]:g}] x [{z[1]:g}, {z[3]:g}]" for z in env["nfz_m"]) or "none"
+    return (f" * operating envelope (uavjam_envelope_t): destination in [{env['area_min_m'][0]:g}, {env['area_max_m'][0]:g}] x "
+            f"[{env['area_min_m'][1]:g}, {env['area_max_m'][1]:g}] m, {env['n_nodes_min']}-{env['n_nodes_max']} nodes in "
+            f"[{env['node_area_min_m'][0]:g}, {env['node_area_max_m'][0]:g}] x [{env['node_area_min_m'][1]:g}, "
+            f"{env['node_area_max_m'][1]:g}] m,\n * no-fly zones {zones}; deadline {env['deadline_s']:g} s, dt "
+            f"{env['dt_s']:g} s, vmax {env['vmax_mps']:g} m/s, turn {math.degrees(env['max_turn_rad']):g} deg per step;\n"
+            f" * altitude {env['altitude_m']:g} m, node power {env['node_power_w']:g} W, noise {env['noise_w']:g} W, "
+            f"ground jammer {env['jammer_power_w']:.6g} W, threshold {env['sinr_threshold']:g} (training "
+            f"{env['train_sinr_threshold']:g})\n")
+
+
 def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]) -> None:
     p = f"uavjam_policy_{name}"
     guard = f"UAVJAM_POLICY_{name.upper()}_H"
@@ -422,8 +475,10 @@ def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]
            f" * calibration: {info['calib']}\n * weight rounding: {info['rounding']}\n"
            f" * command: {info['command']}\n"
            f" * kind {kind_name(qm)}: int8 weights per output channel, int{qm['in_bits']} inputs (per-feature scale) and\n"
-           f" * hidden activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.\n */\n",
+           f" * hidden activations, int32 biases and accumulators, requantisation by Q31 multiplier and shift.\n"
+           f"{envelope_comment(info['envelope'])} */\n",
            f"#ifndef {guard}\n#define {guard}\n\n#include \"uavjam/policy.h\"\n\n"]
+    out.append(envelope_c(p, info["envelope"]))
     out.append(c_array("float", f"{p}_in_scale_inv", [c_float(v) for v in qm["in_scale_inv"]], 6))
     layers = list(qm["hidden"]) + [qm["adv"], qm["value"]]
     names = [f"h{k}" for k in range(len(qm["hidden"]))] + ["adv", "value"]
@@ -451,7 +506,8 @@ def write_header(path: Path, qm: dict[str, Any], name: str, info: dict[str, Any]
                f"  .adv = {layer_init('adv', qm['adv'])},\n  .value = {layer_init('value', qm['value'])},\n"
                f"  .name = \"{name}\",\n  .source_sha256 = \"{info['sha256']}\",\n  .in_scale_inv = {p}_in_scale_inv,\n  .in_bits = {qm['in_bits']}u,\n"
                f"  .adv_scale = {c_float(float(qm['adv_scale']))}, /* {float(qm['adv_scale']):.9g} */\n"
-               f"  .value_scale = {c_float(float(qm['value_scale']))} /* {float(qm['value_scale']):.9g} */\n}};\n")
+               f"  .value_scale = {c_float(float(qm['value_scale']))}, /* {float(qm['value_scale']):.9g} */\n"
+               f"  .envelope = &{p}_envelope\n}};\n")
     out.append(f"\n#endif /* {guard} */\n")
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("".join(out))
@@ -535,8 +591,10 @@ def load_meta(policy: Path) -> dict[str, Any]:
         dl = 100.0
         if isinstance(wc, dict):
             dl = float(wc.get("deadline_s", dl))
+        thr = wc.get("sinr_threshold") if isinstance(wc, dict) else None
         return {"layout": meta["feature_layout"]["name"], "deadline": dl,
-                "scenario": str(REPO_ROOT / meta["scenario"]["path"])}
+                "scenario": str(REPO_ROOT / meta["scenario"]["path"]),
+                "sinr_threshold": None if thr is None else float(thr)}
     ck = policy.parent / "checkpoint.pt"
     if ck.is_file():
         a = torch.load(ck, map_location="cpu", weights_only=False).get("args", {})
@@ -578,7 +636,7 @@ def qat_grid(policy: Path, sha: str) -> npt.NDArray[np.float32] | None:
     return np.asarray(q["in_scale_inv"], dtype=np.float32)
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--policy", required=True, type=Path)
     ap.add_argument("--name", required=True)
@@ -597,9 +655,103 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--agreement-json", type=Path, default=None, help="write the agreement figures here")
     ap.add_argument("--agreement", type=int, default=0,
                     help="also report int vs float agreement on this many rollout states of world seed 1000")
-    args = ap.parse_args(argv)
-    torch.set_num_threads(1)
+    return ap.parse_args(argv)
 
+
+def quantised_model(args: argparse.Namespace, fm: dict[str, Any], calib: npt.NDArray[np.float32],
+                    sha: str) -> tuple[dict[str, Any], npt.NDArray[np.float32] | None]:
+    """The integer model: nearest rounding on the stored grid of an int8-grid student, else GPTQ or nearest
+    (args.rounding is resolved in place)."""
+    grid = qat_grid(args.policy, sha) if args.in_bits == 16 and args.rounding in ("auto", "nearest") else None
+    if grid is not None:  # an int8-grid student: its stored input scale, nearest rounding, no bias correction
+        args.rounding = "nearest"
+        qm = quantise(fm, calib, 16, bias_correction=False, gptq=False, in_scale_inv=grid)
+        if round_error(qm) > 1e-3:
+            raise SystemExit(f"{args.policy}: weights off the stored int8 grid by {round_error(qm):.3g} LSB")
+        print(f"int8-grid student (training/uavjam_rl/qat.py): stored input scale, nearest rounding, "
+              f"max |w/step - w_int| {round_error(qm):.2g} LSB ({floored_rows(qm)} near-zero rows on a floored step)")
+    else:
+        args.rounding = "gptq" if args.rounding == "auto" else args.rounding
+        qm = quantise(fm, calib, args.in_bits, not args.no_bias_correction, gptq=args.rounding == "gptq")
+    return qm, grid
+
+
+def header_info(args: argparse.Namespace, argv: Sequence[str] | None, sha: str, meta: dict[str, Any],
+                scenario: Path, layout: dict[str, Any], calib: npt.NDArray[np.float32], qm: dict[str, Any],
+                grid: npt.NDArray[np.float32] | None) -> dict[str, Any]:
+    """What the generated header's comment and model record: sources, command, calibration, rounding, envelope."""
+    try:
+        shown = str(args.policy.resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        shown = str(args.policy)
+    cmd = "python -m uavjam_rl.export " + " ".join(shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
+    return {"policy": shown, "sha256": sha, "scenario": prov.scenario_record(scenario), "layout": layout,
+            "command": cmd, "calib": f"{calib.shape[0]} states of greedy rollouts, world seed {CALIB_SEED}, "
+            f"{args.calib_episodes} episodes without jammer + {args.calib_episodes} with a continuous jammer at (0,0), "
+            f"deadline {meta['deadline']} s",
+            "rounding": ("nearest, on the int8 grid of the training/uavjam_rl/qat.py student (stored input scale; max "
+                         f"|w/step - w_int| {round_error(qm):.2g} LSB)") if grid is not None else
+                        f"{args.rounding}{'' if args.no_bias_correction else ', bias correction'}",
+            "envelope": envelope_record(scenario, meta)}
+
+
+def golden_section(args: argparse.Namespace, net: QNetwork, qm: dict[str, Any], calib: npt.NDArray[np.float32],
+                   info: dict[str, Any]) -> None:
+    """Golden vectors: 20 random calibration states and the 20 of clearest decision (largest top-2 gap of the
+    float Q), then 4 synthetic vectors (saturation, zeros)."""
+    rng = np.random.default_rng(7)
+    qc = torch_q(net, calib)
+    srt = np.sort(qc, axis=1)
+    gap = srt[:, -1] - srt[:, -2]
+    tol = 0.01 * float(np.abs(qc).max())
+    half = args.golden_n // 2
+    rand = rng.choice(calib.shape[0], size=min(half, calib.shape[0]), replace=False)
+    clear = np.argsort(-gap)[~np.isin(np.argsort(-gap), rand)][:args.golden_n - half]
+    pick = calib[np.concatenate([np.sort(rand), clear])]
+    extra = np.stack([np.zeros(net.obs_size, np.float32), pick[0] * np.float32(3.0), -pick[1],
+                      np.full(net.obs_size, 1e6, np.float32)])
+    gx = np.concatenate([pick, extra]).astype(np.float32)
+    qg = torch_q(net, gx)
+    sg = np.sort(qg, axis=1)
+    check = np.concatenate([(sg[:len(pick), -1] - sg[:len(pick), -2]) > tol, np.zeros(len(extra), bool)])
+    info["golden"] = (f"{len(rand)} random calibration states, the {len(clear)} of largest top-2 gap of the "
+                      f"float Q, then 4 synthetic: zeros, 3 x state 0, -state 1, all 1e6")
+    info["n_real"] = len(pick)
+    write_golden(args.golden, qm, gx, qg, check, tol, args.name, info)
+    print(f"wrote {args.golden} ({int(check.sum())} of {len(gx)} vectors with a top-2 gap > {tol:.4g})")
+
+
+def agreement_section(args: argparse.Namespace, net: QNetwork, qm: dict[str, Any], calib: npt.NDArray[np.float32],
+                      cfgs: Sequence[WorldConfig], scenario: Path, grid: npt.NDArray[np.float32] | None,
+                      info: dict[str, Any], out: Path) -> None:
+    """int vs float agreement on args.agreement rollout states (and the teacher comparison of a student)."""
+    n_ep = max(8, args.agreement // 150)
+    xs = sample_states(net, args.agreement, prov.EVAL_SEED_DEFAULT, cfgs, scenario, n_ep)
+    qf, io = torch_q(net, xs), int_forward(qm, xs)
+    ag = agreement_of(qf, io)
+    report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
+    if grid is not None:
+        ag["teacher"] = teacher_comparison(args.policy, qf, io["action"], xs)
+        t = ag["teacher"]
+        print(f"the trained teacher ({t['teacher']}) on the same states: the student takes its action in "
+              f"{100 * t['student_agree']:.2f}% (the int path {100 * t['int_agree']:.2f}%); where they differ the "
+              f"teacher's own Q gap between the two actions has median {t['disagree_median_gap_rel']:.2g} of max|Q| "
+              f"and exceeds 1% of max|Q| in {100 * t['disagree_clear']:.1f}% of those states")
+    if args.agreement_json:
+        rec = {"policy": info["policy"], "sha256": info["sha256"],
+               "header": str(out.relative_to(REPO_ROOT)) if out.is_relative_to(REPO_ROOT) else str(out),
+               "kind": kind_name(qm), "rounding": args.rounding, "calib_states": int(calib.shape[0]),
+               "state_source": f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes "
+                               f"without jammer + {n_ep} with a continuous jammer at (0,0), {xs.shape[0]} sampled",
+               "command": info["command"], **ag}
+        args.agreement_json.parent.mkdir(parents=True, exist_ok=True)
+        args.agreement_json.write_text(json.dumps(rec, indent=2) + "\n")
+        print(f"wrote {args.agreement_json}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse_args(argv)
+    torch.set_num_threads(1)
     with tempfile.TemporaryDirectory() as td:  # one snapshot: the file may be rewritten by a training run
         snap = Path(td) / "policy.pt"
         shutil.copyfile(args.policy, snap)
@@ -613,29 +765,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     cfgs = world_configs(meta, scenario)
     calib = sample_states(net, args.calib_states, CALIB_SEED, cfgs, scenario, args.calib_episodes)
     fm = fold(net)
-    grid = qat_grid(args.policy, sha) if args.in_bits == 16 and args.rounding in ("auto", "nearest") else None
-    if grid is not None:  # an int8-grid student: its stored input scale, nearest rounding, no bias correction
-        args.rounding = "nearest"
-        qm = quantise(fm, calib, 16, bias_correction=False, gptq=False, in_scale_inv=grid)
-        if round_error(qm) > 1e-3:
-            raise SystemExit(f"{args.policy}: weights off the stored int8 grid by {round_error(qm):.3g} LSB")
-        print(f"int8-grid student (training/uavjam_rl/qat.py): stored input scale, nearest rounding, "
-              f"max |w/step - w_int| {round_error(qm):.2g} LSB ({floored_rows(qm)} near-zero rows on a floored step)")
-    else:
-        args.rounding = "gptq" if args.rounding == "auto" else args.rounding
-        qm = quantise(fm, calib, args.in_bits, not args.no_bias_correction, gptq=args.rounding == "gptq")
-    try:
-        shown = str(args.policy.resolve().relative_to(REPO_ROOT))
-    except ValueError:
-        shown = str(args.policy)
-    cmd = "python -m uavjam_rl.export " + " ".join(shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
-    info = {"policy": shown, "sha256": sha, "scenario": prov.scenario_record(scenario), "layout": layout,
-            "command": cmd, "calib": f"{calib.shape[0]} states of greedy rollouts, world seed {CALIB_SEED}, "
-            f"{args.calib_episodes} episodes without jammer + {args.calib_episodes} with a continuous jammer at (0,0), "
-            f"deadline {meta['deadline']} s",
-            "rounding": ("nearest, on the int8 grid of the training/uavjam_rl/qat.py student (stored input scale; max "
-                         f"|w/step - w_int| {round_error(qm):.2g} LSB)") if grid is not None else
-                        f"{args.rounding}{'' if args.no_bias_correction else ', bias correction'}"}
+    qm, grid = quantised_model(args, fm, calib, sha)
+    info = header_info(args, argv, sha, meta, scenario, layout, calib, qm, grid)
     out = args.out or (REPO_ROOT / "libuavjam" / "policies" / f"{args.name}.h")
     write_header(out, qm, args.name, info)
     print(f"wrote {out}")
@@ -644,50 +775,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"wrote {args.float_header}")
     report("calibration states", agreement(net, qm, calib))
     if args.golden:
-        # 20 random calibration states and the 20 of clearest decision (largest top-2 gap of the
-        # float Q), then 4 synthetic vectors (saturation, zeros).
-        rng = np.random.default_rng(7)
-        qc = torch_q(net, calib)
-        srt = np.sort(qc, axis=1)
-        gap = srt[:, -1] - srt[:, -2]
-        tol = 0.01 * float(np.abs(qc).max())
-        half = args.golden_n // 2
-        rand = rng.choice(calib.shape[0], size=min(half, calib.shape[0]), replace=False)
-        clear = np.argsort(-gap)[~np.isin(np.argsort(-gap), rand)][:args.golden_n - half]
-        pick = calib[np.concatenate([np.sort(rand), clear])]
-        extra = np.stack([np.zeros(net.obs_size, np.float32), pick[0] * np.float32(3.0), -pick[1],
-                          np.full(net.obs_size, 1e6, np.float32)])
-        gx = np.concatenate([pick, extra]).astype(np.float32)
-        qg = torch_q(net, gx)
-        sg = np.sort(qg, axis=1)
-        check = np.concatenate([(sg[:len(pick), -1] - sg[:len(pick), -2]) > tol, np.zeros(len(extra), bool)])
-        info["golden"] = (f"{len(rand)} random calibration states, the {len(clear)} of largest top-2 gap of the "
-                          f"float Q, then 4 synthetic: zeros, 3 x state 0, -state 1, all 1e6")
-        info["n_real"] = len(pick)
-        write_golden(args.golden, qm, gx, qg, check, tol, args.name, info)
-        print(f"wrote {args.golden} ({int(check.sum())} of {len(gx)} vectors with a top-2 gap > {tol:.4g})")
+        golden_section(args, net, qm, calib, info)
     if args.agreement:
-        n_ep = max(8, args.agreement // 150)
-        xs = sample_states(net, args.agreement, prov.EVAL_SEED_DEFAULT, cfgs, scenario, n_ep)
-        qf, io = torch_q(net, xs), int_forward(qm, xs)
-        ag = agreement_of(qf, io)
-        report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
-        if grid is not None:
-            ag["teacher"] = teacher_comparison(args.policy, qf, io["action"], xs)
-            t = ag["teacher"]
-            print(f"the trained teacher ({t['teacher']}) on the same states: the student takes its action in "
-                  f"{100 * t['student_agree']:.2f}% (the int path {100 * t['int_agree']:.2f}%); where they differ the "
-                  f"teacher's own Q gap between the two actions has median {t['disagree_median_gap_rel']:.2g} of max|Q| "
-                  f"and exceeds 1% of max|Q| in {100 * t['disagree_clear']:.1f}% of those states")
-        if args.agreement_json:
-            rec = {"policy": shown, "sha256": sha, "header": str(out.relative_to(REPO_ROOT)) if out.is_relative_to(REPO_ROOT) else str(out),
-                   "kind": kind_name(qm), "rounding": args.rounding, "calib_states": int(calib.shape[0]),
-                   "state_source": f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes "
-                             f"without jammer + {n_ep} with a continuous jammer at (0,0), {xs.shape[0]} sampled",
-                   "command": cmd, **ag}
-            args.agreement_json.parent.mkdir(parents=True, exist_ok=True)
-            args.agreement_json.write_text(json.dumps(rec, indent=2) + "\n")
-            print(f"wrote {args.agreement_json}")
+        agreement_section(args, net, qm, calib, cfgs, scenario, grid, info, out)
     return 0
 
 

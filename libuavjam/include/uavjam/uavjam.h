@@ -191,9 +191,22 @@ typedef struct {
  * The committed policies were trained with two no-fly zones, nodes in
  * [-30, 30]^2 and the destination in [-50, 50]^2: copy a model's envelope into
  * the mission with uavjam_mission_from_envelope.
- * @return UAVJAM_OK or UAVJAM_EINVAL (NULL).
+ * @return UAVJAM_OK, UAVJAM_EINVAL (NULL) or UAVJAM_EABI.
  */
-int uavjam_mission_default(uavjam_mission_t *mission);
+int uavjam_mission_default_abi(uavjam_mission_t *mission, uint32_t abi_hash, size_t mission_bytes);
+
+/** @brief uavjam_mission_default_abi with this compilation's ABI fingerprint: refused with
+ * UAVJAM_EABI (nothing written) for a caller compiled with other limits. */
+#define uavjam_mission_default(mission) \
+  uavjam_mission_default_abi((mission), UAVJAM_ABI_HASH, sizeof(uavjam_mission_t))
+
+/**
+ * @brief 1 if the caller was compiled with the library's limits and version (the
+ * fingerprint uavjam_init checks), else 0. The other entry points trust their
+ * struct sizes: an integrator that links a prebuilt library checks this once at
+ * start-up (uavjam_init and uavjam_mission_default check it themselves).
+ */
+#define UAVJAM_ABI_MATCHES() (uavjam_abi_hash() == UAVJAM_ABI_HASH)
 
 /**
  * @brief Set the fields of a mission that a model's envelope fixes: deadline,
