@@ -6,9 +6,11 @@ from __future__ import annotations
 import ast
 import json
 import os
+import shutil
 import subprocess
 import sys
 import warnings
+import zipfile
 from pathlib import Path
 
 import gymnasium as gym
@@ -110,7 +112,24 @@ def test_rgb_array_frames_follow_the_episode() -> None:
         assert plain.render() is None
     plain.close()
     with pytest.raises(ValueError, match="render_mode"):
-        UavJamEnv(render_mode="human")
+        UavJamEnv(render_mode="ansi")
+
+
+def test_human_mode_shows_each_frame() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")  # headless: the window is not drawn on screen, its image is kept
+    env = gym.make(ENV_ID, render_mode="human")
+    env.reset(seed=1000)
+    win = env.unwrapped._window
+    first = np.asarray(win.image.get_array()).copy()
+    assert first.shape == (480, 480, 3)
+    env.step(env.unwrapped.pilot_action())
+    env.step(env.unwrapped.pilot_action())
+    assert env.render() is None
+    assert not np.array_equal(np.asarray(win.image.get_array()), first)  # steps redrew the window
+    env.close()
+    assert env.unwrapped._window is None
 
 
 def test_non_integer_actions_are_refused() -> None:
@@ -131,6 +150,28 @@ def test_non_integer_actions_are_refused() -> None:
         venv.step(np.array([0, 1]))
     venv.step(np.array([0, 1, 2], np.int16))
     venv.close()
+
+
+def test_a_wheel_carries_the_start_up_hook(tmp_path: Path) -> None:
+    """setup.py puts uavjam_rl-gymnasium.pth at the wheel's root (site-packages); built from a copy of the
+    sources so that the build leaves nothing in the working tree."""
+    src = tmp_path / "src"
+    (src / "training").mkdir(parents=True)
+    for name in ("pyproject.toml", "setup.py", "README.md"):
+        shutil.copy(ROOT / name, src / name)
+    shutil.copy(ROOT / "training" / "uavjam_rl-gymnasium.pth", src / "training")
+    shutil.copytree(PACKAGE, src / "training" / "uavjam_rl", ignore=shutil.ignore_patterns("__pycache__"))
+    r = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation",
+                        str(src), "-w", str(tmp_path / "dist")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    (wheel,) = (tmp_path / "dist").glob("uavjam_rl-*.whl")
+    with zipfile.ZipFile(wheel) as z:
+        names = set(z.namelist())
+        pth = z.read("uavjam_rl-gymnasium.pth").decode()
+        eps = next(z.read(n).decode() for n in names if n.endswith(".dist-info/entry_points.txt"))
+    assert {"uavjam_rl/registration.py", "uavjam_rl/_gymnasium_hook.py", "uavjam_rl/sb3.py"} <= names
+    assert pth == (ROOT / "training" / "uavjam_rl-gymnasium.pth").read_text() and "install()" in pth
+    assert "[gymnasium.envs]" in eps and "uavjam_rl.registration:register_envs" in eps
 
 
 def test_the_package_does_not_import_tools() -> None:

@@ -214,11 +214,12 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
     """One episode at a time (a world of one slot); see the module docstring for the task.
 
     render_mode "rgb_array": `render()` returns a (480, 480, 3) uint8 frame of the episode so
-    far (uavjam_rl.render: area, no-fly zones, nodes and the data left, the paths). Positions
-    are recorded only when a render mode is set.
+    far (uavjam_rl.render: area, no-fly zones, nodes and the data left, the paths); "human":
+    the same frame in a matplotlib window after every reset and step (render_fps frames a
+    second). Positions are recorded only when a render mode is set.
     """
 
-    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 4}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 8}
 
     def __init__(self, config: WorldConfig | None = None, scenario: str | Path = DEFAULT_SCENARIO,
                  lib: str | Path | None = None, render_mode: str | None = None) -> None:
@@ -234,6 +235,7 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
         self._episode = -1
         self._trace: Any = None  # uavjam_rl.render.EpisodeTrace while rendering
         self._geometry: Any = None
+        self._window: Any = None  # uavjam_rl.render.Window in human mode
         if self.spec is None:  # constructed directly: a spec that rebuilds it (gym.make sets its own)
             self.spec = EnvSpec(ENV_ID, entry_point="uavjam_rl.env:UavJamEnv",
                                 max_episode_steps=self.horizon_steps,
@@ -261,6 +263,8 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
         obs = self.world.reset(self._seed, self._episode)
         if self.render_mode is not None:
             self._start_trace()
+            if self.render_mode == "human":
+                self.render()
         return obs[0].copy(), {"seed": self._seed, "episode_index": self._episode}
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
@@ -271,6 +275,8 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
             info = {k: v[0].item() for k, v in outcome_arrays(winfo).items()}
         if self._trace is not None:
             self._record(float(winfo["t_s"][0]), float(winfo["ret"][0]))
+            if self.render_mode == "human":
+                self.render()
         return obs[0].copy(), float(reward[0]), bool(term[0]), bool(trunc[0]), info
 
     # -- rendering
@@ -294,21 +300,30 @@ class UavJamEnv(gym.Env[np.ndarray, np.int64]):
                     f"data {float((tr.data_start - tr.data_now).sum()):.1f}/{float(tr.data_start.sum()):.0f}")
 
     def render(self) -> npt.NDArray[np.uint8] | None:  # type: ignore[override]
-        """The frame of the episode so far (render_mode "rgb_array"); None without a render mode."""
+        """The frame of the episode so far (render_mode "rgb_array"); shown, and None, in "human" mode."""
         if self.render_mode is None:
             gym.logger.warn("UavJamEnv.render without a render_mode: gymnasium.make(..., render_mode='rgb_array')")
             return None
         if self._trace is None:
             raise RuntimeError("UavJamEnv.render before reset")
-        from uavjam_rl.render import draw_frame
+        from uavjam_rl.render import Window, draw_frame
 
-        return draw_frame(self._geometry, self._trace, self.world.config.jammer.value)
+        frame = draw_frame(self._geometry, self._trace, self.world.config.jammer.value)
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._window is None:
+            self._window = Window(self.metadata["render_fps"])
+        self._window.show(frame)
+        return None
 
     def pilot_action(self) -> int:
         """The world's scripted pilot's action for the current state."""
         return int(self.world.pilot_actions()[0])
 
     def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
         self.world.close()
 
 

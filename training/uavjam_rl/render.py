@@ -106,3 +106,35 @@ def draw_frame(geom: Geometry, trace: EpisodeTrace, jammer: str = "none", size_p
     canvas.draw()
     frame = np.asarray(canvas.buffer_rgba())[..., :3].copy()
     return frame
+
+
+class Window:
+    """render_mode "human": the frames shown in a matplotlib window (pyplot, imported on first use).
+
+    On a non-interactive backend (Agg, as on a headless machine) nothing appears; the frame is
+    still kept in `image` so that the mode can be tested."""
+
+    def __init__(self, fps: float) -> None:
+        import matplotlib.pyplot as plt
+
+        self._plt = plt
+        self.fig, ax = plt.subplots(figsize=(5, 5))
+        ax.set_axis_off()
+        self.fig.subplots_adjust(0, 0, 1, 1)
+        self.ax = ax
+        self.image: Any = None
+        self.pause_s = 1.0 / fps
+
+    def show(self, frame: npt.NDArray[np.uint8]) -> None:
+        if self.image is None:
+            self.image = self.ax.imshow(frame)
+        else:
+            self.image.set_data(frame)
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # "non-interactive backend" on Agg
+            self._plt.pause(self.pause_s)
+
+    def close(self) -> None:
+        self._plt.close(self.fig)
