@@ -83,6 +83,7 @@ $(BUILD)/$(1)/bitcheck: tests/m4/bitcheck.c tests/m4/golden_none_d100.c tests/m4
 	  $$(filter-out tests/m4/startup.c,$$(filter %.c,$$^)) $(BUILD)/$(1)/libujpolicies.a $(BUILD)/$(1)/libuavjam.a -o $$@
 endef
 $(eval $(call M4_HOST_BITCHECK_RULE,release,$(CC),-O2))
+$(eval $(call M4_HOST_BITCHECK_RULE,clang-release,$(or $(CLANG),clang),-O2))
 ifeq ($(M4_HAVE_AVX2),1)
 $(eval $(call M4_HOST_BITCHECK_RULE,v3,$(CC),-O2 -march=x86-64-v3))
 endif
