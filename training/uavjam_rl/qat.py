@@ -61,6 +61,7 @@ from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork
 from uavjam_rl.evaluate import load_policy, run_episodes
 from uavjam_rl.metrics import summarize
+from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import REPO_ROOT, JammerKind, WorldConfig
 
 QAT_SEED_BASE = 4_000_000
@@ -116,14 +117,16 @@ def training_world(tmeta: dict[str, Any]) -> WorldConfig:
 
 
 def distill_configs(meta: dict[str, Any], scenario: Path, seed: int, n_random: int) -> list[tuple[str, WorldConfig]]:
-    """The `wide` distillation worlds: no jammer, continuous at (0,0) and at n_random drawn positions, periodic."""
+    """The `wide` distillation worlds: no jammer, continuous at (0,0) and at n_random drawn positions, and the
+    scenario's first periodic jammer (jammers.periodic[0]) at (0,0)."""
     base, jam00 = E.world_configs(meta, scenario)
     rng = np.random.default_rng(QAT_SEED_BASE + seed)
     out = [("no jammer", base), ("continuous (0,0)", jam00)]
     for p in rng.uniform(-30.0, 30.0, size=(n_random, 2)).round(1):
         out.append((f"continuous ({p[0]:g},{p[1]:g})", replace(jam00, jammer_pos=(float(p[0]), float(p[1])))))
-    out.append(("periodic (0,0) 1e-3/2.5 W 50 s", replace(jam00, jammer=JammerKind.PERIODIC,
-                                                         jammer_power_w=1e-3 / 2.5, jammer_on_s=50.0)))
+    per = load_scenario(scenario).jammers.periodic[0]
+    out.append((f"periodic (0,0) 1e-3/{1e-3 / per.power_w:.2g} W {per.on_s_per_min:g} s",
+                replace(jam00, jammer=JammerKind.PERIODIC, jammer_power_w=per.power_w, jammer_on_s=per.on_s_per_min)))
     return out
 
 
@@ -219,15 +222,33 @@ def check_sr_dr(net: QNetwork, cfgs: Sequence[tuple[str, WorldConfig]], episodes
     return out
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    a = parse_args(argv)
-    t0 = time.time()
-    # ---- seeding
+# ----------------------------------------------------------------------------- the run, section by section
+@dataclass
+class Teacher:
+    """The trained float policy, its provenance and the distillation worlds."""
+
+    net: QNetwork
+    tmeta: dict[str, Any]          # its provenance.json
+    meta: dict[str, Any]           # its training arguments (uavjam_rl.export.load_meta)
+    scenario: Path
+    cfgs: list[tuple[str, WorldConfig]]
+
+    def q(self, x: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
+        return E.torch_q(self.net, x)
+
+    def greedy(self, x: npt.NDArray[np.float32]) -> npt.NDArray[np.int64]:
+        return self.q(x).argmax(1)
+
+
+def seed_everything(a: Args) -> None:
     torch.manual_seed(a.seed)
     np.random.seed(a.seed)
     torch.set_num_threads(a.threads)
 
-    teacher, tmeta = load_policy(a.teacher)
+
+def load_teacher(a: Args) -> Teacher:
+    """The teacher and its worlds: its own training world, or the `wide` set."""
+    net, tmeta = load_policy(a.teacher)
     if tmeta is None:
         raise SystemExit(f"qat: no provenance.json beside {a.teacher}")
     meta = E.load_meta(a.teacher)
@@ -236,31 +257,35 @@ def main(argv: Sequence[str] | None = None) -> int:
     cfgs = ([("training world", tw)] if a.worlds == "training"
             else distill_configs(meta, scenario, a.seed, a.random_jammers))
     print(f"qat: teacher {a.teacher} ({prov.sha256_file(a.teacher)[:12]}), worlds: " + "; ".join(l for l, _ in cfgs))
+    return Teacher(net, tmeta, meta, scenario, cfgs)
 
-    def teacher_q(x: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
-        return E.torch_q(teacher, x)
 
-    seed0 = QAT_SEED_BASE + 100 * a.seed
-    xs = rollout_states(lambda o: teacher_q(o).argmax(1), cfgs, a.episodes, seed0, scenario)
-    hold = rollout_states(lambda o: teacher_q(o).argmax(1), cfgs, max(8, a.episodes // 4), seed0 + 99, scenario)
+def teacher_states(a: Args, t: Teacher, seed0: int) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
+    """Round 0's states (the teacher's rollouts) and the held-out states for the agreement figures."""
+    xs = rollout_states(t.greedy, t.cfgs, a.episodes, seed0, t.scenario)
+    hold = rollout_states(t.greedy, t.cfgs, max(8, a.episodes // 4), seed0 + 99, t.scenario)
     hold = hold[np.random.default_rng(a.seed).choice(len(hold), min(a.holdout_states, len(hold)), replace=False)]
-    inv, s_in = input_scale(np.concatenate([xs, hold]))
-    student = Student(E.fold(teacher), s_in)
+    return xs, hold
+
+
+def _agree_holdout(student: Student, q_hold: npt.NDArray[np.float64], hold: npt.NDArray[np.float32]) -> float:
+    with torch.no_grad():
+        return agreement(q_hold, student(torch.tensor(hold, dtype=torch.float64)).numpy())
+
+
+def distil(a: Args, t: Teacher, student: Student, xs: npt.NDArray[np.float32], hold: npt.NDArray[np.float32],
+           q_hold: npt.NDArray[np.float64], seed0: int, t0: float) -> list[dict[str, Any]]:
+    """Round 0 on the teacher's states, then the DAgger rounds on the student's own; the per-round history."""
     opt = torch.optim.Adam(student.parameters(), lr=a.lr)
     gen = torch.Generator().manual_seed(a.seed)
     x_all = torch.tensor(xs, dtype=torch.float64)
-    t_all = torch.tensor(teacher_q(xs))
-    q_hold = teacher_q(hold)
-    with torch.no_grad():
-        init_agree = agreement(q_hold, student(torch.tensor(hold, dtype=torch.float64)).numpy())
-    print(f"qat: {len(xs)} teacher-rollout states; student at init (teacher rounded to nearest) agrees with the "
-          f"teacher on {100 * init_agree:.2f}% of {len(hold)} held-out states")
+    t_all = torch.tensor(t.q(xs))
     history: list[dict[str, Any]] = []
     for rnd in range(a.dagger_rounds + 1):
         if rnd > 0:  # DAgger: the student's own states, labelled by the teacher
-            new = rollout_states(student.greedy, cfgs, a.episodes, seed0 + rnd, scenario)
+            new = rollout_states(student.greedy, t.cfgs, a.episodes, seed0 + rnd, t.scenario)
             x_all = torch.cat([x_all, torch.tensor(new, dtype=torch.float64)])
-            t_all = torch.cat([t_all, torch.tensor(teacher_q(new))])
+            t_all = torch.cat([t_all, torch.tensor(t.q(new))])
         bar = tqdm(range(a.steps), desc=f"qat round {rnd}", unit="step", disable=not a.progress, mininterval=5)
         loss_sum = 0.0
         for it in bar:
@@ -275,14 +300,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             if (it + 1) % 500 == 0:
                 bar.set_postfix(loss=f"{loss_sum / 500:.3g}")
                 loss_sum = 0.0
-        with torch.no_grad():
-            ag = agreement(q_hold, student(torch.tensor(hold, dtype=torch.float64)).numpy())
+        ag = _agree_holdout(student, q_hold, hold)
         history.append({"round": rnd, "states": int(x_all.shape[0]), "agree_teacher_holdout": ag,
                         "wall_s": round(time.time() - t0, 1)})
         print(f"qat round {rnd}: {x_all.shape[0]} states, student vs teacher on held-out states {100 * ag:.2f}%")
+    return history
 
-    net = student.to_qnetwork(teacher)
-    # Checks: the saved float model is the student, and the export's int path decides like it.
+
+def grid_checks(student: Student, t: Teacher, hold: npt.NDArray[np.float32], q_hold: npt.NDArray[np.float64],
+                inv: npt.NDArray[np.float32]) -> tuple[QNetwork, dict[str, Any]]:
+    """The saved float model is the student, and the export's int path decides like it; refuses weights off the grid."""
+    net = student.to_qnetwork(t.net)
     q_net = E.torch_q(net, hold)
     with torch.no_grad():
         q_st = student(torch.tensor(hold, dtype=torch.float64)).numpy()
@@ -299,41 +327,71 @@ def main(argv: Sequence[str] | None = None) -> int:
           f"{res_floored} near-zero rows on a floored step")
     if grid_err > 1e-3:
         raise SystemExit(f"qat: saved weights are off the int8 grid by {grid_err:.3g} LSB")
+    return net, res
 
-    checks: dict[str, Any] = {}
-    if a.check_episodes:
-        vs = prov.VALID_SEED_BASE + a.seed
-        two = E.world_configs(meta, scenario)
-        two = [("no jammer", two[0]), ("continuous (0,0)", two[1])]
-        checks = {"seed": vs, "episodes": a.check_episodes,
-                  "teacher": check_sr_dr(teacher, two, a.check_episodes, vs, scenario),
-                  "student": check_sr_dr(net, two, a.check_episodes, vs, scenario)}
-        for who in ("teacher", "student"):
-            print(f"qat check ({a.check_episodes} episodes of validation seed {vs}) {who}: " + "; ".join(
-                f"{lab} SR {100 * r['sr']:.1f} DR {100 * r['dr']:.1f}" for lab, r in checks[who].items()))
 
+def sr_dr_checks(a: Args, t: Teacher, net: QNetwork) -> dict[str, Any]:
+    """SR / DR of teacher and student on validation-seed episodes, no jammer and continuous at (0,0) (0: skip)."""
+    if not a.check_episodes:
+        return {}
+    vs = prov.VALID_SEED_BASE + a.seed
+    two = E.world_configs(t.meta, t.scenario)
+    cases = [("no jammer", two[0]), ("continuous (0,0)", two[1])]
+    checks = {"seed": vs, "episodes": a.check_episodes,
+              "teacher": check_sr_dr(t.net, cases, a.check_episodes, vs, t.scenario),
+              "student": check_sr_dr(net, cases, a.check_episodes, vs, t.scenario)}
+    for who in ("teacher", "student"):
+        print(f"qat check ({a.check_episodes} episodes of validation seed {vs}) {who}: " + "; ".join(
+            f"{lab} SR {100 * r['sr']:.1f} DR {100 * r['dr']:.1f}" for lab, r in checks[who].items()))
+    return checks
+
+
+def _rel(p: Path) -> str:
+    try:
+        return str(p.resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return str(p)
+
+
+def write_outputs(a: Args, argv: Sequence[str] | None, t: Teacher, net: QNetwork, record: dict[str, Any],
+                  t0: float) -> Path:
+    """policy.pt, and provenance.json beside it: the teacher's with the "qat" section."""
     a.out.parent.mkdir(parents=True, exist_ok=True)
     torch.save(net.state_dict(), a.out)
     cmd = "python -m uavjam_rl.qat " + " ".join(shlex.quote(s) for s in (sys.argv[1:] if argv is None else argv))
-
-    def rel(p: Path) -> str:
-        try:
-            return str(p.resolve().relative_to(REPO_ROOT))
-        except ValueError:
-            return str(p)
-
     pj = a.out.parent / "provenance.json"
     tpj = a.teacher.parent / "provenance.json"
     out_meta = json.loads(tpj.read_text())
     out_meta["qat"] = {
-        "generator": GENERATOR, "command": cmd, "teacher": rel(a.teacher), "teacher_sha256": prov.sha256_file(a.teacher),
-        "policy_sha256": prov.sha256_file(a.out),
+        "generator": GENERATOR, "command": cmd, "teacher": _rel(a.teacher),
+        "teacher_sha256": prov.sha256_file(a.teacher), "policy_sha256": prov.sha256_file(a.out),
         "args": {k: (str(v) if isinstance(v, Path) else v) for k, v in dataclasses.asdict(a).items()},
-        "worlds": [lab for lab, _ in cfgs], "world_configs": [dataclasses.asdict(c) for _, c in cfgs], "world_seeds": [seed0 + r for r in range(a.dagger_rounds + 1)],
-        "holdout_seed": seed0 + 99, "init_agree_teacher_holdout": init_agree, "rounds": history, **res,
-        "in_scale_inv": [float(v) for v in inv], "check": checks,
-        "wall_s": round(time.time() - t0, 1), "git": prov.git_record(), "software": prov.software_record()}
+        "worlds": [lab for lab, _ in t.cfgs], "world_configs": [dataclasses.asdict(c) for _, c in t.cfgs],
+        **record, "wall_s": round(time.time() - t0, 1), "git": prov.git_record(), "software": prov.software_record()}
     pj.write_text(json.dumps(out_meta, indent=2) + "\n")
+    return pj
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    a = parse_args(argv)
+    t0 = time.time()
+    seed_everything(a)
+    t = load_teacher(a)
+    seed0 = QAT_SEED_BASE + 100 * a.seed
+    xs, hold = teacher_states(a, t, seed0)
+    inv, s_in = input_scale(np.concatenate([xs, hold]))
+    student = Student(E.fold(t.net), s_in)
+    q_hold = t.q(hold)
+    init_agree = _agree_holdout(student, q_hold, hold)
+    print(f"qat: {len(xs)} teacher-rollout states; student at init (teacher rounded to nearest) agrees with the "
+          f"teacher on {100 * init_agree:.2f}% of {len(hold)} held-out states")
+    history = distil(a, t, student, xs, hold, q_hold, seed0, t0)
+    net, res = grid_checks(student, t, hold, q_hold, inv)
+    checks = sr_dr_checks(a, t, net)
+    record = {"world_seeds": [seed0 + r for r in range(a.dagger_rounds + 1)], "holdout_seed": seed0 + 99,
+              "init_agree_teacher_holdout": init_agree, "rounds": history, **res,
+              "in_scale_inv": [float(v) for v in inv], "check": checks}
+    pj = write_outputs(a, argv, t, net, record, t0)
     print(f"wrote {a.out} and {pj} in {time.time() - t0:.0f} s")
     return 0
 
