@@ -92,88 +92,74 @@ static void rel(const frame_t *f, float dx_w, float dy_w, float *fx, float *fy, 
   }
 }
 
-int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *out, uint32_t n_out) {
-  uint32_t n_feat = uavjam_features_size(layout);
-  frame_t fr;
-  float gx, gy, dg, tmp_x, tmp_y;
-  float key[UJ_KEYN] = {0.0f};
-  uint32_t idx[UJ_KEYN] = {0u};
-  uint32_t i, n_sel;
-  float *o;
-
-  if (!in || !out || n_feat == 0u) return UAVJAM_EINVAL;
-  if (n_out < n_feat) return UAVJAM_ESCRATCH;
-  if (!(in->vmax_mps > 0.0f) || !(in->deadline_s > 0.0f)) return UAVJAM_EINVAL;
-  if (in->n_nfz > UAVJAM_MAX_NFZ || in->n_neighbours > UAVJAM_MAX_NEIGHBOURS ||
-      in->n_nodes > UAVJAM_MAX_NODES || in->n_jam > UAVJAM_TAU) {
-    return UAVJAM_ERANGE;
-  }
-  if ((in->n_nfz && !in->nfz) || (in->n_neighbours && !in->neighbours) ||
-      (in->n_nodes && (!in->node_pos_m || !in->node_remaining || !in->node_rsrp_w)) ||
-      (layout == UAVJAM_LAYOUT_IJDEF && in->n_jam && (!in->jam_pos_m || !in->jam_observed))) {
-    return UAVJAM_EINVAL;
-  }
-  memset(out, 0, sizeof(float) * n_feat);
-
-  /* frame */
-  gx = in->dest_m[0] - in->pos_m[0];
-  gy = in->dest_m[1] - in->pos_m[1];
-  dg = uavjam_sqrtf(gx * gx + gy * gy);
-  if (dg > 1e-3f) {
-    fr.ux = gx / dg;
-    fr.uy = gy / dg;
+/* The UAV-centric frame: x towards the destination (world x within 1 mm of it); *dg = distance. */
+static void make_frame(const uavjam_feat_in_t *in, frame_t *fr, float *dg) {
+  const float gx = in->dest_m[0] - in->pos_m[0];
+  const float gy = in->dest_m[1] - in->pos_m[1];
+  const float d = uavjam_sqrtf(gx * gx + gy * gy);
+  *dg = d;
+  if (d > 1e-3f) {
+    fr->ux = gx / d;
+    fr->uy = gy / d;
   } else {
-    fr.ux = 1.0f;
-    fr.uy = 0.0f;
+    fr->ux = 1.0f;
+    fr->uy = 0.0f;
   }
+}
 
-  /* own block */
-  o = out + UAVJAM_FEAT_OFF_OWN;
+/* Own block: distance to go, velocity and heading in frame, the frame axis, own position, sizes. */
+static void build_own(const uavjam_feat_in_t *in, const frame_t *fr, float dg, float *o) {
+  float tmp_x, tmp_y;
   o[0] = clipf(dg / UAVJAM_FEAT_POS_NORM_M, 0.0f, 4.0f);
-  to_frame(&fr, in->vel_mps[0], in->vel_mps[1], &tmp_x, &tmp_y);
+  to_frame(fr, in->vel_mps[0], in->vel_mps[1], &tmp_x, &tmp_y);
   o[1] = clipf(tmp_x / in->vmax_mps, -2.0f, 2.0f);
   o[2] = clipf(tmp_y / in->vmax_mps, -2.0f, 2.0f);
-  to_frame(&fr, in->heading_unit[0], in->heading_unit[1], &tmp_x, &tmp_y);
+  to_frame(fr, in->heading_unit[0], in->heading_unit[1], &tmp_x, &tmp_y);
   o[3] = clipf(tmp_x, -1.0f, 1.0f);
   o[4] = clipf(tmp_y, -1.0f, 1.0f);
-  o[5] = fr.ux;
-  o[6] = fr.uy;
+  o[5] = fr->ux;
+  o[6] = fr->uy;
   o[7] = clipf(in->pos_m[0] / UAVJAM_FEAT_AREA_NORM_M, -4.0f, 4.0f);
   o[8] = clipf(in->pos_m[1] / UAVJAM_FEAT_AREA_NORM_M, -4.0f, 4.0f);
   o[9] = clipf(in->radius_m / UAVJAM_FEAT_RADIUS_NORM_M, 0.0f, 4.0f);
   o[10] = clipf(in->vmax_mps / UAVJAM_FEAT_SPEED_NORM_MPS, 0.0f, 4.0f);
+}
 
-  /* no-fly zones: nearest point of each rectangle */
-  {
-    float nx[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1], ny[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
-    uint8_t inside[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
-    for (i = 0; i < in->n_nfz; ++i) {
-      const uavjam_rect_t *r = &in->nfz[i];
-      float px = clipf(in->pos_m[0], r->min_m[0], r->max_m[0]);
-      float py = clipf(in->pos_m[1], r->min_m[1], r->max_m[1]);
-      nx[i] = px - in->pos_m[0];
-      ny[i] = py - in->pos_m[1];
-      inside[i] = (uint8_t)(in->pos_m[0] >= r->min_m[0] && in->pos_m[0] <= r->max_m[0] &&
-                            in->pos_m[1] >= r->min_m[1] && in->pos_m[1] <= r->max_m[1]);
-      key[i] = nx[i] * nx[i] + ny[i] * ny[i];
-      idx[i] = i;
-    }
-    sort_by_key(idx, key, in->n_nfz);
-    n_sel = in->n_nfz < UAVJAM_FEAT_NFZ ? in->n_nfz : UAVJAM_FEAT_NFZ;
-    for (i = 0; i < n_sel; ++i) {
-      uint32_t j = idx[i];
-      float fx, fy, d, bx, by;
-      rel(&fr, nx[j], ny[j], &fx, &fy, &d, &bx, &by);
-      o = out + UAVJAM_FEAT_OFF_NFZ + i * UAVJAM_FEAT_NFZ_W;
-      o[0] = 1.0f;
-      o[1] = clipf(fx / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
-      o[2] = clipf(fy / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
-      o[3] = clipf(d / UAVJAM_FEAT_SENSE_NORM_M, 0.0f, 4.0f);
-      o[4] = inside[j] ? 1.0f : 0.0f;
-    }
+/* No-fly zones: nearest point of each rectangle, nearest first. key/idx: sort buffers. */
+static void build_nfz(const uavjam_feat_in_t *in, const frame_t *fr, float *key, uint32_t *idx, float *out) {
+  float nx[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1], ny[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
+  uint8_t inside[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
+  uint32_t i, n_sel;
+  for (i = 0; i < in->n_nfz; ++i) {
+    const uavjam_rect_t *r = &in->nfz[i];
+    float px = clipf(in->pos_m[0], r->min_m[0], r->max_m[0]);
+    float py = clipf(in->pos_m[1], r->min_m[1], r->max_m[1]);
+    nx[i] = px - in->pos_m[0];
+    ny[i] = py - in->pos_m[1];
+    inside[i] = (uint8_t)(in->pos_m[0] >= r->min_m[0] && in->pos_m[0] <= r->max_m[0] &&
+                          in->pos_m[1] >= r->min_m[1] && in->pos_m[1] <= r->max_m[1]);
+    key[i] = nx[i] * nx[i] + ny[i] * ny[i];
+    idx[i] = i;
   }
+  sort_by_key(idx, key, in->n_nfz);
+  n_sel = in->n_nfz < UAVJAM_FEAT_NFZ ? in->n_nfz : UAVJAM_FEAT_NFZ;
+  for (i = 0; i < n_sel; ++i) {
+    uint32_t j = idx[i];
+    float fx, fy, d, bx, by;
+    float *o = out + UAVJAM_FEAT_OFF_NFZ + i * UAVJAM_FEAT_NFZ_W;
+    rel(fr, nx[j], ny[j], &fx, &fy, &d, &bx, &by);
+    o[0] = 1.0f;
+    o[1] = clipf(fx / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
+    o[2] = clipf(fy / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
+    o[3] = clipf(d / UAVJAM_FEAT_SENSE_NORM_M, 0.0f, 4.0f);
+    o[4] = inside[j] ? 1.0f : 0.0f;
+  }
+}
 
-  /* neighbours */
+/* Sensed UAVs, nearest first. */
+static void build_neighbours(const uavjam_feat_in_t *in, const frame_t *fr, float *key, uint32_t *idx,
+                             float *out) {
+  uint32_t i, n_sel;
   for (i = 0; i < in->n_neighbours; ++i) {
     float dx = in->neighbours[i].pos_m[0] - in->pos_m[0];
     float dy = in->neighbours[i].pos_m[1] - in->pos_m[1];
@@ -185,9 +171,9 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
   for (i = 0; i < n_sel; ++i) {
     const uavjam_neighbour_t *nb = &in->neighbours[idx[i]];
     float fx, fy, d, bx, by, vx, vy;
-    rel(&fr, nb->pos_m[0] - in->pos_m[0], nb->pos_m[1] - in->pos_m[1], &fx, &fy, &d, &bx, &by);
-    to_frame(&fr, nb->vel_mps[0], nb->vel_mps[1], &vx, &vy);
-    o = out + UAVJAM_FEAT_OFF_NB + i * UAVJAM_FEAT_NB_W;
+    float *o = out + UAVJAM_FEAT_OFF_NB + i * UAVJAM_FEAT_NB_W;
+    rel(fr, nb->pos_m[0] - in->pos_m[0], nb->pos_m[1] - in->pos_m[1], &fx, &fy, &d, &bx, &by);
+    to_frame(fr, nb->vel_mps[0], nb->vel_mps[1], &vx, &vy);
     o[0] = 1.0f;
     o[1] = clipf(fx / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
     o[2] = clipf(fy / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
@@ -198,9 +184,11 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
     o[7] = by;
     o[8] = clipf(nb->radius_m / UAVJAM_FEAT_RADIUS_NORM_M, 0.0f, 4.0f);
   }
+}
 
-  /* active nodes */
-  n_sel = 0;
+/* Active nodes (data left), nearest first. */
+static void build_nodes(const uavjam_feat_in_t *in, const frame_t *fr, float *key, uint32_t *idx, float *out) {
+  uint32_t i, n_sel = 0;
   for (i = 0; i < in->n_nodes; ++i) {
     float dx, dy;
     if (!(in->node_remaining[i] > 0.0f)) continue;
@@ -214,9 +202,9 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
   for (i = 0; i < n_sel; ++i) {
     uint32_t j = idx[i];
     float fx, fy, d, bx, by;
-    rel(&fr, in->node_pos_m[j][0] - in->pos_m[0], in->node_pos_m[j][1] - in->pos_m[1], &fx, &fy,
-        &d, &bx, &by);
-    o = out + UAVJAM_FEAT_OFF_NODES + i * UAVJAM_FEAT_NODE_W;
+    float *o = out + UAVJAM_FEAT_OFF_NODES + i * UAVJAM_FEAT_NODE_W;
+    rel(fr, in->node_pos_m[j][0] - in->pos_m[0], in->node_pos_m[j][1] - in->pos_m[1], &fx, &fy, &d, &bx,
+        &by);
     o[0] = 1.0f;
     o[1] = clipf(fx / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
     o[2] = clipf(fy / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
@@ -224,32 +212,67 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
     o[4] = bx;
     o[5] = by;
     o[6] = clipf(in->node_remaining[j] / UAVJAM_FEAT_DATA_NORM, 0.0f, 4.0f);
-    o[7] = clipf(uavjam_log2f(in->node_rsrp_w[j] / UAVJAM_FEAT_RSRP_REF_W) /
-                     UAVJAM_FEAT_RSRP_LOG2_NORM,
+    o[7] = clipf(uavjam_log2f(in->node_rsrp_w[j] / UAVJAM_FEAT_RSRP_REF_W) / UAVJAM_FEAT_RSRP_LOG2_NORM,
                  -4.0f, 4.0f);
   }
+}
 
-  /* time */
-  {
-    float left = in->deadline_s - in->elapsed_s;
-    o = out + UAVJAM_FEAT_OFF_TIME;
-    o[0] = clipf(left / in->deadline_s, -1.0f, 1.0f);
-    o[1] = clipf((left - dg / in->vmax_mps) / in->deadline_s, -1.0f, 1.0f);
-  }
+/* Time block: time left and slack, both over the deadline. */
+static void build_time(const uavjam_feat_in_t *in, float dg, float *o) {
+  float left = in->deadline_s - in->elapsed_s;
+  o[0] = clipf(left / in->deadline_s, -1.0f, 1.0f);
+  o[1] = clipf((left - dg / in->vmax_mps) / in->deadline_s, -1.0f, 1.0f);
+}
 
-  /* jammer block (ijdef) */
-  if (layout == UAVJAM_LAYOUT_IJDEF) {
-    for (i = 0; i < in->n_jam; ++i) {
-      float fx, fy, d, bx, by;
-      rel(&fr, in->jam_pos_m[i][0] - in->pos_m[0], in->jam_pos_m[i][1] - in->pos_m[1], &fx, &fy,
-          &d, &bx, &by);
-      o = out + UAVJAM_FEAT_OFF_JAM + i * UAVJAM_FEAT_JAM_W;
-      o[0] = 1.0f;
-      o[1] = clipf(fx / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
-      o[2] = clipf(fy / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
-      o[3] = clipf(d / UAVJAM_FEAT_POS_NORM_M, 0.0f, 2.0f);
-      o[4] = in->jam_observed[i] ? 1.0f : 0.0f;
-    }
+/* Jammer history (ijdef), newest first. */
+static void build_jammer(const uavjam_feat_in_t *in, const frame_t *fr, float *out) {
+  uint32_t i;
+  for (i = 0; i < in->n_jam; ++i) {
+    float fx, fy, d, bx, by;
+    float *o = out + UAVJAM_FEAT_OFF_JAM + i * UAVJAM_FEAT_JAM_W;
+    rel(fr, in->jam_pos_m[i][0] - in->pos_m[0], in->jam_pos_m[i][1] - in->pos_m[1], &fx, &fy, &d, &bx, &by);
+    o[0] = 1.0f;
+    o[1] = clipf(fx / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[2] = clipf(fy / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[3] = clipf(d / UAVJAM_FEAT_POS_NORM_M, 0.0f, 2.0f);
+    o[4] = in->jam_observed[i] ? 1.0f : 0.0f;
   }
+}
+
+/* Counts in range and every array a count needs present. */
+static int check_in(const uavjam_feat_in_t *in, uint32_t layout) {
+  if (!(in->vmax_mps > 0.0f) || !(in->deadline_s > 0.0f)) return UAVJAM_EINVAL;
+  if (in->n_nfz > UAVJAM_MAX_NFZ || in->n_neighbours > UAVJAM_MAX_NEIGHBOURS ||
+      in->n_nodes > UAVJAM_MAX_NODES || in->n_jam > UAVJAM_TAU) {
+    return UAVJAM_ERANGE;
+  }
+  if ((in->n_nfz && !in->nfz) || (in->n_neighbours && !in->neighbours) ||
+      (in->n_nodes && (!in->node_pos_m || !in->node_remaining || !in->node_rsrp_w)) ||
+      (layout == UAVJAM_LAYOUT_IJDEF && in->n_jam && (!in->jam_pos_m || !in->jam_observed))) {
+    return UAVJAM_EINVAL;
+  }
+  return UAVJAM_OK;
+}
+
+int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *out, uint32_t n_out) {
+  uint32_t n_feat = uavjam_features_size(layout);
+  frame_t fr;
+  float dg;
+  float key[UJ_KEYN] = {0.0f};
+  uint32_t idx[UJ_KEYN] = {0u};
+  int err;
+
+  if (!in || !out || n_feat == 0u) return UAVJAM_EINVAL;
+  if (n_out < n_feat) return UAVJAM_ESCRATCH;
+  err = check_in(in, layout);
+  if (err != UAVJAM_OK) return err;
+  memset(out, 0, sizeof(float) * n_feat);
+  make_frame(in, &fr, &dg);
+  build_own(in, &fr, dg, out + UAVJAM_FEAT_OFF_OWN);
+  build_nfz(in, &fr, key, idx, out);
+  build_neighbours(in, &fr, key, idx, out);
+  build_nodes(in, &fr, key, idx, out);
+  build_time(in, dg, out + UAVJAM_FEAT_OFF_TIME);
+  if (layout == UAVJAM_LAYOUT_IJDEF) build_jammer(in, &fr, out);
   return (int)n_feat;
 }
