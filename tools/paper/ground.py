@@ -42,7 +42,7 @@ engine, or the scripted pilot) x a list of metric columns (COLUMNS). An engine i
 ENGINES: "c" (libuavjam's uavjam_step with the committed header libuavjam/policies/<policy>_d100.h,
 as uavjam_rl.evaluate --engine c) is there already, so a C line in a table is one more source, e.g.
 Source("none_c", "D3QN, no defence, C fixed point", "none", "c") in `tables()`. Headers exist
-only for the policies exported with `make export` (none_d100 so far).
+for the policies exported with `make export` (none, vj and hst).
 """
 from __future__ import annotations
 
