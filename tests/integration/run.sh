@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Integration test of the installed tree (run by make test through mk/install.mk), TAP output:
 # make install into BUILD/integration/prefix, then against that tree only (pkg-config):
-# the C example (tools/examples/autopilot.c) and the C++17 program (every public header, a flight
+# the C examples (tools/examples/autopilot.c, fly_policy.c) and the C++17 program (every public header, a flight
 # with the compiled-in policy and with its installed blob), both started without LD_LIBRARY_PATH;
 # the static link (pkg-config --static); callers built with UAVJAM_MAX_NODES=16 and 64 refused
 # with UAVJAM_EABI; make uninstall leaves no file behind.
@@ -37,6 +37,21 @@ check "C example: the ledger subtracts each radio report once" \
 check "C example links statically (pkg-config --static, the archive)" \
   cc -std=c99 -Wall -Werror "$root/tools/examples/autopilot.c" $cflags -L"$prefix/lib" -l:libuavjam.a -o "$work/autopilot_static"
 check "static C example runs" "$work/autopilot_static"
+check "C flight with a policy header (tools/examples/fly_policy.c, README) builds and arrives" \
+  bash -c "cc -std=c99 -Wall -Wextra -Werror '$root/tools/examples/fly_policy.c' $cflags $libs -o '$work/fly_policy' && '$work/fly_policy' | tee /dev/stderr | grep -q 'arrived=1'"
+# README's "Linking it into autopilot code" snippet, as printed there, with a main that calls it
+awk '/^### Linking it into autopilot code/{f=1} f&&/^```c$/{c=1;next} c&&/^```$/{exit} c' "$root/README.md" > "$work/readme_snippet.c"
+cat >> "$work/readme_snippet.c" <<'C'
+#include <stdio.h>
+int main(void) {
+  static const float nodes[6][2] = {{-25, -10}, {-10, 15}, {5, -25}, {20, 5}, {25, 25}, {-5, 0}};
+  int err = mission_start(nodes, 6);
+  printf("README snippet: mission_start = %d (%s)\n", err, uavjam_strerror(err));
+  return err != UAVJAM_OK;
+}
+C
+check "README's snippet builds and its mission passes the policy's envelope check" \
+  bash -c "cc -std=c99 -Wall -Werror -Wno-unused-variable -Wno-unused-but-set-variable '$work/readme_snippet.c' $cflags $libs -o '$work/readme_snippet' && '$work/readme_snippet'"
 check "C++17 program including every public header builds (-Wall -Wextra -Werror -pedantic)" \
   c++ -std=c++17 -Wall -Wextra -Werror -pedantic "$root/tests/integration/autopilot_cpp.cpp" $cflags \
     $(pkg-config --libs uavjam-policies) -o "$work/autopilot_cpp"
