@@ -26,85 +26,101 @@ int guard(F&& f) {
     return -1;
   }
 }
-void put_rect(const uj::Rect& r, uj_rect_t* out) {
-  out->min_m[0] = r.min[0];
-  out->min_m[1] = r.min[1];
-  out->max_m[0] = r.max[0];
-  out->max_m[1] = r.max[1];
-}
+// The flat C view of a validated scenario: real numbers as the file gives them (Scenario::numbers, by
+// the file's field name), counts and flags from the loaded fields; every list already checked against
+// its limit.
+struct Flat {
+  const uj::Scenario& s;
+  double num(const std::string& field) const {
+    const auto it = s.numbers.find(field);
+    if (it == s.numbers.end()) throw std::logic_error("scenario: no number read for '" + field + "'");
+    return it->second;
+  }
+  void rect(const std::string& field, uj_rect_t* out) const {
+    for (int k = 0; k < 2; ++k) {
+      out->min_m[k] = num(field + ".min[" + std::to_string(k) + "]");
+      out->max_m[k] = num(field + ".max[" + std::to_string(k) + "]");
+    }
+  }
+  void vec2(const std::string& field, double* out) const {
+    out[0] = num(field + "[0]");
+    out[1] = num(field + "[1]");
+  }
+};
 
-// The flat C view of a validated scenario (every list already checked against its limit).
 uj_scenario_t flatten(const uj::Scenario& s) {
   static_assert(uj::kMaxNfz == UJ_SCENARIO_MAX_NFZ, "no-fly-zone limit");
   static_assert(uj::kMaxJammerList == UJ_SCENARIO_MAX_LIST, "list limit");
   static_assert(uj::kMaxNameLen + 1 == UJ_SCENARIO_NAME_LEN, "name length");
+  const Flat f{s};
   uj_scenario_t o;
   std::memset(&o, 0, sizeof o);
   std::memcpy(o.name, s.name.c_str(), s.name.size() + 1);
   o.version = s.version;
   o.fnv1a32 = s.hash;
-  put_rect(s.area, &o.area_m);
+  f.rect("area_m", &o.area_m);
   o.area_outside_is_no_fly = s.area_outside_is_no_fly ? 1 : 0;
-  o.collision_tolerance_m = s.collision_tolerance_m;
+  o.collision_tolerance_m = f.num("collision_tolerance_m");
   o.n_no_fly_zones = static_cast<uint32_t>(s.nfz.size());
-  for (size_t i = 0; i < s.nfz.size(); ++i) put_rect(s.nfz[i], &o.no_fly_zones_m[i]);
-  o.uav_altitude_m = s.altitude_m;
-  o.path_loss_exponent = s.path_loss_exp;
-  o.noise_w = s.noise_w;
-  o.node_power_w = s.node_power_w;
-  o.sinr_threshold = s.sinr_threshold;
-  o.sinr_threshold_train_hst = s.sinr_threshold_hst;
+  for (size_t i = 0; i < s.nfz.size(); ++i) f.rect("no_fly_zones_m[" + std::to_string(i) + "]", &o.no_fly_zones_m[i]);
+  o.uav_altitude_m = f.num("channel.uav_altitude_m");
+  o.path_loss_exponent = f.num("channel.path_loss_exponent");
+  o.noise_w = f.num("channel.noise_w");
+  o.node_power_w = f.num("channel.node_power_w");
+  o.sinr_threshold = f.num("channel.sinr_threshold");
+  o.sinr_threshold_train_hst = f.num("channel.sinr_threshold_train_hst");
   o.nodes_count_min = s.nodes_min;
   o.nodes_count_max = s.nodes_max;
-  put_rect(s.node_area, &o.nodes_area_m);
-  o.nodes_min_separation_m = s.node_min_sep_m;
-  o.nodes_data_per_node = s.data_per_node;
-  o.dt_s = s.dt_s;
+  f.rect("nodes.area_m", &o.nodes_area_m);
+  o.nodes_min_separation_m = f.num("nodes.min_separation_m");
+  o.nodes_data_per_node = f.num("nodes.data_per_node");
+  o.dt_s = f.num("time.dt_s");
   o.channel_substeps = s.substeps;
-  o.deadline_s = s.deadline_s;
-  o.horizon_factor = s.horizon_factor;
-  o.uav_radius_m = s.radius_m;
-  o.uav_max_speed_mps = s.vmax_mps;
-  o.uav_max_turn_deg = s.max_turn_deg;
-  o.uav_sensing_radius_m = s.sensing_radius_m;
+  o.deadline_s = f.num("time.deadline_s");
+  o.horizon_factor = f.num("time.horizon_factor");
+  o.uav_radius_m = f.num("typical_uav.radius_m");
+  o.uav_max_speed_mps = f.num("typical_uav.max_speed_mps");
+  o.uav_max_turn_deg = f.num("typical_uav.max_turn_deg");
+  o.uav_sensing_radius_m = f.num("typical_uav.sensing_radius_m");
   o.uav_n_speeds = s.n_speeds;
   o.uav_n_headings = s.n_headings;
-  put_rect(s.start_area, &o.uav_start_area_m);
-  put_rect(s.goal_area, &o.uav_goal_area_m);
-  o.uav_arrival_radius_m = s.arrival_radius_m;
+  f.rect("typical_uav.start_area_m", &o.uav_start_area_m);
+  f.rect("typical_uav.goal_area_m", &o.uav_goal_area_m);
+  o.uav_arrival_radius_m = f.num("typical_uav.arrival_radius_m");
   o.other_count = s.n_other;
-  o.other_radius_m = s.other_radius_m;
-  o.other_max_speed_mps = s.other_vmax_mps;
-  o.other_orca_time_horizon_s = s.orca_time_horizon_s;
-  o.other_orca_neighbour_dist_m = s.orca_neighbour_dist_m;
-  o.other_goal_reached_m = s.other_goal_reached_m;
-  o.jam_ground_continuous_power_w = s.jam_continuous_power_w;
+  o.other_radius_m = f.num("other_uavs.radius_m");
+  o.other_max_speed_mps = f.num("other_uavs.max_speed_mps");
+  o.other_orca_time_horizon_s = f.num("other_uavs.orca_time_horizon_s");
+  o.other_orca_neighbour_dist_m = f.num("other_uavs.orca_neighbour_dist_m");
+  o.other_goal_reached_m = f.num("other_uavs.goal_reached_m");
+  o.jam_ground_continuous_power_w = f.num("jammers.ground_continuous_power_w");
   o.n_jam_ground_positions_test = static_cast<uint32_t>(s.jam_test_pos_m.size());
   for (size_t i = 0; i < s.jam_test_pos_m.size(); ++i) {
-    o.jam_ground_positions_test_m[i][0] = s.jam_test_pos_m[i][0];
-    o.jam_ground_positions_test_m[i][1] = s.jam_test_pos_m[i][1];
+    f.vec2("jammers.ground_positions_test_m[" + std::to_string(i) + "]", o.jam_ground_positions_test_m[i]);
   }
   o.n_jam_periodic = static_cast<uint32_t>(s.jam_periodic.size());
   for (size_t i = 0; i < s.jam_periodic.size(); ++i) {
-    o.jam_periodic_power_w[i] = s.jam_periodic[i].power_w;
-    o.jam_periodic_on_s_per_min[i] = s.jam_periodic[i].on_s_per_min;
+    const std::string p = "jammers.periodic[" + std::to_string(i) + "]";
+    o.jam_periodic_power_w[i] = f.num(p + ".power_w");
+    o.jam_periodic_on_s_per_min[i] = f.num(p + ".on_s_per_min");
   }
-  o.vj_pos_m[0] = s.vj_pos_m[0];
-  o.vj_pos_m[1] = s.vj_pos_m[1];
-  o.vj_power_w = s.vj_power_w;
-  o.jam_uav_altitude_m = s.jam_uav_altitude_m;
+  f.vec2("jammers.virtual_jammer.pos_m", o.vj_pos_m);
+  o.vj_power_w = f.num("jammers.virtual_jammer.power_w");
+  o.jam_uav_altitude_m = f.num("jammers.uav_jammer_altitude_m");
   o.n_jam_uav_powers = static_cast<uint32_t>(s.jam_uav_powers_w.size());
-  for (size_t i = 0; i < s.jam_uav_powers_w.size(); ++i) o.jam_uav_powers_w[i] = s.jam_uav_powers_w[i];
-  o.jam_uav_max_speed_mps = s.jam_uav_vmax_mps;
-  o.alpha1_data = s.a1_data;
-  o.alpha2_collision = s.a2_collision;
-  o.collision_buffer_m = s.collision_buffer_m;
-  o.alpha3_nfz = s.a3_nfz;
-  o.alpha4_time = s.a4_time;
-  o.alpha5_goal = s.a5_goal;
-  o.alpha6_step = s.a6_step;
-  o.alpha7_jammer = s.a7_jammer;
-  o.jammer_buffer_m = s.jammer_buffer_m;
+  for (size_t i = 0; i < s.jam_uav_powers_w.size(); ++i) {
+    o.jam_uav_powers_w[i] = f.num("jammers.uav_jammer_powers_w[" + std::to_string(i) + "]");
+  }
+  o.jam_uav_max_speed_mps = f.num("jammers.uav_jammer_max_speed_mps");
+  o.alpha1_data = f.num("reward.alpha1_data");
+  o.alpha2_collision = f.num("reward.alpha2_collision");
+  o.collision_buffer_m = f.num("reward.collision_buffer_m");
+  o.alpha3_nfz = f.num("reward.alpha3_nfz");
+  o.alpha4_time = f.num("reward.alpha4_time");
+  o.alpha5_goal = f.num("reward.alpha5_goal");
+  o.alpha6_step = f.num("reward.alpha6_step");
+  o.alpha7_jammer = f.num("reward.alpha7_jammer");
+  o.jammer_buffer_m = f.num("reward.jammer_buffer_m");
   o.goal_on_time_only = s.goal_reward_on_time_only ? 1 : 0;
   return o;
 }

@@ -66,14 +66,15 @@ typedef struct uj_world uj_world_t;
 
 /** Axis-aligned rectangle [min_m, max_m] (x, y), min < max on both axes. */
 typedef struct {
-  float min_m[2];
-  float max_m[2];
+  double min_m[2];
+  double max_m[2];
 } uj_rect_t;
 
 /**
  * Every field of a scenario file, as the world's validating loader (scenario.cpp) read it.
- * Field names follow the file's keys (comment: the key); float fields are the float32 values
- * the world uses. Lists hold n_* valid entries, the rest is zero.
+ * Field names follow the file's keys (comment: the key). Real numbers are the file's values as
+ * parsed (double); the world uses each rounded to float. Lists hold n_* valid entries, the rest
+ * is zero.
  */
 typedef struct {
   char name[UJ_SCENARIO_NAME_LEN];    /**< scenario */
@@ -81,67 +82,67 @@ typedef struct {
   uint32_t fnv1a32;                   /**< FNV-1a 32 of the file bytes (the world's scenario hash) */
   uj_rect_t area_m;                   /**< area_m */
   int32_t area_outside_is_no_fly;     /**< area_outside_is_no_fly (0/1) */
-  float collision_tolerance_m;        /**< collision_tolerance_m */
+  double collision_tolerance_m;        /**< collision_tolerance_m */
   uint32_t n_no_fly_zones;
   uj_rect_t no_fly_zones_m[UJ_SCENARIO_MAX_NFZ]; /**< no_fly_zones_m */
   /* channel.* */
-  float uav_altitude_m;
-  float path_loss_exponent;
-  float noise_w;
-  float node_power_w;
-  float sinr_threshold;               /**< the test threshold */
-  float sinr_threshold_train_hst;     /**< the HST defence's training threshold */
+  double uav_altitude_m;
+  double path_loss_exponent;
+  double noise_w;
+  double node_power_w;
+  double sinr_threshold;               /**< the test threshold */
+  double sinr_threshold_train_hst;     /**< the HST defence's training threshold */
   /* nodes.* */
   int32_t nodes_count_min;
   int32_t nodes_count_max;
   uj_rect_t nodes_area_m;
-  float nodes_min_separation_m;
-  float nodes_data_per_node;
+  double nodes_min_separation_m;
+  double nodes_data_per_node;
   /* time.* */
-  float dt_s;
+  double dt_s;
   int32_t channel_substeps;
-  float deadline_s;                   /**< mission deadline */
-  float horizon_factor;               /**< episode horizon = horizon_factor x deadline_s */
+  double deadline_s;                   /**< mission deadline */
+  double horizon_factor;               /**< episode horizon = horizon_factor x deadline_s */
   /* typical_uav.* */
-  float uav_radius_m;
-  float uav_max_speed_mps;
-  float uav_max_turn_deg;
-  float uav_sensing_radius_m;
+  double uav_radius_m;
+  double uav_max_speed_mps;
+  double uav_max_turn_deg;
+  double uav_sensing_radius_m;
   int32_t uav_n_speeds;
   int32_t uav_n_headings;
   uj_rect_t uav_start_area_m;
   uj_rect_t uav_goal_area_m;
-  float uav_arrival_radius_m;
+  double uav_arrival_radius_m;
   /* other_uavs.* */
   int32_t other_count;
-  float other_radius_m;
-  float other_max_speed_mps;
-  float other_orca_time_horizon_s;
-  float other_orca_neighbour_dist_m;
-  float other_goal_reached_m;
+  double other_radius_m;
+  double other_max_speed_mps;
+  double other_orca_time_horizon_s;
+  double other_orca_neighbour_dist_m;
+  double other_goal_reached_m;
   /* jammers.* */
-  float jam_ground_continuous_power_w;
+  double jam_ground_continuous_power_w;
   uint32_t n_jam_ground_positions_test;
-  float jam_ground_positions_test_m[UJ_SCENARIO_MAX_LIST][2];
+  double jam_ground_positions_test_m[UJ_SCENARIO_MAX_LIST][2];
   uint32_t n_jam_periodic;
-  float jam_periodic_power_w[UJ_SCENARIO_MAX_LIST];     /**< periodic[i].power_w */
-  float jam_periodic_on_s_per_min[UJ_SCENARIO_MAX_LIST]; /**< periodic[i].on_s_per_min */
-  float vj_pos_m[2];                  /**< virtual_jammer.pos_m */
-  float vj_power_w;                   /**< virtual_jammer.power_w */
-  float jam_uav_altitude_m;           /**< uav_jammer_altitude_m */
+  double jam_periodic_power_w[UJ_SCENARIO_MAX_LIST];     /**< periodic[i].power_w */
+  double jam_periodic_on_s_per_min[UJ_SCENARIO_MAX_LIST]; /**< periodic[i].on_s_per_min */
+  double vj_pos_m[2];                  /**< virtual_jammer.pos_m */
+  double vj_power_w;                   /**< virtual_jammer.power_w */
+  double jam_uav_altitude_m;           /**< uav_jammer_altitude_m */
   uint32_t n_jam_uav_powers;
-  float jam_uav_powers_w[UJ_SCENARIO_MAX_LIST]; /**< uav_jammer_powers_w */
-  float jam_uav_max_speed_mps;        /**< uav_jammer_max_speed_mps */
+  double jam_uav_powers_w[UJ_SCENARIO_MAX_LIST]; /**< uav_jammer_powers_w */
+  double jam_uav_max_speed_mps;        /**< uav_jammer_max_speed_mps */
   /* reward.* */
-  float alpha1_data;
-  float alpha2_collision;
-  float collision_buffer_m;
-  float alpha3_nfz;
-  float alpha4_time;
-  float alpha5_goal;
-  float alpha6_step;
-  float alpha7_jammer;
-  float jammer_buffer_m;
+  double alpha1_data;
+  double alpha2_collision;
+  double collision_buffer_m;
+  double alpha3_nfz;
+  double alpha4_time;
+  double alpha5_goal;
+  double alpha6_step;
+  double alpha7_jammer;
+  double jammer_buffer_m;
   int32_t goal_on_time_only;          /**< reward.goal_on_time_only (0/1) */
 } uj_scenario_t;
 

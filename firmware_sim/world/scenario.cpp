@@ -13,6 +13,7 @@ using nlohmann::json;
 struct Reader {
   const std::string& path;
   const json& root;
+  std::map<std::string, double>& numbers;  // every number read, as parsed
 
   const json& at(const std::string& dotted) const {
     const json* j = &root;
@@ -35,6 +36,7 @@ struct Reader {
       m << "scenario " << path << ": field '" << f << "' = " << v << " outside [" << lo << ", " << hi << "]";
       throw std::runtime_error(m.str());
     }
+    numbers[f] = v;
     return static_cast<float>(v);
   }
   int integer(const std::string& f, int lo, int hi) const {
@@ -57,7 +59,10 @@ struct Reader {
     if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
       throw std::runtime_error("scenario " + path + ": field '" + f + "' is not a pair of numbers");
     }
-    return {j[0].get<float>(), j[1].get<float>()};
+    const double x = j[0].get<double>(), y = j[1].get<double>();
+    numbers[f + "[0]"] = x;
+    numbers[f + "[1]"] = y;
+    return {static_cast<float>(x), static_cast<float>(y)};
   }
   Rect rect(const json& j, const std::string& f) const {
     if (!j.is_object() || !j.contains("min") || !j.contains("max")) {
@@ -121,8 +126,8 @@ Scenario load_scenario(const std::string& path) {
   } catch (const std::exception& e) {
     throw std::runtime_error("scenario " + path + ": not valid JSON: " + e.what());
   }
-  Reader r{path, root};
   Scenario s;
+  Reader r{path, root, s.numbers};
   s.hash = fnv1a(text);
   const json& name = r.at("scenario");
   if (!name.is_string()) throw std::runtime_error("scenario " + path + ": field 'scenario' is not a string");

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,9 @@ struct Scenario {
   // reward
   float a1_data, a2_collision, collision_buffer_m, a3_nfz, a4_time, a5_goal, a6_step, a7_jammer,
       jammer_buffer_m;
+  // Every number of the file as parsed (double), by field name ("channel.noise_w", "area_m.min[0]",
+  // "jammers.periodic[1].power_w"); the float fields above are these rounded to float.
+  std::map<std::string, double> numbers;
 };
 
 // Loads and validates a scenario; throws std::runtime_error naming the file and field.

@@ -76,6 +76,7 @@ import torch
 from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork
 from uavjam_rl.evaluate import load_policy, run_episodes
+from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, REPO_ROOT, JammerKind, Layout, WorldConfig
 
 GENERATOR = "training/uavjam_rl/export.py"
@@ -415,23 +416,21 @@ def kind_name(qm: dict[str, Any]) -> str:
 def envelope_record(scenario: Path, meta: dict[str, Any]) -> dict[str, Any]:
     """The operating envelope of a policy (uavjam_envelope_t, policy.h) from its training scenario and
     training arguments: the missions it was trained for, and the radio environment it assumed."""
-    sc = json.loads(Path(scenario).read_text())
-    uav, ch, nodes = sc["typical_uav"], sc["channel"], sc["nodes"]
+    sc = load_scenario(scenario)  # the world's validated values (uavjam_rl.scenario)
+    uav, ch, nodes = sc.typical_uav, sc.channel, sc.nodes
     thr = meta.get("sinr_threshold")
     return {
-        "area_min_m": [float(v) for v in sc["area_m"]["min"]], "area_max_m": [float(v) for v in sc["area_m"]["max"]],
-        "node_area_min_m": [float(v) for v in nodes["area_m"]["min"]],
-        "node_area_max_m": [float(v) for v in nodes["area_m"]["max"]],
-        "n_nodes_min": int(nodes["count_min"]), "n_nodes_max": int(nodes["count_max"]),
-        "nfz_m": [[float(z["min"][0]), float(z["min"][1]), float(z["max"][0]), float(z["max"][1])]
-                  for z in sc.get("no_fly_zones_m", [])],
-        "deadline_s": float(meta.get("deadline", sc["time"]["deadline_s"])), "dt_s": float(sc["time"]["dt_s"]),
-        "vmax_mps": float(uav["max_speed_mps"]), "max_turn_rad": math.radians(float(uav["max_turn_deg"])),
-        "data_per_node": float(nodes["data_per_node"]), "altitude_m": float(ch["uav_altitude_m"]),
-        "node_power_w": float(ch["node_power_w"]), "noise_w": float(ch["noise_w"]),
-        "jammer_power_w": float(sc["jammers"]["ground_continuous_power_w"]),
-        "sinr_threshold": float(ch["sinr_threshold"]),
-        "train_sinr_threshold": float(ch["sinr_threshold"] if thr is None else thr),
+        "area_min_m": list(sc.area_m.lo), "area_max_m": list(sc.area_m.hi),
+        "node_area_min_m": list(nodes.area_m.lo), "node_area_max_m": list(nodes.area_m.hi),
+        "n_nodes_min": nodes.count_min, "n_nodes_max": nodes.count_max,
+        "nfz_m": [[z.lo[0], z.lo[1], z.hi[0], z.hi[1]] for z in sc.no_fly_zones_m],
+        "deadline_s": float(meta.get("deadline", sc.time.deadline_s)), "dt_s": sc.time.dt_s,
+        "vmax_mps": uav.max_speed_mps, "max_turn_rad": math.radians(uav.max_turn_deg),
+        "data_per_node": nodes.data_per_node, "altitude_m": ch.uav_altitude_m,
+        "node_power_w": ch.node_power_w, "noise_w": ch.noise_w,
+        "jammer_power_w": sc.jammers.ground_continuous_power_w,
+        "sinr_threshold": ch.sinr_threshold,
+        "train_sinr_threshold": float(ch.sinr_threshold if thr is None else thr),
     }
 
 

@@ -11,17 +11,14 @@ exactly the values the world uses, and a broken file is refused with the loader'
 message naming the field. The sections mirror the file's (channel, nodes, time,
 typical_uav, other_uavs, jammers, reward) and fields keep the file's key names.
 
-Numbers: the world holds float32. Each float here is that float32 written back as
-the shortest decimal that rounds to it (np.float32(x) is the world's value exactly;
-0.01 in the file reads 0.01, not 0.009999999776).
+Numbers: each real number is the file's value as the loader parsed it (a double,
+so 0.01 reads 0.01); the world itself uses it rounded to float32.
 """
 from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
 from typing import Any, Sequence
-
-import numpy as np
 
 from uavjam_rl.world import DEFAULT_SCENARIO, WorldError, scenario_struct
 
@@ -33,8 +30,7 @@ class ScenarioError(WorldError, ValueError):
 
 
 def _f(x: float) -> float:
-    """A float32 as the shortest decimal that round-trips it."""
-    return float(np.format_float_positional(np.float32(x), unique=True, trim="0"))
+    return float(x)
 
 
 def _pt(v: Sequence[float]) -> Point:

@@ -114,11 +114,11 @@ SCENARIO_NAME_LEN, SCENARIO_MAX_NFZ, SCENARIO_MAX_LIST = 64, 4, 8  # UJ_SCENARIO
 class UjRect(ctypes.Structure):
     """uj_rect_t."""
 
-    _fields_ = [("min_m", ctypes.c_float * 2), ("max_m", ctypes.c_float * 2)]
+    _fields_ = [("min_m", ctypes.c_double * 2), ("max_m", ctypes.c_double * 2)]
 
 
 def _f(name: str) -> tuple[str, Any]:
-    return (name, ctypes.c_float)
+    return (name, ctypes.c_double)
 
 
 def _i(name: str) -> tuple[str, Any]:
@@ -147,12 +147,12 @@ class UjScenario(ctypes.Structure):
         _f("other_orca_neighbour_dist_m"), _f("other_goal_reached_m"),
         _f("jam_ground_continuous_power_w"),
         ("n_jam_ground_positions_test", ctypes.c_uint32),
-        ("jam_ground_positions_test_m", (ctypes.c_float * 2) * SCENARIO_MAX_LIST),
+        ("jam_ground_positions_test_m", (ctypes.c_double * 2) * SCENARIO_MAX_LIST),
         ("n_jam_periodic", ctypes.c_uint32),
-        ("jam_periodic_power_w", ctypes.c_float * SCENARIO_MAX_LIST),
-        ("jam_periodic_on_s_per_min", ctypes.c_float * SCENARIO_MAX_LIST),
-        ("vj_pos_m", ctypes.c_float * 2), _f("vj_power_w"), _f("jam_uav_altitude_m"),
-        ("n_jam_uav_powers", ctypes.c_uint32), ("jam_uav_powers_w", ctypes.c_float * SCENARIO_MAX_LIST),
+        ("jam_periodic_power_w", ctypes.c_double * SCENARIO_MAX_LIST),
+        ("jam_periodic_on_s_per_min", ctypes.c_double * SCENARIO_MAX_LIST),
+        ("vj_pos_m", ctypes.c_double * 2), _f("vj_power_w"), _f("jam_uav_altitude_m"),
+        ("n_jam_uav_powers", ctypes.c_uint32), ("jam_uav_powers_w", ctypes.c_double * SCENARIO_MAX_LIST),
         _f("jam_uav_max_speed_mps"),
         _f("alpha1_data"), _f("alpha2_collision"), _f("collision_buffer_m"), _f("alpha3_nfz"), _f("alpha4_time"),
         _f("alpha5_goal"), _f("alpha6_step"), _f("alpha7_jammer"), _f("jammer_buffer_m"), _i("goal_on_time_only"),
