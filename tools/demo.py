@@ -19,7 +19,7 @@ from typing import Any, Sequence
 
 from tools.paper.draw_episode import draw, episode_title, run_episode
 from uavjam_rl.rollout import evaluate, onboard_policy
-from tools.paper.region_map import load_scenario
+from uavjam_rl.scenario import load_scenario
 from uavjam_rl.libuavjam import load
 from uavjam_rl.metrics import summarize
 from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, WorldConfig, policy_info, policy_names
@@ -43,8 +43,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not todo:
         p.error(f"no committed policy header among {[n for n, _ in POLICIES]} (have {sorted(have)})")
     args.out.mkdir(parents=True, exist_ok=True)
-    base = WorldConfig.from_scenario(DEFAULT_SCENARIO, args.lib, deadline_s=100.0)
-    scn = load_scenario(DEFAULT_SCENARIO)
+    base = WorldConfig.from_scenario(DEFAULT_SCENARIO, args.lib)  # the scenario's deadline (100 s)
+    scn = load_scenario(DEFAULT_SCENARIO, args.lib)
     ch = load(args.channel_lib)
     rows: list[dict[str, Any]] = []
     print(f"== the mission through libuavjam (uavjam_step, fixed point): {args.episodes} episodes of seed "

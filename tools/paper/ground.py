@@ -102,7 +102,7 @@ SOURCES = {
 
 def base_config() -> WorldConfig:
     """The test world: deadline 100 s, the scenario's threshold (3.5), no virtual jammer."""
-    cfg = WorldConfig.from_scenario(DEFAULT_SCENARIO, deadline_s=100.0, vj_enabled=False)
+    cfg = WorldConfig.from_scenario(DEFAULT_SCENARIO, vj_enabled=False)  # the scenario's deadline (100 s)
     if abs(cfg.sinr_threshold - rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold) > 1e-6:
         raise RuntimeError(f"test threshold {cfg.sinr_threshold} is not the scenario's")
     return cfg

@@ -112,7 +112,7 @@ def check_scenario(p: PowerSetting) -> None:
 
 def rows_for(p: PowerSetting) -> list[Row]:
     """No jammer, then the continuous jammer at (0, 0) at each paper power; scenario threshold, no VJ."""
-    base = WorldConfig.from_scenario(p.scenario, deadline_s=100.0, vj_enabled=False)
+    base = WorldConfig.from_scenario(p.scenario, vj_enabled=False)  # the scenario's deadline (100 s)
     out = [Row("no jammer", replace(base, jammer=JammerKind.NONE))]
     for w in p.jammers_w:
         out.append(Row(jam_label(w), replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=JAM_POS,

@@ -345,7 +345,8 @@ def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfi
 
 
 def world_configs(meta: dict[str, Any], scenario: Path) -> tuple[WorldConfig, WorldConfig]:
-    over = {"deadline_s": float(meta.get("deadline", 100.0)), "layout": Layout(meta.get("layout", "base"))}
+    deadline = float(meta["deadline"]) if "deadline" in meta else load_scenario(scenario).time.deadline_s
+    over = {"deadline_s": deadline, "layout": Layout(meta.get("layout", "base"))}
     base = WorldConfig.from_scenario(scenario, **over)
     jam = WorldConfig.from_scenario(scenario, **over, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))
     return base, jam
@@ -587,19 +588,19 @@ def load_meta(policy: Path) -> dict[str, Any]:
     _, meta = load_policy(policy)
     if meta and isinstance(meta.get("feature_layout"), dict):
         wc = meta.get("world_config")
-        dl = 100.0
-        if isinstance(wc, dict):
-            dl = float(wc.get("deadline_s", dl))
+        scen = str(REPO_ROOT / meta["scenario"]["path"])
+        has_dl = isinstance(wc, dict) and "deadline_s" in wc
+        dl = float(wc["deadline_s"]) if has_dl else load_scenario(scen).time.deadline_s
         thr = wc.get("sinr_threshold") if isinstance(wc, dict) else None
-        return {"layout": meta["feature_layout"]["name"], "deadline": dl,
-                "scenario": str(REPO_ROOT / meta["scenario"]["path"]),
+        return {"layout": meta["feature_layout"]["name"], "deadline": dl, "scenario": scen,
                 "sinr_threshold": None if thr is None else float(thr)}
     ck = policy.parent / "checkpoint.pt"
     if ck.is_file():
         a = torch.load(ck, map_location="cpu", weights_only=False).get("args", {})
-        return {"layout": a.get("layout", "base"), "deadline": float(a.get("deadline", 100.0)),
-                "scenario": a.get("scenario", str(DEFAULT_SCENARIO))}
-    return {"layout": "base", "deadline": 100.0, "scenario": str(DEFAULT_SCENARIO)}
+        scen = a.get("scenario", str(DEFAULT_SCENARIO))
+        dl = float(a["deadline"]) if "deadline" in a else load_scenario(scen).time.deadline_s
+        return {"layout": a.get("layout", "base"), "deadline": dl, "scenario": scen}
+    return {"layout": "base", "deadline": load_scenario().time.deadline_s, "scenario": str(DEFAULT_SCENARIO)}
 
 
 def teacher_comparison(policy: Path, qs: npt.NDArray[np.float64], ai: npt.NDArray[np.int64],
