@@ -111,13 +111,13 @@ def one_torch_thread() -> Iterator[None]:
 def test_dqn_learns_through_the_adapter(one_torch_thread: None) -> None:
     n, steps = 16, 4000
     env = UavJamSB3VecEnv(n)
-    env.seed(SEED)
     model = DQN("MlpPolicy", env, learning_starts=1000, train_freq=2, gradient_steps=1, batch_size=64,
                 buffer_size=10_000, target_update_interval=500, policy_kwargs={"net_arch": [64, 64]},
-                seed=0, device="cpu", verbose=0)
+                seed=SEED, device="cpu", verbose=0)  # SB3 seeds the env with it: world seed SEED
     before = [p.detach().clone() for p in model.q_net.parameters()]
     model.learn(total_timesteps=steps)
     assert model.num_timesteps == steps  # 250 VecEnv steps of 16 slots
+    assert env.venv.seed_value == SEED  # the episodes came from the training seed
     rb = model.replay_buffer
     assert rb.size() == steps // n and rb.n_envs == n
     # (4000 - 1000) / 16 VecEnv steps after learning_starts, one update every 2: about 94

@@ -3,8 +3,7 @@
     from stable_baselines3 import DQN
     from uavjam_rl.sb3 import UavJamSB3VecEnv
     env = UavJamSB3VecEnv(num_envs=16)            # or UavJamSB3VecEnv(env=UavJamVectorEnv(...))
-    env.seed(1_000_000)                           # training seeds are >= 1,000,000
-    DQN("MlpPolicy", env).learn(100_000)
+    DQN("MlpPolicy", env, seed=1_000_000).learn(100_000)   # SB3 seeds the env: training seeds >= 1,000,000
 
 `UavJamSB3VecEnv` is a thin adapter over `uavjam_rl.env.UavJamVectorEnv` (one C call steps
 every slot), in SB3's VecEnv conventions:
@@ -19,8 +18,9 @@ every slot), in SB3's VecEnv conventions:
   * every info has "episode_index": the episode each slot plays after the call;
   * seeding: `seed(s)` then `reset()` plays episodes 0, 1, 2, ... of world seed s, slot i
     taking episodes i, i + n, ... (SB3 hands out s + i per slot; the batched world uses s, its
-    episode numbering gives each slot its own episodes). `reset()` without a new seed starts
-    each slot's next episode. Reset options are not supported.
+    episode numbering gives each slot its own episodes). An SB3 algorithm created with
+    `seed=s` calls `env.seed(s)` itself, so give it a training seed (>= 1,000,000). `reset()`
+    without a new seed starts each slot's next episode. Reset options are not supported.
 get_attr / set_attr read and write the one vector env (the same value for every index);
 env_method calls it once per index; nothing is wrapped (env_is_wrapped is all False).
 
@@ -128,9 +128,8 @@ def dqn_steps_per_s(env: VecEnv, timesteps: int, train: bool = True, seed: int =
     train False: learning_starts past the end, so only SB3's collection loop and the env run."""
     from stable_baselines3 import DQN
 
-    env.seed(seed)
     model = DQN("MlpPolicy", env, learning_starts=0 if train else timesteps + 1, train_freq=4,
-                buffer_size=50_000, seed=0, device="cpu", verbose=0)
+                buffer_size=50_000, seed=seed, device="cpu", verbose=0)  # seeds the env too
     t0 = time.perf_counter()
     model.learn(total_timesteps=timesteps)
     return model.num_timesteps / (time.perf_counter() - t0)
