@@ -22,7 +22,7 @@ LCM_ROOM_NAMES := wire proc
 NODE_HDRS := $(wildcard firmware_sim/node/*.h firmware_sim/lcm/*.h)
 LCM_URL_TEST ?= udpm://239.255.76.67:7667?ttl=0
 
-.PHONY: lcm-gen lcm-release lcm-asan spy spy-jar demo-lcm bench-lcm lcm-record lcm-test
+.PHONY: lcm-gen lcm-release lcm-asan spy spy-jar spy-deps spy-screenshot demo-lcm bench-lcm lcm-record lcm-test
 
 $(LCM_STAMP): $(LCM_TYPES) | $(VENV)/.deps-stamp
 	rm -rf $(LCM_GEN_DIR)/c $(LCM_GEN_DIR)/python $(LCM_GEN_DIR)/java && mkdir -p $(LCM_GEN_DIR)/c $(LCM_GEN_DIR)/python $(LCM_GEN_DIR)/java
@@ -89,8 +89,15 @@ lcm-test: deps lcm-test-build ## LCM suites only: node logic (release, ASan) and
 	@for t in $(BUILD)/release/tests/test_lcm_node_core $(BUILD)/asan/tests/test_lcm_node_core; do CMOCKA_MESSAGE_OUTPUT=TAP $$t | grep -v '^ok' ; done
 	$(BUILD)/release/tests/lcm_net
 
-lcm-record: deps lcm-release ## Re-record the committed log tests/data/lcm_run.lcmlog (after a policy or library change)
-	bash tools/lcm/record.sh $(BUILD) tests/data/lcm_run.lcmlog --episodes 1 --first-episode 3 --jammer continuous --run-id 1
+# Recording runs the host paced (LCM_RECORD_SPEED x real time, not thousands of steps a second);
+# record.sh replays what it wrote and records again when the logger lost datagrams (exit 3).
+LCM_RECORD_SPEED ?= 200
+lcm-record: deps lcm-release ## Re-record the committed log tests/data/lcm_run.lcmlog (after a policy or library change; paced, LCM_RECORD_SPEED=200)
+	UJ_LCM_SPEED=$(LCM_RECORD_SPEED) bash tools/lcm/record.sh $(BUILD) tests/data/lcm_run.lcmlog --episodes 1 --first-episode 3 --jammer continuous --run-id 1
+
+lcm-figures: deps lcm-release ## The measured LCM figures with their commit: results/lcm.txt and the table of firmware_sim/README.md (demo, fresh-log replay, bench)
+	$(PY) -m tools.lcm.figures $(BUILD)
+.PHONY: lcm-figures
 
 LCM_EPISODES ?= 20
 LCM_SEED ?= 1000
@@ -108,8 +115,20 @@ spy-jar: lcm-gen ## Java LCM types for lcm-spy: build/lcm/ujlcm_types.jar
 spy: deps spy-jar ## Start lcm-spy with the project's types (LCM_URL=udpm://...; start node and host with the same URL)
 	@bash tools/lcm/spy.sh spy $(BUILD) $(LCM_URL)
 
-spy-screenshot: deps spy-jar lcm-release ## Headless lcm-spy screenshots (Xvfb) into firmware_sim/host/doc/
-	@command -v xvfb-run >/dev/null || { [ "$$(id -u)" = 0 ] && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb; }
-	@mkdir -p firmware_sim/host/doc
-	UJ_SPY_CLICK_X=700 UJ_SPY_CLICK_Y=500 bash tools/lcm/spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_channels.png
-	bash tools/lcm/spy.sh screenshot $(BUILD) firmware_sim/host/doc/spy_radio.png
+# The screenshots go under the build folder; SPY_SHOT_DIR=firmware_sim/host/doc replaces the
+# committed ones (what firmware_sim/README.md shows). Xvfb is installed by spy-deps, not make deps
+# (only the screenshots need it).
+SPY_SHOT_DIR ?= $(BUILD)/lcm/doc
+SPY_APT_PACKAGES := xvfb
+spy-deps: ## Debian packages of the headless screenshots (Xvfb; root)
+	@missing=""; for p in $(SPY_APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "spy-deps: installing Debian packages:$$missing"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "spy-deps: need root for apt-get (or install:$$missing)"; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	fi
+
+spy-screenshot: deps spy-deps spy-jar lcm-release ## Headless lcm-spy screenshots (Xvfb) into BUILD/lcm/doc/ (SPY_SHOT_DIR=firmware_sim/host/doc: replace the committed ones)
+	@mkdir -p $(SPY_SHOT_DIR)
+	UJ_SPY_CLICK_X=700 UJ_SPY_CLICK_Y=500 bash tools/lcm/spy.sh screenshot $(BUILD) $(SPY_SHOT_DIR)/spy_channels.png
+	bash tools/lcm/spy.sh screenshot $(BUILD) $(SPY_SHOT_DIR)/spy_radio.png

@@ -12,6 +12,8 @@ Node and host run as separate processes over udpm on loopback (ttl=0):
      restarted host completes its episodes with the same outcomes as the C path.
   5. node killed mid-episode and restarted: the host hovers through the outage, retransmits the
      mission with the reports, and the new node picks the episode up.
+  6. the "By hand" block of firmware_sim/README.md, run as a bash script: it records, stops its
+     processes, and its log replays bit-identical (nothing lost at the paced speed it uses).
 Usage: python tests/lcm/lcm_net_tap.py BUILD_DIR URL
 """
 from __future__ import annotations
@@ -104,7 +106,7 @@ def cpu_ticks(pid: int) -> int:
     return int(fields[11]) + int(fields[12])  # utime + stime (fields 14, 15)
 
 
-def run_20(log: str, speed: str = "0") -> tuple[subprocess.CompletedProcess, object]:
+def run_20(log: str, speed: str = "200") -> tuple[subprocess.CompletedProcess, object]:
     """20 episodes over LCM with lcm-logger recording; returns the host run, steps, node status.
 
     The logger runs at a higher CPU priority where that is allowed (root), so that a loaded
@@ -128,12 +130,12 @@ def test_end_to_end() -> None:
     c = inproc(os.path.join(TMP, "c.csv"), "--episodes", "20", "--seed", "1000")
     ok(c.returncode == 0, "in-process C path: 20 episodes", c.stdout + c.stderr)
     steps = sum(int(line.split(",")[2]) for line in read(os.path.join(TMP, "c.csv")).splitlines()[1:])
-    # UDP may drop datagrams on their way to lcm-logger when the cores are loaded; the replay
-    # then says "log incomplete" (exit 3) and the run is recorded again, at most 4 times: first
-    # as fast as possible, then paced (200 x real time) so the recorder keeps up.
+    # Recorded paced (200 x real time) so the recorder keeps up: UDP may drop datagrams on their
+    # way to lcm-logger when the cores are loaded; the replay then says "log incomplete" (exit 3)
+    # and the run is recorded again, at most 4 times.
     for attempt in range(1, 5):
         log = os.path.join(TMP, f"run{attempt}.lcmlog")
-        r, st = run_20(log, "0" if attempt == 1 else "200")
+        r, st = run_20(log)
         rp = subprocess.run([os.path.join(REL, "lcm_replay"), log], capture_output=True, text=True, timeout=120)
         if rp.returncode != 3:
             break
@@ -261,8 +263,46 @@ def test_node_killed() -> None:
     ok(stop(node) == 0, "restarted node exits on SIGTERM")
 
 
+README_MARK = "<!-- by-hand block: tests/lcm/lcm_net_tap.py runs it as a script -->"
+
+
+def readme_block() -> str:
+    """The sh block that follows README_MARK in firmware_sim/README.md."""
+    text = read(os.path.join(ROOT, "firmware_sim", "README.md"))
+    after = text.split(README_MARK, 1)[1]
+    return after.split("```sh\n", 1)[1].split("```", 1)[0]
+
+
+def test_readme_block() -> None:
+    work = os.path.join(TMP, "by_hand")
+    os.makedirs(work)
+    for name in (".venv", "firmware_sim"):  # the block runs from the repository root: what it reads
+        os.symlink(os.path.join(ROOT, name), os.path.join(work, name))
+    script = os.path.join(work, "by_hand.sh")
+    with open(script, "w") as f:
+        f.write(readme_block())
+    env = dict(os.environ, B=os.path.abspath(REL), U=URL)
+    # a log that lost a burst of datagrams on loaded cores replays with exit 3 ("log incomplete");
+    # the block is then run again, at most 3 times, as test_end_to_end records again
+    for attempt in range(1, 4):
+        r = subprocess.run(["bash", script], cwd=work, env=env, capture_output=True, text=True, timeout=120)
+        if "log incomplete" not in r.stdout:
+            break
+        print(f"# by-hand block, attempt {attempt}: the log lost datagrams")
+    out = r.stdout + r.stderr
+    tables = [line for line in r.stdout.splitlines() if line.startswith("| ") and "%" in line]
+    ok(r.returncode == 0 and "commands compared bit-identical" in r.stdout,
+       "README's by-hand block as a script: exit 0, its log replays bit-identical (no datagram lost)", out)
+    ok(len(tables) == 2 and tables[0] == tables[1] and "0 timeouts, 0 differing" in r.stdout,
+       "README's by-hand block: the LCM table equals the in-process one, no timeout, no differing command", out)
+    # bash returns only once its `wait` saw the node and the logger end (else the timeout fails it)
+    ok(os.path.getsize(os.path.join(work, "run.lcmlog")) > 0 and "uj_node: steps" in read(os.path.join(work, "node.log")),
+       "README's by-hand block: both processes stopped by the block (node counters printed on SIGTERM, log closed)", out)
+
+
 def main() -> int:
-    for t in (test_end_to_end, test_committed_log, test_faults, test_host_killed, test_node_killed):
+    for t in (test_end_to_end, test_committed_log, test_faults, test_host_killed, test_node_killed,
+              test_readme_block):
         try:
             t()
         except Exception as e:  # a crash of the harness is a failure, not a silent pass

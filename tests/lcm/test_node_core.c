@@ -38,11 +38,22 @@ static uint8_t buf[1 << 16];
 static size_t enc_mission(int64_t eid, const char *policy, int32_t n_nodes) {
   static float pos[UAVJAM_MAX_NODES + 8][2], data[UAVJAM_MAX_NODES + 8];
   static float *rows[UAVJAM_MAX_NODES + 8];
-  float nmin[1][2] = {{-5.0f, -5.0f}}, nmax[1][2] = {{5.0f, 5.0f}};
-  float *pmin[1] = {nmin[0]}, *pmax[1] = {nmax[0]};
+  /* The no-fly zones of none_d100's operating envelope: uavjam_init refuses a mission with others. */
+  const uavjam_envelope_t *env = uavjam_policy_find("none_d100")->envelope;
+  float nmin[UAVJAM_MAX_NFZ][2], nmax[UAVJAM_MAX_NFZ][2];
+  float *pmin[UAVJAM_MAX_NFZ], *pmax[UAVJAM_MAX_NFZ];
   ujlcm_mission_t m;
   int k;
   memset(&m, 0, sizeof m);
+  for (k = 0; k < (int)env->n_nfz && k < UAVJAM_MAX_NFZ; ++k) {
+    nmin[k][0] = env->nfz_m[4 * k + 0];
+    nmin[k][1] = env->nfz_m[4 * k + 1];
+    nmax[k][0] = env->nfz_m[4 * k + 2];
+    nmax[k][1] = env->nfz_m[4 * k + 3];
+    pmin[k] = nmin[k];
+    pmax[k] = nmax[k];
+  }
+  m.n_nfz = k;
   for (k = 0; k < UAVJAM_MAX_NODES + 8; ++k) {
     pos[k][0] = -30.0f + 6.0f * (float)k;
     pos[k][1] = 20.0f;
@@ -68,7 +79,6 @@ static size_t enc_mission(int64_t eid, const char *policy, int32_t n_nodes) {
   m.n_headings = 9;
   m.radius_m = 1.5f;
   m.sensing_radius_m = 25.0f;
-  m.n_nfz = 1;
   m.nfz_min_m = pmin;
   m.nfz_max_m = pmax;
   m.layout = 0;
@@ -326,9 +336,13 @@ static void test_missions(void **state) {
   nm0 = core.n.no_mission;
   pair(10, 150);
   check(sink.count == 0 && core.n.no_mission == nm0 + 2, "reports after a refused mission: no_mission");
-  n = enc_mission(EID + 6, "", 0);
+  n = enc_mission(EID + 6, "", NN);
   ujn_handle(&core, UJN_MISSION, buf, n, 160);
-  check(core.flying && core.n.missions == 2, "mission with no policy name and no nodes: accepted");
+  check(core.flying && core.n.missions == 2, "mission with no policy name: accepted (the node's policy flies it)");
+  n = enc_mission(EID + 8, "", 0);
+  ujn_handle(&core, UJN_MISSION, buf, n, 165);
+  check(core.n.mission_refused == 2 && !core.flying,
+        "mission with no nodes: outside the policy's operating envelope (uavjam_init), mission_refused");
   {
     ujlcm_mission_t m;
     n = enc_mission(EID + 7, "", NN);
@@ -337,7 +351,7 @@ static void test_missions(void **state) {
     n = (size_t)ujlcm_mission_t_encode(buf, 0, sizeof buf, &m);
     ujlcm_mission_t_decode_cleanup(&m);
     ujn_handle(&core, UJN_MISSION, buf, n, 170);
-    check(core.n.mission_refused == 2 && !core.flying, "mission libuavjam refuses (deadline < 0): mission_refused");
+    check(core.n.mission_refused == 3 && !core.flying, "mission libuavjam refuses (deadline < 0): mission_refused");
   }
   n = enc_mission(EID, "none_d100", UAVJAM_MAX_NODES + 1);
   ujn_handle(&core, UJN_MISSION, buf, n, 180);

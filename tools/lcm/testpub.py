@@ -65,7 +65,10 @@ class Pub:
         m.dest_m = [40.0, 40.0]
         m.arrival_radius_m, m.deadline_s, m.sinr_threshold, m.dt_s = 2.5, 100.0, 3.5, 1.0
         m.vmax_mps, m.max_turn_rad, m.n_speeds, m.n_headings = 3.0, 1.0471976, 4, 9
-        m.radius_m, m.sensing_radius_m, m.n_nfz, m.nfz_min_m, m.nfz_max_m, m.layout = 1.5, 25.0, 0, [], [], 0
+        # the no-fly zones of the committed policies' operating envelope (libuavjam/policies/*.h):
+        # uavjam_init refuses a mission with other zones
+        m.radius_m, m.sensing_radius_m, m.layout = 1.5, 25.0, 0
+        m.n_nfz, m.nfz_min_m, m.nfz_max_m = 2, [[-35.0, 10.0], [15.0, -30.0]], [[-20.0, 25.0], [30.0, -15.0]]
         return m.encode()
 
     def sensor(self, eid: int, seq: int, utime: int | None = None) -> bytes:
