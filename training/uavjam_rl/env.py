@@ -21,9 +21,10 @@ registered max_episode_steps; `horizon_steps`).
 Reward per step (paper eqs. 9-14, constants in the scenario's "reward" block): +1 per unit
 of data collected (5-10 nodes of 10 units each, 50-100 units an episode), -30 for a
 collision (tapering over a 3 m buffer), -20 a step inside a no-fly zone or outside the area,
--0.5 per second of the goal being out of reach by the deadline, +20 for arriving by the
-deadline, -0.1 every step. A no-jammer episode of a good policy returns about 80-110 (the
-committed no-defence policy: 81 on average over episodes 0..199 of seed 1000).
+-0.5 x the seconds it is short each step the goal can no longer be reached by the deadline at
+full speed, +20 for arriving by the deadline, -0.1 every step (and, with jammer_reward and a
+UAV jammer, up to -1 a step within 15 m of it). A no-jammer episode of a good policy returns
+about 80-110 (the committed no-defence policy: 81 on average over episodes 0..199 of seed 1000).
 
 Configuring the world: `config=WorldConfig.from_scenario(path, **overrides)`
 (uavjam_rl.world: jammer none|continuous|periodic|uav, its position, power and on-time,
