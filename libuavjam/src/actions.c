@@ -42,6 +42,78 @@ uint32_t uavjam_actions_count(const uavjam_actions_t *set) {
   return 1u + set->n_speeds * set->n_headings;
 }
 
+/* Error-free transformations in float32 (valid with -ffp-contract=off and no overflow or
+ * underflow): a + b = s + e exactly (Knuth's TwoSum); a * a = p + e exactly (Dekker's
+ * product with Veltkamp's split into two 12-bit halves). */
+static void two_sum(float a, float b, float *s, float *e) {
+  const float x = a + b, bv = x - a, av = x - bv;
+  *s = x;
+  *e = (a - av) + (b - bv);
+}
+
+static void two_square(float a, float *p, float *e) {
+  const float c = 4097.0f * a, hi = c - (c - a), lo = a - hi;
+  *p = a * a;
+  *e = ((hi * hi - *p) + 2.0f * hi * lo) + lo * lo;
+}
+
+/* Exactly whether vx^2 + vy^2 <= s^2 (real numbers, no rounding): the six exact parts of the
+ * three squares summed into a nonoverlapping expansion (Shewchuk's grow-expansion), whose
+ * sign is that of its largest nonzero component. Valid for magnitudes in [2^-40, 2^40]
+ * (or zero), where no part underflows or overflows. */
+static int speed_within(float vx, float vy, float s) {
+  float t[6], h[6];
+  uint32_t n = 0, i, j;
+  two_square(vx, &t[0], &t[1]);
+  two_square(vy, &t[2], &t[3]);
+  two_square(s, &t[4], &t[5]);
+  t[4] = -t[4];
+  t[5] = -t[5];
+  for (i = 0; i < 6u; ++i) {
+    float q = t[i];
+    for (j = 0; j < n; ++j) two_sum(q, h[j], &q, &h[j]);
+    h[n++] = q;
+  }
+  for (i = n; i-- > 0u;) {
+    if (h[i] != 0.0f) return h[i] < 0.0f;
+  }
+  return 1;
+}
+
+/* The magnitudes speed_within handles exactly. */
+static int exact_range(float v) {
+  const float a = v < 0.0f ? -v : v;
+  return a == 0.0f || (a >= 0x1p-40f && a <= 0x1p40f);
+}
+
+/* sp * n for a unit n computed in float can exceed sp by about an ulp (n's norm is 1 only
+ * to rounding). Where it does, the speed is lowered by steps of 2^-23 until the command
+ * keeps |v| <= sp exactly; the bits of every other command are unchanged. Outside the
+ * range of the exact test the speed is lowered by 2^-20 once, which bounds |v| below sp
+ * whatever the rounding (|n|^2 <= 1 + 2^-21 here). */
+static void speed_limit(float sp, float nx, float ny, float vel_mps[2]) {
+  float vx = sp * nx, vy = sp * ny;
+  if (exact_range(sp) && exact_range(vx) && exact_range(vy)) {
+    float s = sp;
+    uint32_t k;
+    for (k = 0; k < 16u && !speed_within(vx, vy, sp); ++k) {
+      s *= 1.0f - 0x1p-23f;
+      vx = s * nx;
+      vy = s * ny;
+    }
+    if (k == 16u) {
+      vx = 0.0f;
+      vy = 0.0f;
+    }
+  } else {
+    const float s = sp * (1.0f - 0x1p-20f);
+    vx = s * nx;
+    vy = s * ny;
+  }
+  vel_mps[0] = vx;
+  vel_mps[1] = vy;
+}
+
 int uavjam_actions_decode(const uavjam_actions_t *set, uint32_t action, const float heading_unit[2],
                           float vel_mps[2], float new_heading_unit[2]) {
   float hx, hy, n2, nx, ny, sp;
@@ -74,8 +146,7 @@ int uavjam_actions_decode(const uavjam_actions_t *set, uint32_t action, const fl
   sp = set->speed_mps[s];
   new_heading_unit[0] = nx;
   new_heading_unit[1] = ny;
-  vel_mps[0] = sp * nx;
-  vel_mps[1] = sp * ny;
+  speed_limit(sp, nx, ny, vel_mps);
   return UAVJAM_OK;
 }
 
