@@ -56,10 +56,12 @@ def stats_of(out: str) -> Stats:
 
 
 def table_row(out: str) -> str:
+    """The host's | SR | DR | TR | CR | NR | reward | row as 'SR 100.00%, DR ..., reward ...'."""
     rows = [line for line in out.splitlines() if line.startswith("| ") and "%" in line]
     if len(rows) != 1:
         raise RuntimeError(f"no SR/DR table row in:\n{out}")
-    return rows[0]
+    cells = [c.strip() for c in rows[0].strip("| ").split("|")]
+    return ", ".join(f"{k} {v}" for k, v in zip(("SR", "DR", "TR", "CR", "NR", "reward"), cells))
 
 
 class Node:
@@ -94,23 +96,27 @@ def measure(build: str) -> dict[str, str]:
                   "--csv", str(tmp / "lcm.csv"), *ep)
         c = host(build, "--inproc", POLICY, "--csv", str(tmp / "c.csv"), *ep)
         same = lc.returncode == 0 and c.returncode == 0 and (tmp / "lcm.csv").read_text() == (tmp / "c.csv").read_text()
-        f["demo"] = (f"20 episodes, seed 1000, no jammer, {POLICY}: LCM {table_row(lc.stdout)} in-process "
-                     f"{table_row(c.stdout)} per-episode outcomes bit-identical: {'yes' if same else 'NO'}")
+        f["demo"] = (f"20 episodes, seed 1000, no jammer, {POLICY}: over LCM {table_row(lc.stdout)}; in-process "
+                     f"{table_row(c.stdout)}; per-episode outcomes bit-identical: {'yes' if same else 'NO'}")
 
-        log = tmp / "fresh.lcmlog"
-        logger = subprocess.Popen([lcm_logger(), "-q", "-f", "-l", URL + "&recv_buf_size=4194304", str(log)],
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(0.5)
-        rec = host(build, "--lcm-url", URL, "--speed", "200", "--policy", POLICY, "--check", POLICY,
-                   "--episodes", "13", "--seed", "2024", "--jammer", "continuous", "--quiet")
-        time.sleep(0.3)
-        logger.send_signal(signal.SIGINT)
-        logger.wait(timeout=10)
-        rp = sh(f"{build}/release/lcm_replay", str(log))
+        for attempt in range(1, 4):  # a recording that lost datagrams (replay exit 3) is made again
+            log = tmp / f"fresh{attempt}.lcmlog"
+            logger = subprocess.Popen([lcm_logger(), "-q", "-f", "-l", URL + "&recv_buf_size=4194304", str(log)],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            time.sleep(0.5)
+            rec = host(build, "--lcm-url", URL, "--speed", "200", "--policy", POLICY, "--check", POLICY,
+                       "--episodes", "13", "--seed", "2024", "--jammer", "continuous", "--quiet")
+            time.sleep(0.3)
+            logger.send_signal(signal.SIGINT)
+            logger.wait(timeout=10)
+            rp = sh(f"{build}/release/lcm_replay", str(log))
+            if rp.returncode != 3:
+                break
         m = re.search(r"(\d+) commands compared( bit-identical)?", rp.stdout)
+        whole = rp.returncode == 0 and m is not None and m.group(2) is not None
         f["replay"] = (f"fresh log of 13 episodes, seed 2024, continuous jammer at (0,0), host at 200 x real time "
-                       f"(exit {rec.returncode}): {m.group(1) if m else '?'} commands compared, "
-                       f"bit-identical: {'yes' if rp.returncode == 0 and m and m.group(2) else 'NO (exit %d)' % rp.returncode}")
+                       f"(host exit {rec.returncode}, recording {attempt}): {m.group(1) if m else '?'} commands "
+                       f"compared; bit-identical: {'yes' if whole else 'NO (replay exit %d)' % rp.returncode}")
 
         b = stats_of(host(build, "--lcm-url", URL, "--speed", "0", "--policy", POLICY, "--quiet", "--stats",
                           "--episodes", "50", "--seed", "1000").stdout)
