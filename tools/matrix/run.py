@@ -2,7 +2,7 @@
 
 Usage: python -m tools.matrix.run [--matrix tools/matrix/matrix.toml] [--store results/matrix] [--dry-run]
        [--lib build/release/libujworld.so] [--seeds N] [--only REGEX] [--num-cpus N] [--max-retries 2]
-       [--no-live]
+       [--no-live] [--list] [--code-version HEX]
 
 RAY_ADDRESS set: connect to that running cluster (every node needs this repository at the same code version,
 built with `make deps world-release`, at the same path; a task on a node whose code version differs fails
@@ -76,11 +76,23 @@ def _inject_crash(task: Mapping[str, Any], opts: Mapping[str, Any], proc: subpro
     os._exit(1)
 
 
+def _where() -> str:
+    """host name and, inside a Ray worker, the first 8 hex digits of its node id (nodes may share a host)."""
+    host = socket.gethostname()
+    try:
+        import ray
+        if ray.is_initialized():
+            host += "/" + ray.get_runtime_context().get_node_id()[:8]
+    except ImportError:
+        pass
+    return host
+
+
 def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mapping[str, Any],
             board: Any = None) -> Result:
     """Run one task (a dict of spec.Task) here; returns the result (never raises for a failing command)."""
     t0 = time.time()
-    host = socket.gethostname()
+    host = _where()
     if board is not None:
         board.started.remote(task["key"], host, os.getpid(), t0)
     base: Result = {"key": task["key"], "address": task["address"], "host": host, "pid": os.getpid(),
@@ -164,7 +176,7 @@ class Progress:
         c = self.count()
         head = (f"matrix: {len(self.entries)} tasks  " + "  ".join(f"{s} {c[s]}" for s in STATES)
                 + f"  wall {now - self.t0:7.1f} s")
-        rows = [head, f"  {'task':44s} {'state':8s} {'try':>3s} {'wall s':>8s}  host"]
+        rows = [head, f"  {'task':44s} {'state':8s} {'try':>3s} {'wall s':>8s}  host/node"]
         running = [e for e in self.entries.values() if e.state == "running"]
         failed = [e for e in self.entries.values() if e.state in ("failed", "blocked")]
         done = sorted((e for e in self.entries.values() if e.state == "done" and e.started is not None),
@@ -377,6 +389,37 @@ def summary_lines(out: Outcome) -> list[str]:
     return lines
 
 
+EVAL_EXPECT_S = 10.0   # one 5000-episode row as a task on a free core: ~3-5 s of episodes (the committed tables'
+                       # per-row wall times) + ~5 s of start-up (Python, torch, the world library)
+ESTIMATE_CORES = (2, 16, 64, 256)
+
+
+def estimate_wall_s(tasks: Sequence[Task], cores: int, eval_s: float = EVAL_EXPECT_S,
+                    unknown_train_s: float = 0.0) -> float:
+    """Makespan of `tasks` on `cores` one-core slots: longest trainings first, each evaluation as soon as its
+    training is done and a slot is free (what Ray's scheduler does with these dependencies, less its overhead)."""
+    import heapq
+    trains = sorted((t for t in tasks if t.kind == "train"), key=lambda t: -(t.expect_s or unknown_train_s))
+    evals_of: dict[str, int] = {}
+    for t in tasks:
+        if t.kind == "eval":
+            evals_of[t.needs] = evals_of.get(t.needs, 0) + 1
+    free = [0.0] * cores
+    ready: list[float] = []                       # times at which an evaluation may start
+    for t in trains:
+        start = heapq.heappop(free)
+        end = start + (t.expect_s or unknown_train_s)
+        heapq.heappush(free, end)
+        ready += [end] * evals_of.pop(t.key, 0)
+    ready += [0.0] * sum(evals_of.values())       # evaluations of trainings done before
+    end_all = max(free)
+    for r in sorted(ready):
+        start = max(heapq.heappop(free), r)
+        heapq.heappush(free, start + eval_s)
+        end_all = max(end_all, start + eval_s)
+    return max(end_all, max(free))
+
+
 def plan_lines(m: Matrix, store: Store, todo: Sequence[Task]) -> list[str]:
     done = [t.key for t in m.tasks if store.done(t)]
     lines = [spec.describe(m, done), f"store {store.root}"]
@@ -385,7 +428,11 @@ def plan_lines(m: Matrix, store: Store, todo: Sequence[Task]) -> list[str]:
         lines.append(f"  {p.name:16s} recipe {p.recipe:10s} seeds {p.n_seeds} ({n_done} trained)  {p.group}")
     train_s = [t.expect_s for t in todo if t.kind == "train" and t.expect_s]
     if train_s:
-        lines.append(f"  missing trainings bounded by --max-wall-s: {len(train_s)}, {sum(train_s) / 3600:.1f} core-h")
+        n_eval = sum(t.kind == "eval" for t in todo)
+        lines.append(f"  missing trainings of known duration: {len(train_s)}, {sum(train_s) / 3600:.1f} core-h "
+                     f"(longest {max(train_s) / 60:.0f} min); {n_eval} evaluations at ~{EVAL_EXPECT_S:g} s")
+        lines.append("  expected wall: " + ", ".join(f"{c} cores {estimate_wall_s(todo, c) / 3600:.2f} h"
+                                                     for c in ESTIMATE_CORES))
     return lines
 
 
@@ -402,8 +449,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--max-retries", type=int, default=2, help="retries of a task whose worker died")
     p.add_argument("--no-live", action="store_true", help="one line per event instead of the redrawn table")
     p.add_argument("--list", action="store_true", help="with --dry-run: every missing task")
+    p.add_argument("--code-version", default=None,
+                   help="file results under this code version instead of the tree's (tests; a pinned store)")
     a = p.parse_args(argv)
-    m = spec.load(a.matrix, seeds=a.seeds)
+    m = spec.load(a.matrix, seeds=a.seeds, code=a.code_version)
     store = Store(a.store)
     cleaned = store.clean_tmp()
     todo = [t for t in m.tasks if not store.done(t)]

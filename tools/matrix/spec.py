@@ -130,7 +130,7 @@ class Task:
     row: str = ""
     episodes: int = 0
     needs: str = ""                  # key of the training an evaluation needs
-    expect_s: float | None = None    # known bound on the wall time (a trainer's --max-wall-s)
+    expect_s: float | None = None    # expected wall time on one core (s), trainings only
 
     @property
     def entry(self) -> str:
@@ -215,7 +215,7 @@ def expand(m: Matrix, repo: Path = REPO) -> list[Task]:
                     "scenario_sha256": _scenario_hash(repo, scenario, hashes), "seed": seed, "code": m.code}
             key = f"{p.name}_s{seed}"
             trains[key] = Task("train", key, address(spec), spec, tuple(argv), p.name, seed,
-                               expect_s=recipes.wall_limit_s(argv))
+                               expect_s=recipes.expected_wall_s(p.recipe))
     evals: dict[str, Task] = {}
     for g in m.evals:
         for pname in g.policies:

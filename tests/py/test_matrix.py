@@ -1,0 +1,229 @@
+"""The experiment matrix (tools/matrix): plan and content addresses, statistics, and the smoke matrix on Ray.
+
+The smoke matrix (tools/matrix/smoke.toml: two trainings of 2048 env steps, two rows of 16 episodes per
+seed) runs once on a local Ray (2 CPUs), then on a 3-node cluster simulated on this machine
+(ray.cluster_utils.Cluster) where the first attempt of one training kills its own worker mid-task: Ray
+retries it and the policy bytes and the metrics equal the local run's. Resume (a second run has nothing to
+do) and a failing evaluation (reported with its log while the other row completes) use the local store.
+"""
+from __future__ import annotations
+
+import io
+import json
+import os
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ray = pytest.importorskip("ray", reason="make deps installs requirements-matrix.txt")
+
+from tools.matrix import recipes, spec, stats  # noqa: E402
+from tools.matrix.run import Options, Progress, execute, main, run_matrix, summary_lines  # noqa: E402
+from tools.matrix.store import Store  # noqa: E402
+
+REPO = spec.REPO
+SMOKE = REPO / "tools/matrix/smoke.toml"
+PAPER = REPO / "tools/matrix/matrix.toml"
+LIB = Path(os.environ.get("UAVJAM_WORLD_LIB", REPO / "build/release/libujworld.so")).resolve()
+CODE = "0123456789abcdef"   # a fixed code version: the tree may change under a long test run
+
+
+def _opts(**kw) -> Options:
+    return Options(lib=LIB, live=False, out=io.StringIO(), check_code=False, **kw)
+
+
+# ---------------------------------------------------------------- plan, no Ray
+def test_addresses_are_content_addresses() -> None:
+    a = spec.load(SMOKE, code=CODE)
+    b = spec.load(SMOKE, code=CODE)
+    assert [(t.key, t.address) for t in a.tasks] == [(t.key, t.address) for t in b.tasks]
+    assert len({t.address for t in a.tasks}) == len(a.tasks) == 6
+    c = spec.load(SMOKE, code="fedcba9876543210")
+    assert not {t.address for t in a.tasks} & {t.address for t in c.tasks}     # new code: everything is new
+    more = spec.load(SMOKE, code=CODE, seeds=3)                                 # one more seed: only its tasks
+    old = {t.key: t.address for t in a.tasks}
+    new = {t.key: t.address for t in more.tasks}
+    assert {k for k in new if k not in old} == {"smoke_hst_s3", "smoke_hst_s3@nojam_e16", "smoke_hst_s3@c_0_0_e16"}
+    assert all(new[k] == v for k, v in old.items())
+    ev = a.task("smoke_hst_s1@c_0_0_e16")
+    assert ev.needs == "smoke_hst_s1" and ev.spec["train"] == a.task("smoke_hst_s1").address
+    assert ev.argv[:5] == ("--jammer", "continuous", "--jammer-pos", "0.0", "0.0")
+
+
+def test_code_version_follows_the_sources(tmp_path: Path) -> None:
+    repo = tmp_path / "r"
+    (repo / "training/uavjam_rl").mkdir(parents=True)
+    (repo / "training/uavjam_rl/a.py").write_text("x = 1\n")
+    (repo / "training/uavjam_rl/README.md").write_text("doc\n")
+    subprocess.run(["git", "init", "-q"], cwd=repo, check=True)
+    v1 = spec.code_version(repo)
+    (repo / "training/uavjam_rl/README.md").write_text("other doc\n")
+    assert spec.code_version(repo) == v1                       # documentation is not code
+    (repo / "training/uavjam_rl/a.py").write_text("x = 2\n")
+    assert spec.code_version(repo) != v1                       # an uncommitted edit is
+
+
+def test_paper_matrix_has_every_table_and_seeds() -> None:
+    m = spec.load(PAPER, code=CODE)
+    for name in ("none_d100", "vj_d100", "hst_d100"):
+        assert m.policies[name].n_seeds >= 3
+    assert {p.group for p in m.policies.values()} >= {"Table II", "Table III", "Table IV", "Table V", "Fig. 9"}
+    assert {m.policies[f"fig9_{a}"].recipe for a in ("dqn", "ddqn", "d3qn")} == {"fig9_dqn", "fig9_ddqn", "fig9_d3qn"}
+    positions = {tuple(r.settings.get("pos", ())) for r in m.rows.values() if r.settings["jammer"] == "continuous"}
+    assert {(0, 0), (20, 20), (-20, 30), (-20, -10), (10, -10)} <= positions
+    assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 4 + 3 * 3
+    assert sum(t.kind == "train" for t in spec.load(PAPER, code=CODE, seeds=5).tasks) == 10 * 5
+    # every matrix recipe names a recipe the trainer has
+    from uavjam_rl import train
+    for name, (flags, _) in recipes.RECIPES.items():
+        if "--recipe" in flags:
+            assert flags[flags.index("--recipe") + 1] in train.RECIPES, name
+
+
+def test_ray_stays_in_tools_matrix() -> None:
+    files = subprocess.run(["git", "ls-files", "*.py"], cwd=REPO, check=True, capture_output=True, text=True)
+    names = set(files.stdout.split()) | {str(p.relative_to(REPO)) for p in (REPO / "training").rglob("*.py")}
+    bad = [n for n in sorted(names) if not n.startswith("tools/matrix/") and n != "tests/py/test_matrix.py"
+           and (REPO / n).is_file()
+           and re.search(r"^\s*(import ray|from ray\b)", (REPO / n).read_text(errors="replace"), re.M)]
+    assert bad == []
+
+
+def test_worker_refuses_another_code_version(tmp_path: Path) -> None:
+    t = spec.load(SMOKE, code=CODE).task("smoke_hst_s1")
+    res = execute(spec.as_dict(t), None, {"lib": str(LIB), "check_code": True})
+    assert not res["ok"] and b"the matrix's is " + CODE.encode() in res["log"]
+
+
+# ---------------------------------------------------------------- statistics, known answers
+def test_iqm_known_answer() -> None:
+    assert stats.iqm(np.arange(1, 9)) == pytest.approx(4.5)
+    assert stats.iqm([0.0, 0.0, 0.4, 0.5, 0.6, 0.7, 1.0, 1.0]) == pytest.approx(0.55)   # mean would be 0.525
+
+
+def test_seed_stats_known_answers() -> None:
+    s = stats.seed_stats([0.90, 0.95, 0.97], reps=2000)
+    assert (s.n, s.min, s.max) == (3, 0.90, 0.97)
+    assert s.mean == pytest.approx(0.94) and s.std == pytest.approx(np.std([0.90, 0.95, 0.97], ddof=1))
+    assert s.iqm == pytest.approx(s.mean)                 # 3 seeds: a 25% trim removes none
+    assert 0.90 - 1e-9 <= s.ci_lo < s.iqm < s.ci_hi <= 0.97 + 1e-9   # within the seeds, up to rounding
+    assert stats.seed_stats([0.90, 0.95, 0.97], reps=2000) == s          # seeded bootstrap
+    flat = stats.seed_stats(np.tile([0.8, 0.6], (4, 1)), reps=500)       # seeds agree: a point interval
+    assert flat.iqm == pytest.approx(0.7) and flat.ci_lo == pytest.approx(0.7) and flat.ci_hi == pytest.approx(0.7)
+    eight = stats.seed_stats([0.0, 0.0, 0.4, 0.5, 0.6, 0.7, 1.0, 1.0], reps=2000)
+    assert eight.iqm == pytest.approx(0.55) and eight.mean == pytest.approx(0.525)
+    assert eight.ci_lo < 0.55 < eight.ci_hi
+    one = stats.seed_stats([0.5])
+    assert (one.std, one.ci_lo, one.ci_hi) == (0.0, 0.5, 0.5)
+    assert np.isnan(stats.seed_stats([0.5, np.nan]).iqm)
+    md = stats.markdown_table([{"policy": "p", "rows": ["r"], "seeds": [1, 2, 3], "missing_seeds": [],
+                                "sr": s.as_dict(), "dr": s.as_dict()}])
+    assert "| p | r | 3 | 94.0 ± 3.6 [90.0, 97.0] | 94.0 [" in md
+
+
+# ---------------------------------------------------------------- the smoke matrix on Ray
+@pytest.fixture(scope="module")
+def local(tmp_path_factory: pytest.TempPathFactory):
+    if not LIB.is_file():
+        pytest.fail(f"no {LIB}: make world-release")
+    ray.shutdown()
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    m = spec.load(SMOKE, code=CODE)
+    store = Store(tmp_path_factory.mktemp("matrix") / "local")
+    out = run_matrix(m, store, m.tasks, _opts())
+    yield m, store, out
+    ray.shutdown()
+
+
+def test_local_smoke_matrix(local) -> None:
+    m, store, out = local
+    assert {k: e.state for k, e in out.entries.items()} == {t.key: "done" for t in m.tasks}
+    for t in m.tasks:
+        assert store.done(t)
+        if t.kind == "train":
+            d = store.train_dir(t)
+            assert (d / "policy_best.pt").stat().st_size > 0 and (d / "provenance.json").is_file()
+            assert not (d / "checkpoint.pt").exists()
+            assert json.loads((d / "task.json").read_text())["task"]["address"] == t.address
+        else:
+            rec = store.read_eval(t)
+            assert rec["record"]["episodes"] == 16 and rec["task"]["spec"]["train"] == m.task(t.needs).address
+            assert 0.0 <= rec["record"]["metrics"]["sr"]["value"] <= 1.0
+    assert not any((store.root / "tmp").iterdir())
+    lines = summary_lines(out)
+    assert lines[0].startswith("summary: 6 tasks: 6 done")
+    run = json.loads(out.summary_path.read_text())
+    assert [t["state"] for t in run["tasks"]] == ["done"] * 6 and all(t["wall_s"] > 0 for t in run["tasks"])
+    table = Progress(out.entries).lines()
+    assert "done 6" in table[0] and any("smoke_hst_s1 " in r and " done " in r for r in table)
+
+
+def test_stats_of_the_smoke_store(local) -> None:
+    m, store, _ = local
+    cell = stats.policy_row_statistics("smoke_hst", "nojam", store=store.root, m=m, reps=500)
+    assert cell["seeds"] == [1, 2] and cell["missing_seeds"] == []
+    srs = [store.read_eval(m.task(f"smoke_hst_s{s}@nojam_e16"))["record"]["metrics"]["sr"]["value"] for s in (1, 2)]
+    assert [cell["per_seed"][s]["sr"] for s in (1, 2)] == srs
+    assert cell["sr"]["mean"] == pytest.approx(np.mean(srs)) and cell["sr"]["min"] == min(srs)
+    both = stats.table_statistics("smoke_hst", ["nojam", "c_0_0"], store=store.root, m=m, reps=500)
+    assert both["seeds"] == [1, 2] and both["sr"]["n"] == 2
+    assert "smoke_hst | nojam | 2 |" in stats.markdown_table(stats.all_cells(m, store.root, reps=200))
+
+
+def test_resume_does_nothing(local, capsys: pytest.CaptureFixture[str]) -> None:
+    m, store, _ = local
+    (store.root / "tmp" / "smoke_hst_s9-0000000000000000.deadbeef").mkdir()    # what a killed run leaves
+    again = spec.load(SMOKE, code=CODE)
+    assert [t for t in again.tasks if not store.done(t)] == []
+    assert main(["--matrix", str(SMOKE), "--store", str(store.root), "--lib", str(LIB), "--code-version", CODE]) == 0
+    text = capsys.readouterr().out
+    assert "removed 1 half-written" in text and "nothing to do" in text
+    assert not any((store.root / "tmp").iterdir())
+
+
+def test_failing_task_is_reported_and_the_rest_goes_on(local, tmp_path: Path) -> None:
+    m0, store, _ = local
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SMOKE.read_text().replace("seeds = 2", "seeds = 1")
+                   + '\n[row.bogus]\njammer = "bogus"\n\n[[eval]]\npolicies = ["smoke_hst"]\n'
+                     'rows = ["bogus", "nojam"]\nepisodes = 8\n')
+    m = spec.load(bad, code=CODE)
+    todo = [t for t in m.tasks if not store.done(t)]
+    assert sorted(t.key for t in todo) == ["smoke_hst_s1@bogus_e8", "smoke_hst_s1@nojam_e8"]  # training reused
+    out = run_matrix(m, store, todo, _opts())
+    assert out.entries["smoke_hst_s1@nojam_e8"].state == "done"
+    e = out.entries["smoke_hst_s1@bogus_e8"]
+    assert e.state == "failed"
+    log = store.failed_log(e.task)
+    assert str(log) in e.note and b"invalid choice: 'bogus'" in log.read_bytes()
+    assert any(line.startswith("  FAILED smoke_hst_s1@bogus_e8") for line in summary_lines(out))
+
+
+def test_cluster_worker_killed_and_retried_to_the_same_result(local, tmp_path: Path) -> None:
+    from ray.cluster_utils import Cluster
+    m, store_local, _ = local
+    ray.shutdown()
+    cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 0})
+    try:
+        for _ in range(2):
+            cluster.add_node(num_cpus=1)
+        ray.init(address=cluster.address, log_to_driver=False)
+        store = Store(tmp_path / "cluster")
+        tasks = [t for t in m.tasks if t.kind == "train" or t.row == "nojam"]       # 2 trainings, 2 evaluations
+        out = run_matrix(m, store, tasks, _opts(crash_once="smoke_hst_s1", crash_marker_dir=tmp_path / "marks"))
+        assert {k: e.state for k, e in out.entries.items()} == {t.key: "done" for t in tasks}
+        assert (tmp_path / "marks" / "smoke_hst_s1.crashed").is_file()
+        assert out.entries["smoke_hst_s1"].attempts == 2 and out.entries["smoke_hst_s2"].attempts == 1
+        assert len({e.host for e in out.entries.values()}) >= 2          # tasks ran on both worker nodes
+        for t in tasks:
+            if t.kind == "train":
+                for f in ("policy_best.pt", "policy.pt"):
+                    assert (store.train_dir(t) / f).read_bytes() == (store_local.train_dir(t) / f).read_bytes()
+            else:
+                assert store.read_eval(t)["record"]["metrics"] == store_local.read_eval(t)["record"]["metrics"]
+    finally:
+        ray.shutdown()
+        cluster.shutdown()
