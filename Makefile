@@ -128,6 +128,7 @@ size: $(BUILD)/release/libuavjam.a ## Code/data/bss of libuavjam.a and of one li
 	@rm -rf $(BUILD)/size/su && mkdir -p $(BUILD)/size/su
 	@cd $(BUILD)/size/su && for f in $(abspath $(LIB_SRCS)); do $(CC) $(WARN_LIB) $(DETERMINISM) $(OPT_release) $(LIB_VEC_release) -I$(abspath libuavjam/include) -fstack-usage -fcallgraph-info=su -c $$f -o $$(basename $$f .c).o || exit 1; done
 	@$(PY) -m tools.build.stack_usage $(BUILD)/size/su uavjam_step uavjam_init_abi
+	@for t in $(SIZE_EXTRA); do echo; $(MAKE) --no-print-directory $$t || exit 1; done
 
 ##@ Set-up
 deps: $(VENV)/.deps-stamp ## Install Debian packages (root) and the Python venv from requirements.txt (idempotent)

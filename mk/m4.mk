@@ -7,7 +7,7 @@
 #                    builds must be equal (part of make test)
 #   make m4-bench    instructions per decision on the M4 (QEMU -icount: instructions, not cycles)
 #   make m4-size     flash of the library and of one linked policy, RAM of the context, stack
-#                    of uavjam_step on the M4 (part of make size)
+#                    of uavjam_step on the M4, at M4_OPT (-O2) and -Os (m4-size-Os; both in make size)
 APT_PACKAGES += gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
 M4_CC := arm-none-eabi-gcc
@@ -17,23 +17,48 @@ M4_SIZE := arm-none-eabi-size
 M4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 M4_OPT ?= -O2
 M4_DIR := $(BUILD)/m4
-M4_LIBFLAGS = $(WARN_LIB) $(DETERMINISM) $(M4_OPT) $(M4_ARCH) -ffunction-sections -fdata-sections
 M4_TESTFLAGS = -std=c99 -Wall -Wextra -Werror -Wno-unused-const-variable $(DETERMINISM) $(M4_OPT) $(M4_ARCH) \
   -ffunction-sections -fdata-sections $(INC) -Ilibuavjam/policies -Itests/m4
 M4_LDFLAGS := $(M4_ARCH) -nostartfiles -T tests/m4/m4.ld --specs=nano.specs -Wl,--gc-sections
 QEMU_M4 := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -chardev stdio,id=uj0 \
   -semihosting-config enable=on,target=native,chardev=uj0
-# -icount shift=7: every instruction advances the virtual clock by 128 ns, which SysTick
-# (processor clock, 25 MHz on this board) reads: exact instruction counts, not cycles.
-QEMU_ICOUNT := -icount shift=7,align=off,sleep=off
 M4_TESTS := tests/m4/startup.c tests/m4/m4io.h tests/m4/golden.h tests/m4/m4.ld
 M4_GOLDEN := tests/data/golden_none_d100.h tests/data/golden_test_q8.h tests/data/test_q8.h
 
-$(M4_DIR)/obj/%.o: libuavjam/src/%.c $(LIB_HDRS) mk/m4.mk | $(M4_DIR)/obj
-	$(M4_CC) $(M4_LIBFLAGS) $(INC) -c $< -o $@
+# The library for the M4 in DIR with OPT (M4_DIR: M4_OPT; $(BUILD)/m4-Os: -Os, for make m4-size).
+define M4_LIB_RULES
+$(1)/obj/%.o: libuavjam/src/%.c $(LIB_HDRS) mk/m4.mk | $(1)/obj
+	$(M4_CC) $(WARN_LIB) $(DETERMINISM) $(2) $(M4_ARCH) -ffunction-sections -fdata-sections $(INC) -c $$< -o $$@
 
-$(M4_DIR)/libuavjam.a: $(patsubst libuavjam/src/%.c,$(M4_DIR)/obj/%.o,$(LIB_SRCS))
-	rm -f $@ && $(M4_AR) rcs $@ $^
+$(1)/libuavjam.a: $(patsubst libuavjam/src/%.c,$(1)/obj/%.o,$(LIB_SRCS))
+	rm -f $$@ && $(M4_AR) rcs $$@ $$^
+
+$(1)/size/size_app.elf: tests/m4/size_app.c $(1)/libuavjam.a $(M4_DIR)/t/startup.o $(POLICY_HDRS) tests/m4/m4.ld
+	mkdir -p $$(dir $$@) && $(M4_CC) -std=c99 -Wall -Wextra -Werror $(DETERMINISM) $(2) $(M4_ARCH) -ffunction-sections -fdata-sections \
+	  $(INC) -Ilibuavjam/policies -Itests/m4 '-DUJ_POLICY_HEADER="$(SIZE_POLICY).h"' -DUJ_POLICY=uavjam_policy_$(SIZE_POLICY) \
+	  -c $$< -o $$(dir $$@)size_app.o
+	$(M4_CC) $(M4_LDFLAGS) -Wl,-Map=$$(dir $$@)size_app.map $$(dir $$@)size_app.o $(M4_DIR)/t/startup.o $(1)/libuavjam.a -lc -lgcc -o $$@
+
+$(1)/size/ctx.o: $(LIB_HDRS)
+	mkdir -p $$(dir $$@) && printf '#include "uavjam/uavjam.h"\nchar uj_size_ctx[sizeof(uavjam_ctx_t)];\nchar uj_size_scratch[sizeof(uavjam_policy_scratch_t)];\n' \
+	  | $(M4_CC) -std=c99 $(M4_ARCH) $(INC) -x c -c - -o $$@
+
+$(1)/size/su/.stamp: $(LIB_SRCS) $(LIB_HDRS)
+	rm -rf $$(dir $$@) && mkdir -p $$(dir $$@) && cd $$(dir $$@) && for f in $(abspath $(LIB_SRCS)); do \
+	  $(M4_CC) $(DETERMINISM) $(2) $(M4_ARCH) -I$(abspath libuavjam/include) -fstack-usage -fcallgraph-info=su -c $$$$f -o $$$$(basename $$$$f .c).o || exit 1; done
+	touch $$@
+
+m4-size$(3): $(1)/size/size_app.elf $(1)/size/ctx.o $(1)/size/su/.stamp
+	@echo "== $(2)"; bash tests/m4/size.sh $(1)/size/size_app.elf $(1)/size/size_app.map $(1)/size/ctx.o $(1)/size/su $(SIZE_POLICY) $(PY)
+
+$(1)/obj:
+	mkdir -p $$@
+endef
+SIZE_POLICY ?= none_d100
+$(eval $(call M4_LIB_RULES,$(M4_DIR),$(M4_OPT),))
+$(eval $(call M4_LIB_RULES,$(BUILD)/m4-Os,-Os,-Os))
+SIZE_EXTRA += m4-size m4-size-Os
+BENCH_EXTRA += m4-bench
 
 $(M4_DIR)/policies/registry.c: $(POLICY_HDRS) tools/build/gen_registry.sh | $(M4_DIR)/obj
 	mkdir -p $(dir $@) && bash tools/build/gen_registry.sh $(POLICY_HDRS) > $@
@@ -51,9 +76,6 @@ $(M4_DIR)/bitcheck.elf: $(M4_DIR)/t/bitcheck.o $(M4_COMMON_OBJS) $(M4_DIR)/libua
 
 $(M4_DIR)/bench.elf: $(M4_DIR)/t/bench.o $(M4_COMMON_OBJS) $(M4_DIR)/libuavjam.a
 	$(M4_CC) $(M4_LDFLAGS) $^ -lc -lgcc -o $@
-
-$(M4_DIR)/obj:
-	mkdir -p $@
 
 m4-check-symbols: $(M4_DIR)/libuavjam.a ## The M4 library needs nothing from outside but memcpy/memset/memmove
 	@NM=$(M4_NM) bash tools/build/check_symbols.sh $< $(ALLOWED_UNDEF)
@@ -88,7 +110,8 @@ ifeq ($(M4_HAVE_AVX2),1)
 $(eval $(call M4_HOST_BITCHECK_RULE,v3,$(CC),-O2 -march=x86-64-v3))
 endif
 
-m4-bench: $(M4_DIR)/bench.elf ## Instructions per decision on the M4 in QEMU (-icount: instructions, not cycles)
-	@timeout 300 $(QEMU_M4) $(QEMU_ICOUNT) -kernel $<
+M4_BENCH_K ?= 10
+m4-bench: $(M4_DIR)/bench.elf ## Instructions per decision on the M4 (QEMU counts the library's instructions: not cycles), M4_BENCH_K decisions
+	@bash tools/bench/m4.sh $< $(M4_BENCH_K)
 
-.PHONY: m4 m4-check-symbols m4-bitcheck m4-test-build m4-bench m4-size
+.PHONY: m4 m4-check-symbols m4-bitcheck m4-test-build m4-bench m4-size m4-size-Os
