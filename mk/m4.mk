@@ -86,7 +86,14 @@ m4: $(M4_DIR)/libuavjam.a m4-check-symbols $(M4_DIR)/bitcheck.elf $(M4_DIR)/benc
 # The bit-identity check as one TAP executable for tools/build/run_tests.sh (the AVX2 build
 # where the CPU has AVX2; mk/simd.mk is read after this file, so the test is repeated here).
 M4_HAVE_AVX2 := $(if $(filter x86_64,$(shell uname -m)),$(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo 1))
-M4_HOST_BITCHECK := $(BUILD)/release/bitcheck $(BUILD)/clang-release/bitcheck $(if $(M4_HAVE_AVX2),$(BUILD)/v3/bitcheck)
+M4_HOST_BITCHECK := $(BUILD)/release/bitcheck $(BUILD)/clang-release/bitcheck $(if $(M4_HAVE_AVX2),$(BUILD)/v3/bitcheck) \
+  $(BUILD)/m4-Os/bitcheck
+
+# The same image with the library built at -Os, run in QEMU by a wrapper (compared like a host build).
+$(BUILD)/m4-Os/bitcheck.elf: $(M4_DIR)/t/bitcheck.o $(M4_COMMON_OBJS) $(BUILD)/m4-Os/libuavjam.a
+	$(M4_CC) $(M4_LDFLAGS) $^ -lc -lgcc -o $@
+$(BUILD)/m4-Os/bitcheck: $(BUILD)/m4-Os/bitcheck.elf mk/m4.mk
+	printf '#!/bin/sh\nexec timeout 300 %s -kernel %s\n' '$(QEMU_M4)' '$<' > $@ && chmod +x $@
 $(M4_DIR)/tests/m4_bitcheck: tests/m4/compare.sh mk/m4.mk | $(M4_DIR)/obj
 	mkdir -p $(dir $@) && printf '#!/bin/sh\nexec bash tests/m4/compare.sh "%s" %s\n' \
 	  '$(QEMU_M4) -kernel $(M4_DIR)/bitcheck.elf' '$(M4_HOST_BITCHECK)' > $@ && chmod +x $@
