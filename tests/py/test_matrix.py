@@ -130,7 +130,7 @@ def local(tmp_path_factory: pytest.TempPathFactory):
     if not LIB.is_file():
         pytest.fail(f"no {LIB}: make world-release")
     ray.shutdown()
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)   # not another's Ray
     m = spec.load(SMOKE, code=CODE)
     store = Store(tmp_path_factory.mktemp("matrix") / "local")
     out = run_matrix(m, store, m.tasks, _opts())

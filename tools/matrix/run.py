@@ -93,8 +93,9 @@ def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mappin
     """Run one task (a dict of spec.Task) here; returns the result (never raises for a failing command)."""
     t0 = time.time()
     host = _where()
-    if board is not None:
-        board.started.remote(task["key"], host, os.getpid(), t0)
+    if board is not None:   # wait for it: a worker that dies next must still count as a try
+        import ray
+        ray.get(board.started.remote(task["key"], host, os.getpid(), t0), timeout=60)
     base: Result = {"key": task["key"], "address": task["address"], "host": host, "pid": os.getpid(),
                     "started": t0, "ok": False, "blocked": False, "files": {}, "record": None, "log": b""}
     repo = Path(opts.get("repo", REPO))
@@ -249,7 +250,10 @@ def ensure_ray(num_cpus: int | None = None) -> None:
     if addr:
         ray.init(address=addr, log_to_driver=False)
     else:
-        ray.init(num_cpus=num_cpus or os.cpu_count() or 1, include_dashboard=False, log_to_driver=False)
+        # address="local": a new instance even when another Ray runs on this machine (ray.init() would join
+        # the last one started by `ray start` or a test cluster)
+        ray.init(address="local", num_cpus=num_cpus or os.cpu_count() or 1, include_dashboard=False,
+                 log_to_driver=False)
 
 
 def _make_remote(max_retries: int):
