@@ -9,6 +9,7 @@
 
 #include <stdio.h>
 
+#include "uavjam/blob.h"
 #include "../../libuavjam/policies/none_d100.h"
 
 #define PI_D 3.14159265358979323846
@@ -499,9 +500,37 @@ static void test_frames_and_units(void **state) {
   assert_close(uavjam_dbm_from_w(0.01f), 10.0, 1e-4);
 }
 
+/* The formats of each release. A change of the model or blob format without a new version (and
+ * a row here and a CHANGELOG.md entry) fails this test. */
+static const struct {
+  int version;
+  unsigned model_format, blob_format;
+} k_releases[] = {{200, 3u, 1u}};
+
 static void test_version(void **state) {
   (void)state;
-  char want[32];
+  char want[32], line[256];
+  size_t i;
+  int found = 0;
+  for (i = 0; i < sizeof k_releases / sizeof k_releases[0]; ++i) {
+    if (k_releases[i].version != UAVJAM_VERSION_NUMBER) continue;
+    found = 1;
+    assert_int_equal(k_releases[i].model_format, UAVJAM_MODEL_FORMAT_VERSION);
+    assert_int_equal(k_releases[i].blob_format, UAVJAM_BLOB_VERSION);
+  }
+  if (!found) fail_msg("version %d has no row in k_releases (formats of the release)", UAVJAM_VERSION_NUMBER);
+  /* CHANGELOG.md has a section for this version */
+  snprintf(want, sizeof want, "## %d.%d.%d", UAVJAM_VERSION_MAJOR, UAVJAM_VERSION_MINOR, UAVJAM_VERSION_PATCH);
+  {
+    FILE *f = fopen("CHANGELOG.md", "r");
+    found = 0;
+    if (!f) fail_msg("cannot open CHANGELOG.md (run from the repository root)");
+    while (fgets(line, sizeof line, f)) {
+      if (strncmp(line, want, strlen(want)) == 0 && (line[strlen(want)] == '\n' || line[strlen(want)] == ' ')) found = 1;
+    }
+    fclose(f);
+    if (!found) fail_msg("CHANGELOG.md has no '%s' section", want);
+  }
   assert_int_equal(uavjam_version(), UAVJAM_VERSION_NUMBER);
   assert_int_equal(UAVJAM_VERSION_NUMBER,
                    UAVJAM_VERSION_MAJOR * 10000 + UAVJAM_VERSION_MINOR * 100 + UAVJAM_VERSION_PATCH);

@@ -4,7 +4,10 @@
  *
  * Every limit is a macro that the integrator may override on the compiler
  * command line (e.g. -DUAVJAM_MAX_NODES=16). Each is range-checked here with
- * #error so that a bad value fails the build, not the flight.
+ * #error so that a bad value fails the build, not the flight. The library and
+ * every caller must be compiled with the same values: the ABI fingerprint
+ * (UAVJAM_ABI_HASH, passed by the uavjam_init and uavjam_mission_default macros)
+ * makes the library refuse a caller whose values differ (UAVJAM_EABI).
  *
  * The feature layout (features.h) depends on UAVJAM_FEAT_* and UAVJAM_TAU: a
  * policy trained for one layout carries its hash and is refused by a build whose
