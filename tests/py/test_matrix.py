@@ -105,15 +105,15 @@ def test_iqm_known_answer() -> None:
 
 
 def test_seed_stats_known_answers() -> None:
-    s = stats.seed_stats([0.90, 0.95, 0.97], reps=2000)
+    s = stats.seed_stats([0.90, 0.95, 0.97], reps=500)
     assert (s.n, s.min, s.max) == (3, 0.90, 0.97)
     assert s.mean == pytest.approx(0.94) and s.std == pytest.approx(np.std([0.90, 0.95, 0.97], ddof=1))
     assert s.iqm == pytest.approx(s.mean)                 # 3 seeds: a 25% trim removes none
     assert 0.90 - 1e-9 <= s.ci_lo < s.iqm < s.ci_hi <= 0.97 + 1e-9   # within the seeds, up to rounding
-    assert stats.seed_stats([0.90, 0.95, 0.97], reps=2000) == s          # seeded bootstrap
+    assert stats.seed_stats([0.90, 0.95, 0.97], reps=500) == s          # seeded bootstrap
     flat = stats.seed_stats(np.tile([0.8, 0.6], (4, 1)), reps=500)       # seeds agree: a point interval
     assert flat.iqm == pytest.approx(0.7) and flat.ci_lo == pytest.approx(0.7) and flat.ci_hi == pytest.approx(0.7)
-    eight = stats.seed_stats([0.0, 0.0, 0.4, 0.5, 0.6, 0.7, 1.0, 1.0], reps=2000)
+    eight = stats.seed_stats([0.0, 0.0, 0.4, 0.5, 0.6, 0.7, 1.0, 1.0], reps=500)
     assert eight.iqm == pytest.approx(0.55) and eight.mean == pytest.approx(0.525)
     assert eight.ci_lo < 0.55 < eight.ci_hi
     one = stats.seed_stats([0.5])

@@ -1,7 +1,7 @@
 """Statistics over training seeds from a matrix's store: spread, interquartile mean and its bootstrap 95% interval.
 
 Usage: python -m tools.matrix.stats [--matrix tools/matrix/matrix.toml] [--store results/matrix]
-       [--out FILE.md] [--json FILE.json] [--reps 10000]
+       [--out FILE.md] [--json FILE.json] [--reps 2000]
 
 For one configuration (a policy of the matrix, trained over seeds 1..N) and one evaluation row, each seed
 gives one SR and one DR (the metrics of `uavjam_rl.evaluate` over the row's episodes). Over the seeds:
@@ -33,7 +33,7 @@ REPO = spec.REPO
 DEFAULT_MATRIX = REPO / "tools/matrix/matrix.toml"
 DEFAULT_STORE = REPO / "results/matrix"
 METRICS = ("sr", "dr")
-DEFAULT_REPS = 10000
+DEFAULT_REPS = 2000      # bootstrap replications: 10000 took 13 s per cell at load 10 here (rliable loops in Python)
 BOOTSTRAP_SEED = 0
 
 
