@@ -10,13 +10,14 @@ the interpreter goes on. Set UAVJAM_GYM_AUTOREGISTER=0 to turn the hook off.
 """
 from __future__ import annotations
 
-import importlib.abc
-import importlib.machinery
 import os
 import sys
-import warnings
-from types import ModuleType
-from typing import Sequence
+
+TYPE_CHECKING = False  # this runs at every start-up: no typing, importlib.abc or re at run time
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from importlib.machinery import ModuleSpec
+    from types import ModuleType
 
 TARGET = "gymnasium"
 ENV_SWITCH = "UAVJAM_GYM_AUTOREGISTER"
@@ -28,14 +29,17 @@ def _register() -> None:
 
         register_envs()
     except Exception as e:  # noqa: BLE001 - a failed registration must not break `import gymnasium`
+        import warnings
+
         warnings.warn(f"uavjam_rl: could not register uavjam/UavJam-v0 ({e!r})", RuntimeWarning, stacklevel=2)
 
 
-class RegisterAfterGymnasium(importlib.abc.MetaPathFinder):
-    """One-shot finder: locates `gymnasium` through the other finders and registers after it runs."""
+class RegisterAfterGymnasium:
+    """One-shot meta-path finder (the protocol of importlib.abc.MetaPathFinder, not its import cost):
+    locates `gymnasium` through the other finders and registers after it runs."""
 
     def find_spec(self, fullname: str, path: Sequence[str] | None = None,
-                  target: ModuleType | None = None) -> importlib.machinery.ModuleSpec | None:
+                  target: ModuleType | None = None) -> ModuleSpec | None:
         if fullname != TARGET:
             return None
         if self in sys.meta_path:  # one shot
