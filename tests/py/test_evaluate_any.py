@@ -8,6 +8,7 @@ import csv
 import json
 import sys
 import textwrap
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -34,7 +35,7 @@ def onnx_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture
-def agent_module(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> str:
+def agent_module(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
     """A third party's module on sys.path: the committed network behind a plain function, and a hoverer."""
     (tmp_path / "third_party_agent.py").write_text(textwrap.dedent(f"""
         import numpy as np
