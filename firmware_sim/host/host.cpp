@@ -413,6 +413,8 @@ struct Run {
   ~Run() {
     if (lcm) lcm_destroy(lcm);
   }
+  Run(const Run&) = delete;  // owns the LCM handle
+  Run& operator=(const Run&) = delete;
   const Options& o;
   const uj_config_t cfg;
   uj::World w;
