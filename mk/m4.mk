@@ -118,7 +118,12 @@ $(eval $(call M4_HOST_BITCHECK_RULE,v3,$(CC),-O2 -march=x86-64-v3))
 endif
 
 M4_BENCH_K ?= 10
-m4-bench: $(M4_DIR)/bench.elf ## Instructions per decision on the M4 (QEMU counts the library's instructions: not cycles), M4_BENCH_K decisions
-	@bash tools/bench/m4.sh $< $(M4_BENCH_K)
+M4_FWD_X86 := $(BUILD)/release/forward_count $(if $(M4_HAVE_AVX2),$(BUILD)/v3/forward_count)
+$(BUILD)/release/forward_count $(BUILD)/v3/forward_count: $(BUILD)/%/forward_count: tools/bench/forward_count.c $(BUILD)/%/libuavjam.a \
+  libuavjam/policies/none_d100.h tests/data/golden_none_d100.h
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror -Wno-unused-const-variable $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data \
+	  $< $(BUILD)/$*/libuavjam.a -o $@
+m4-bench: $(M4_DIR)/bench.elf $(M4_FWD_X86) ## Instructions per decision on the M4 (QEMU counts the library's instructions: not cycles), M4_BENCH_K decisions, beside x86
+	@bash tools/bench/m4.sh $< $(M4_BENCH_K) $(M4_FWD_X86)
 
 .PHONY: m4 m4-check-symbols m4-bitcheck m4-test-build m4-bench m4-size m4-size-Os
