@@ -16,7 +16,7 @@ import pytest
 
 from uavjam_rl import provenance as prov
 from uavjam_rl.scenario import Scenario, ScenarioError, load_scenario
-from uavjam_rl.world import DEFAULT_SCENARIO, REPO_ROOT, UjScenario, WorldConfig, load_library
+from uavjam_rl.world import DEFAULT_SCENARIO, REPO_ROOT, UjScenario, WorldConfig, load_library, scenario_struct
 
 SCENARIOS = sorted((REPO_ROOT / "firmware_sim" / "world").glob("scenario_*.json"))
 TEXT_ONLY = {"notes", "changes"}          # free text of the file, not read by the world
@@ -82,8 +82,9 @@ def test_world_defaults_agree_with_the_view() -> None:
 
 
 def test_binding_layout_matches_the_library() -> None:
+    scenario_struct()  # binds the scenario calls, checking the struct size
     dll = load_library()
-    assert dll.uj_scenario_size() == ctypes.sizeof(UjScenario)
+    assert dll.uj_scenario_size() == ctypes.sizeof(UjScenario) and dll.uj_scenario_size.restype is ctypes.c_uint32
 
 
 def test_views_are_frozen() -> None:

@@ -29,7 +29,10 @@ done
 
 junit="$logdir/pytest.xml"
 rm -f "$junit"
-"$py" -m pytest -q tests/py --junitxml="$junit" -p no:cacheprovider
+# pytest loads the libraries of this build (unless the environment names others)
+babs=$(cd "$build" && pwd)
+UAVJAM_LIB="${UAVJAM_LIB:-$babs/release/libuavjam.so}" UAVJAM_WORLD_LIB="${UAVJAM_WORLD_LIB:-$babs/release/libujworld.so}" \
+  "$py" -m pytest -q tests/py --junitxml="$junit" -p no:cacheprovider
 prc=$?
 if [ -f "$junit" ]; then
   read -r pt pf pe ps < <("$py" - "$junit" <<'PY'

@@ -237,9 +237,25 @@ class WorldConfig:
 def scenario_struct(path: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None) -> UjScenario:
     """uj_scenario_load(path): the validated scenario as the C struct; WorldError names the refused field."""
     dll = load_library(lib)
+    _bind_scenario(dll)
     out = UjScenario()
     _check(dll, dll.uj_scenario_load(os.fsencode(str(path)), ctypes.byref(out)))
     return out
+
+
+def _bind_scenario(dll: ctypes.CDLL) -> None:
+    """Prototypes of the scenario calls, on first use (a library built before them still steps worlds)."""
+    if getattr(dll, "_uj_scenario_bound", False):
+        return
+    if not hasattr(dll, "uj_scenario_load"):
+        raise WorldError(f"{dll._name} has no uj_scenario_load: it predates the scenario ABI; rebuild it with "
+                         f"`make world-release` in {REPO_ROOT}")
+    _prototype(dll, "uj_scenario_load", ctypes.c_int, ctypes.c_char_p, ctypes.POINTER(UjScenario))
+    _prototype(dll, "uj_scenario_size", ctypes.c_uint32)
+    if dll.uj_scenario_size() != ctypes.sizeof(UjScenario):
+        raise WorldError(f"{dll._name}: uj_scenario_t is {dll.uj_scenario_size()} bytes, the binding's "
+                         f"{ctypes.sizeof(UjScenario)}: rebuild the library or update UjScenario")
+    dll._uj_scenario_bound = True  # type: ignore[attr-defined]
 
 
 def policy_names(lib: str | Path | None = None) -> list[str]:
@@ -304,11 +320,6 @@ def load_library(path: str | Path | None = None) -> ctypes.CDLL:
     _prototype(dll, "uj_policy_kind", u32, ctypes.c_char_p)
     _prototype(dll, "uj_world_positions", c_int, _VP, _VP, _VP, _VP)
     _prototype(dll, "uj_world_nodes", c_int, _VP, u32, _VP, _VP, _VP)
-    _prototype(dll, "uj_scenario_load", c_int, ctypes.c_char_p, ctypes.POINTER(UjScenario))
-    _prototype(dll, "uj_scenario_size", u32)
-    if dll.uj_scenario_size() != ctypes.sizeof(UjScenario):
-        raise WorldError(f"{lib_path}: uj_scenario_t is {dll.uj_scenario_size()} bytes, the binding's "
-                         f"{ctypes.sizeof(UjScenario)}: rebuild the library or update UjScenario")
     _LIBS[lib_path] = dll
     return dll
 
