@@ -1,4 +1,4 @@
-"""D3QN / DDQN / DQN agent of the typical UAV (paper Section III-C, Algorithm 1; DESIGN.md).
+"""D3QN / DDQN / DQN agent of the typical UAV (paper Section III-C, Algorithm 1).
 
 CleanRL-style: one file holds the Q-network, the replay buffer, the TD target and the
 gradient step. The training loop is `uavjam_rl.train`; evaluation is `uavjam_rl.evaluate`.
