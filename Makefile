@@ -273,7 +273,7 @@ clean: ## Remove build/ (keeps the venv)
 	rm -rf $(BUILD)
 
 help: ## Show this help
-	@awk 'BEGIN {FS = ":.*##"} /^##@/ {printf "\n%s\n", substr($$0, 5)} /^[a-zA-Z_-]+:.*##/ {printf "  %-14s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
+	@awk 'BEGIN {FS = ":.*##"} /^##@/ {printf "\n%s\n", substr($$0, 5)} /^[a-zA-Z0-9_-]+:.*##/ {printf "  %-14s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
 
 # Sub-makefiles (LCM, policies, ...): each adds its targets and appends to the variables above.
 include $(sort $(wildcard mk/*.mk))

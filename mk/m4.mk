@@ -98,7 +98,7 @@ $(M4_DIR)/tests/m4_bitcheck: tests/m4/compare.sh mk/m4.mk | $(M4_DIR)/obj
 	mkdir -p $(dir $@) && printf '#!/bin/sh\nexec bash tests/m4/compare.sh "%s" %s\n' \
 	  '$(QEMU_M4) -kernel $(M4_DIR)/bitcheck.elf' '$(M4_HOST_BITCHECK)' > $@ && chmod +x $@
 
-m4-test-build: m4-check-symbols $(M4_DIR)/bitcheck.elf $(M4_HOST_BITCHECK) $(M4_DIR)/tests/m4_bitcheck
+m4-test-build: m4-check-symbols $(M4_DIR)/bitcheck.elf $(M4_DIR)/bench.elf $(M4_HOST_BITCHECK) $(M4_DIR)/tests/m4_bitcheck
 m4-bitcheck: m4-test-build ## Hashes of golden vectors, random models and a mission: x86 gcc = x86 clang = AVX2 = M4 (QEMU)
 	$(M4_DIR)/tests/m4_bitcheck
 TEST_EXTRA_BUILD += m4-test-build
