@@ -393,8 +393,8 @@ def summary_lines(out: Outcome) -> list[str]:
     return lines
 
 
-EVAL_EXPECT_S = 10.0   # one 5000-episode row as a task on a free core: ~3-5 s of episodes (the committed tables'
-                       # per-row wall times) + ~5 s of start-up (Python, torch, the world library)
+EVAL_EXPECT_S = 10.0   # one 5000-episode row as a task on a free core: measured 9.6 s (6.4 s of episodes,
+                       # 3.2 s of start-up: Python, torch, the world library)
 ESTIMATE_CORES = (2, 16, 64, 256)
 
 
