@@ -209,12 +209,16 @@ def test_earlier_results_need_the_same_policy_file(tmp_path: Path, monkeypatch: 
     src = rp.Source("x", "policy X", "x")
     cfg = rp.config_record(WorldConfig.from_scenario(DEFAULT_SCENARIO))
     rec = {"seed": 1000, "episodes": 8, "git": {"commit": "abc"}, "sources": {"x": rp.source_record(src)},
+           "world_lib": rp.world_lib_record(),
            "results": [{"row": "r", "source": "x", "config": cfg, "metrics": {"sr": 1}, "causes": {}, "wall_s": 2.0}]}
     f = tmp_path / "table9.json"
     f.write_text(json.dumps(rec))
     got = rp.earlier_results([f], 1000, [src])
     assert list(got) == [rp.cache_key(src, cfg, 8)] and got[rp.cache_key(src, cfg, 8)]["reused_from"]["git"] == "abc"
     assert rp.earlier_results([f], 1001, [src]) == {}                  # another seed
+    other = tmp_path / "table8.json"                                   # recorded with another world library build
+    other.write_text(json.dumps({**rec, "world_lib": {"path": "x.so", "sha256": "0" * 64}}))
+    assert rp.earlier_results([other], 1000, [src]) == {}
     pol.write_bytes(b"weights 2")                                      # the policy changed: its sha256 differs
     assert rp.earlier_results([f], 1000, [src]) == {}
 

@@ -6,7 +6,8 @@
  * P: none (no policy: hover), q16 (libuavjam/policies/none_d100.h: int8 weights, int16
  * activations), q8 (the int8 test fixture test_q8.h) or f32 (the same policy's folded
  * float32 model, generated into build/bench by `make bench`). Inputs are precomputed so that
- * only the library is measured. */
+ * only the library is measured. Reports come once per control step (dt_s), so that every
+ * step is a decision (the rate contract holds the command between decisions). */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,7 +55,7 @@ static void setup(uint32_t layout) {
     memset(s, 0, sizeof *s);
     memset(r, 0, sizeof *r);
     s->seq = (uint32_t)i;
-    s->t_s = (float)i * 0.1f;
+    s->t_s = (float)i * g_mission.dt_s; /* one report per control step: every step is a decision */
     s->pos_m[0] = x;
     s->pos_m[1] = y;
     s->vel_mps[0] = 2.0f;
@@ -104,6 +105,7 @@ static uint32_t run_batch(void) {
   int i;
   for (i = 0; i < N_STEPS; ++i) {
     if (uavjam_step(&g_ctx, &g_sensor[i], &g_radio[i], &cmd) != UAVJAM_OK) exit(3);
+    if (cmd.flags & UAVJAM_CMD_HELD) exit(4); /* a held command is not a decision: the figures would mix them */
     acc += cmd.action + (uint32_t)cmd.sched_node;
   }
   return acc;

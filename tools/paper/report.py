@@ -182,16 +182,20 @@ def cache_key(src: Source, config: WorldConfig | dict[str, Any], episodes: int) 
 
 def earlier_results(files: Iterable[Path], seed: int, sources: Iterable[Source]) -> dict[CacheKey, Record]:
     """Evaluations already recorded in table JSON `files` that a run of `sources` would repeat: same seed,
-    episodes, world config, source and engine, and the policy (and header) file unchanged (sha256).
+    episodes, world config, source and engine, the policy (and header) file unchanged (sha256), and the same
+    world library (sha256 of libujworld.so, which links libuavjam: a change in either is a new build).
     Deterministic evaluation makes them the same numbers; each reused entry names the file and commit
     it came from."""
     want = {(src.key, src.engine): src for src in sources}
     now = {k: source_record(src) for k, src in want.items()}  # the files as they are (hashed once)
+    lib_now = world_lib_record()["sha256"]
     cache: dict[CacheKey, Record] = {}
     for f in sorted(files):
         rec = json.loads(f.read_text())
         if rec.get("seed") != seed or "results" not in rec:
             continue
+        if (rec.get("world_lib") or {}).get("sha256") != lib_now:
+            continue  # another world or libuavjam build: its episodes may differ, so evaluate again
         for r in rec["results"]:
             srec = rec["sources"].get(r["source"], {})
             k = (r["source"], srec.get("engine", "torch"))
