@@ -276,4 +276,7 @@ help: ## Show this help
 	@awk 'BEGIN {FS = ":.*##"} /^##@/ {printf "\n%s\n", substr($$0, 5)} /^[a-zA-Z0-9_-]+:.*##/ {printf "  %-14s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
 
 # Sub-makefiles (LCM, policies, ...): each adds its targets and appends to the variables above.
-include $(sort $(wildcard mk/*.mk))
+# mk/lcm.mk first: others (fuzz.mk) name its generated sources in their prerequisites, which make expands
+# as it reads them.
+include mk/lcm.mk
+include $(filter-out mk/lcm.mk,$(sort $(wildcard mk/*.mk)))
