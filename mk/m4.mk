@@ -7,7 +7,7 @@
 #                    builds must be equal (part of make test)
 #   make m4-bench    instructions per decision on the M4 (QEMU -icount: instructions, not cycles)
 #   make m4-size     flash of the library and of one linked policy, RAM of the context, stack
-#                    of uavjam_step on the M4, at M4_OPT (-O2) and -Os (m4-size-Os; both in make size)
+#                    of uavjam_step on the M4, at M4_OPT (-Os, the flight build) and -O2 (m4-size-O2; both in make size)
 APT_PACKAGES += gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
 M4_CC := arm-none-eabi-gcc
@@ -15,7 +15,7 @@ M4_AR := arm-none-eabi-ar
 M4_NM := arm-none-eabi-nm
 M4_SIZE := arm-none-eabi-size
 M4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
-M4_OPT ?= -O2
+M4_OPT ?= -Os
 M4_DIR := $(BUILD)/m4
 M4_TESTFLAGS = -std=c99 -Wall -Wextra -Werror -Wno-unused-const-variable $(DETERMINISM) $(M4_OPT) $(M4_ARCH) \
   -ffunction-sections -fdata-sections $(INC) -Ilibuavjam/policies -Itests/m4
@@ -25,7 +25,10 @@ QEMU_M4 := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -
 M4_TESTS := tests/m4/startup.c tests/m4/m4io.h tests/m4/golden.h tests/m4/m4.ld
 M4_GOLDEN := tests/data/golden_none_d100.h tests/data/golden_test_q8.h tests/data/test_q8.h
 
-# The library for the M4 in DIR with OPT (M4_DIR: M4_OPT; $(BUILD)/m4-Os: -Os, for make m4-size).
+# The library for the M4 in DIR with OPT (M4_DIR: M4_OPT; $(BUILD)/m4-O2: -O2, for make m4-size and m4-bitcheck).
+# The flight build is -Os: library + one policy fit the 160 KiB flash budget (-O2 is 1.9 KiB over it) and the
+# forward pass costs the same instructions (255,893 per decision against 255,399 at -O2; its kernel is intrinsics);
+# the bits do not depend on the level (float32, -ffp-contract=off; m4-bitcheck runs both).
 define M4_LIB_RULES
 $(1)/obj/%.o: libuavjam/src/%.c $(LIB_HDRS) mk/m4.mk | $(1)/obj
 	$(M4_CC) $(WARN_LIB) $(DETERMINISM) $(2) $(M4_ARCH) -ffunction-sections -fdata-sections $(INC) -c $$< -o $$@
@@ -56,8 +59,8 @@ $(1)/obj:
 endef
 SIZE_POLICY ?= none_d100
 $(eval $(call M4_LIB_RULES,$(M4_DIR),$(M4_OPT),))
-$(eval $(call M4_LIB_RULES,$(BUILD)/m4-Os,-Os,-Os))
-SIZE_EXTRA += m4-size m4-size-Os
+$(eval $(call M4_LIB_RULES,$(BUILD)/m4-O2,-O2,-O2))
+SIZE_EXTRA += m4-size m4-size-O2
 BENCH_EXTRA += m4-bench
 
 $(M4_DIR)/policies/registry.c: $(POLICY_HDRS) tools/build/gen_registry.sh | $(M4_DIR)/obj
@@ -87,12 +90,12 @@ m4: $(M4_DIR)/libuavjam.a m4-check-symbols $(M4_DIR)/bitcheck.elf $(M4_DIR)/benc
 # where the CPU has AVX2; mk/simd.mk is read after this file, so the test is repeated here).
 M4_HAVE_AVX2 := $(if $(filter x86_64,$(shell uname -m)),$(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo 1))
 M4_HOST_BITCHECK := $(BUILD)/release/bitcheck $(BUILD)/clang-release/bitcheck $(if $(M4_HAVE_AVX2),$(BUILD)/v3/bitcheck) \
-  $(BUILD)/m4-Os/bitcheck
+  $(BUILD)/m4-O2/bitcheck
 
-# The same image with the library built at -Os, run in QEMU by a wrapper (compared like a host build).
-$(BUILD)/m4-Os/bitcheck.elf: $(M4_DIR)/t/bitcheck.o $(M4_COMMON_OBJS) $(BUILD)/m4-Os/libuavjam.a
+# The same image with the library built at -O2, run in QEMU by a wrapper (compared like a host build).
+$(BUILD)/m4-O2/bitcheck.elf: $(M4_DIR)/t/bitcheck.o $(M4_COMMON_OBJS) $(BUILD)/m4-O2/libuavjam.a
 	$(M4_CC) $(M4_LDFLAGS) $^ -lc -lgcc -o $@
-$(BUILD)/m4-Os/bitcheck: $(BUILD)/m4-Os/bitcheck.elf mk/m4.mk
+$(BUILD)/m4-O2/bitcheck: $(BUILD)/m4-O2/bitcheck.elf mk/m4.mk
 	printf '#!/bin/sh\nexec timeout 300 %s -kernel %s\n' '$(QEMU_M4)' '$<' > $@ && chmod +x $@
 $(M4_DIR)/tests/m4_bitcheck: tests/m4/compare.sh mk/m4.mk | $(M4_DIR)/obj
 	mkdir -p $(dir $@) && printf '#!/bin/sh\nexec bash tests/m4/compare.sh "%s" %s\n' \
@@ -126,4 +129,4 @@ $(BUILD)/release/forward_count $(BUILD)/v3/forward_count: $(BUILD)/%/forward_cou
 m4-bench: $(M4_DIR)/bench.elf $(M4_FWD_X86) ## Instructions per decision on the M4 (QEMU counts the library's instructions: not cycles), M4_BENCH_K decisions, beside x86
 	@bash tools/bench/m4.sh $< $(M4_BENCH_K) $(M4_FWD_X86)
 
-.PHONY: m4 m4-check-symbols m4-bitcheck m4-test-build m4-bench m4-size m4-size-Os
+.PHONY: m4 m4-check-symbols m4-bitcheck m4-test-build m4-bench m4-size m4-size-O2

@@ -45,10 +45,6 @@ uint32_t uavjam_features_size(uint32_t layout) {
   return 0u;
 }
 
-/* Sort buffers hold the largest of the node, neighbour and no-fly-zone counts. */
-#define UJ_MAX2(a, b) ((a) > (b) ? (a) : (b))
-#define UJ_KEYN UJ_MAX2(UJ_MAX2(UAVJAM_MAX_NODES, UAVJAM_MAX_NEIGHBOURS), UJ_MAX2(UAVJAM_MAX_NFZ, 1))
-
 static float clipf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 /* Frame: x along u (unit vector to the destination). */
@@ -61,18 +57,48 @@ static void to_frame(const frame_t *f, float wx, float wy, float *fx, float *fy)
   *fy = -wx * f->uy + wy * f->ux;
 }
 
-/* Insertion sort of idx[0..n) by key ascending; equal keys keep index order. */
-static void sort_by_key(uint32_t *idx, const float *key, uint32_t n) {
-  uint32_t i, j;
-  for (i = 1; i < n; ++i) {
-    uint32_t v = idx[i];
-    j = i;
-    while (j > 0u && (key[idx[j - 1u]] > key[v] || (key[idx[j - 1u]] == key[v] && idx[j - 1u] > v))) {
-      idx[j] = idx[j - 1u];
-      --j;
+/* Offsets (nx, ny) from the UAV to the nearest point of each no-fly zone. */
+typedef struct {
+  float nx[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1], ny[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
+} nfz_near_t;
+
+/* What next_nearest orders: no-fly zones (by their nearest point), sensed UAVs, active nodes. */
+enum { UJ_NEAR_NFZ, UJ_NEAR_NEIGHBOUR, UJ_NEAR_NODE };
+
+/* Nearest first without sort buffers (they were most of uavjam_step's stack): each slot takes the
+ * next element in ascending (key, index) order after the previous slot's, the order of a stable sort
+ * by key. Keys are squared distances recomputed with the same float operations every time, so the
+ * order is the same bit for bit; silent nodes are left out. O(n * slots) keys, no call through a
+ * pointer (the static stack analysis of make size sees every call).
+ * On entry (*k, *j) is the previous pick (*j == n: none yet); on return the next one. 0 when none is left. */
+static int next_nearest(const uavjam_feat_in_t *in, const nfz_near_t *nn, int kind, uint32_t n, float *k,
+                        uint32_t *j) {
+  uint32_t i, best = n;
+  float bk = 0.0f;
+  for (i = 0; i < n; ++i) {
+    float dx, dy, ki;
+    if (kind == UJ_NEAR_NFZ) {
+      dx = nn->nx[i];
+      dy = nn->ny[i];
+    } else if (kind == UJ_NEAR_NEIGHBOUR) {
+      dx = in->neighbours[i].pos_m[0] - in->pos_m[0];
+      dy = in->neighbours[i].pos_m[1] - in->pos_m[1];
+    } else {
+      if (!(in->node_remaining[i] > 0.0f)) continue; /* silent node: not in the block */
+      dx = in->node_pos_m[i][0] - in->pos_m[0];
+      dy = in->node_pos_m[i][1] - in->pos_m[1];
     }
-    idx[j] = v;
+    ki = dx * dx + dy * dy;
+    if (*j < n && (ki < *k || (ki == *k && i <= *j))) continue; /* at or before the previous pick */
+    if (best == n || ki < bk) { /* strictly smaller: equal keys keep the lower index */
+      best = i;
+      bk = ki;
+    }
   }
+  if (best == n) return 0;
+  *k = bk;
+  *j = best;
+  return 1;
 }
 
 /* Relative position (dx, dy) in frame, distance and bearing, written as
@@ -125,29 +151,25 @@ static void build_own(const uavjam_feat_in_t *in, const frame_t *fr, float dg, f
   o[10] = clipf(in->vmax_mps / UAVJAM_FEAT_SPEED_NORM_MPS, 0.0f, 4.0f);
 }
 
-/* No-fly zones: nearest point of each rectangle, nearest first. key/idx: sort buffers. */
-static void build_nfz(const uavjam_feat_in_t *in, const frame_t *fr, float *key, uint32_t *idx, float *out) {
-  float nx[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1], ny[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
+/* No-fly zones: nearest point of each rectangle, nearest first. */
+static void build_nfz(const uavjam_feat_in_t *in, const frame_t *fr, float *out) {
+  nfz_near_t nn;
+  float k = 0.0f;
   uint8_t inside[UAVJAM_MAX_NFZ > 0 ? UAVJAM_MAX_NFZ : 1];
-  uint32_t i, n_sel;
+  uint32_t i, j = in->n_nfz;
   for (i = 0; i < in->n_nfz; ++i) {
     const uavjam_rect_t *r = &in->nfz[i];
     float px = clipf(in->pos_m[0], r->min_m[0], r->max_m[0]);
     float py = clipf(in->pos_m[1], r->min_m[1], r->max_m[1]);
-    nx[i] = px - in->pos_m[0];
-    ny[i] = py - in->pos_m[1];
+    nn.nx[i] = px - in->pos_m[0];
+    nn.ny[i] = py - in->pos_m[1];
     inside[i] = (uint8_t)(in->pos_m[0] >= r->min_m[0] && in->pos_m[0] <= r->max_m[0] &&
                           in->pos_m[1] >= r->min_m[1] && in->pos_m[1] <= r->max_m[1]);
-    key[i] = nx[i] * nx[i] + ny[i] * ny[i];
-    idx[i] = i;
   }
-  sort_by_key(idx, key, in->n_nfz);
-  n_sel = in->n_nfz < UAVJAM_FEAT_NFZ ? in->n_nfz : UAVJAM_FEAT_NFZ;
-  for (i = 0; i < n_sel; ++i) {
-    uint32_t j = idx[i];
+  for (i = 0; i < UAVJAM_FEAT_NFZ && next_nearest(in, &nn, UJ_NEAR_NFZ, in->n_nfz, &k, &j); ++i) {
     float fx, fy, d, bx, by;
     float *o = out + UAVJAM_FEAT_OFF_NFZ + i * UAVJAM_FEAT_NFZ_W;
-    rel(fr, nx[j], ny[j], &fx, &fy, &d, &bx, &by);
+    rel(fr, nn.nx[j], nn.ny[j], &fx, &fy, &d, &bx, &by);
     o[0] = 1.0f;
     o[1] = clipf(fx / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
     o[2] = clipf(fy / UAVJAM_FEAT_SENSE_NORM_M, -4.0f, 4.0f);
@@ -157,19 +179,11 @@ static void build_nfz(const uavjam_feat_in_t *in, const frame_t *fr, float *key,
 }
 
 /* Sensed UAVs, nearest first. */
-static void build_neighbours(const uavjam_feat_in_t *in, const frame_t *fr, float *key, uint32_t *idx,
-                             float *out) {
-  uint32_t i, n_sel;
-  for (i = 0; i < in->n_neighbours; ++i) {
-    float dx = in->neighbours[i].pos_m[0] - in->pos_m[0];
-    float dy = in->neighbours[i].pos_m[1] - in->pos_m[1];
-    key[i] = dx * dx + dy * dy;
-    idx[i] = i;
-  }
-  sort_by_key(idx, key, in->n_neighbours);
-  n_sel = in->n_neighbours < UAVJAM_FEAT_NEIGHBOURS ? in->n_neighbours : UAVJAM_FEAT_NEIGHBOURS;
-  for (i = 0; i < n_sel; ++i) {
-    const uavjam_neighbour_t *nb = &in->neighbours[idx[i]];
+static void build_neighbours(const uavjam_feat_in_t *in, const frame_t *fr, float *out) {
+  float k = 0.0f;
+  uint32_t i, j = in->n_neighbours;
+  for (i = 0; i < UAVJAM_FEAT_NEIGHBOURS && next_nearest(in, NULL, UJ_NEAR_NEIGHBOUR, in->n_neighbours, &k, &j); ++i) {
+    const uavjam_neighbour_t *nb = &in->neighbours[j];
     float fx, fy, d, bx, by, vx, vy;
     float *o = out + UAVJAM_FEAT_OFF_NB + i * UAVJAM_FEAT_NB_W;
     rel(fr, nb->pos_m[0] - in->pos_m[0], nb->pos_m[1] - in->pos_m[1], &fx, &fy, &d, &bx, &by);
@@ -187,20 +201,10 @@ static void build_neighbours(const uavjam_feat_in_t *in, const frame_t *fr, floa
 }
 
 /* Active nodes (data left), nearest first. */
-static void build_nodes(const uavjam_feat_in_t *in, const frame_t *fr, float *key, uint32_t *idx, float *out) {
-  uint32_t i, n_sel = 0;
-  for (i = 0; i < in->n_nodes; ++i) {
-    float dx, dy;
-    if (!(in->node_remaining[i] > 0.0f)) continue;
-    dx = in->node_pos_m[i][0] - in->pos_m[0];
-    dy = in->node_pos_m[i][1] - in->pos_m[1];
-    key[i] = dx * dx + dy * dy;
-    idx[n_sel++] = i;
-  }
-  sort_by_key(idx, key, n_sel);
-  if (n_sel > UAVJAM_FEAT_NODES) n_sel = UAVJAM_FEAT_NODES;
-  for (i = 0; i < n_sel; ++i) {
-    uint32_t j = idx[i];
+static void build_nodes(const uavjam_feat_in_t *in, const frame_t *fr, float *out) {
+  float k = 0.0f;
+  uint32_t i, j = in->n_nodes;
+  for (i = 0; i < UAVJAM_FEAT_NODES && next_nearest(in, NULL, UJ_NEAR_NODE, in->n_nodes, &k, &j); ++i) {
     float fx, fy, d, bx, by;
     float *o = out + UAVJAM_FEAT_OFF_NODES + i * UAVJAM_FEAT_NODE_W;
     rel(fr, in->node_pos_m[j][0] - in->pos_m[0], in->node_pos_m[j][1] - in->pos_m[1], &fx, &fy, &d, &bx,
@@ -258,8 +262,6 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
   uint32_t n_feat = uavjam_features_size(layout);
   frame_t fr;
   float dg;
-  float key[UJ_KEYN] = {0.0f};
-  uint32_t idx[UJ_KEYN] = {0u};
   int err;
 
   if (!in || !out || n_feat == 0u) return UAVJAM_EINVAL;
@@ -269,9 +271,9 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
   memset(out, 0, sizeof(float) * n_feat);
   make_frame(in, &fr, &dg);
   build_own(in, &fr, dg, out + UAVJAM_FEAT_OFF_OWN);
-  build_nfz(in, &fr, key, idx, out);
-  build_neighbours(in, &fr, key, idx, out);
-  build_nodes(in, &fr, key, idx, out);
+  build_nfz(in, &fr, out);
+  build_neighbours(in, &fr, out);
+  build_nodes(in, &fr, out);
   build_time(in, dg, out + UAVJAM_FEAT_OFF_TIME);
   if (layout == UAVJAM_LAYOUT_IJDEF) build_jammer(in, &fr, out);
   return (int)n_feat;
