@@ -186,8 +186,8 @@ bench-body: $(BUILD)/release/bench_step
 $(BUILD)/bench/none_d100_f32.h: training/policies/none_d100/policy.pt training/uavjam_rl/export.py | deps
 	$(PY) -m uavjam_rl.export --policy $< --name none_d100 --out $(BUILD)/bench/none_d100_q16_copy.h --float-header $@
 
-$(BUILD)/release/bench_step: tools/bench/step.c $(BUILD)/release/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
-	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data -I$(BUILD)/bench $< $(BUILD)/release/libuavjam.a -o $@
+$(BUILD)/release/bench_step: tools/bench/step.c tools/bench/bench_inputs.h $(BUILD)/release/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data -Itools/bench -I$(BUILD)/bench $< $(BUILD)/release/libuavjam.a -o $@
 
 paper: paper-ground paper-power ## Every paper table and figure from the committed policies and logs (5000 episodes per row)
 

@@ -18,11 +18,11 @@ M4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 M4_OPT ?= -Os
 M4_DIR := $(BUILD)/m4
 M4_TESTFLAGS = -std=c99 -Wall -Wextra -Werror -Wno-unused-const-variable $(DETERMINISM) $(M4_OPT) $(M4_ARCH) \
-  -ffunction-sections -fdata-sections $(INC) -Ilibuavjam/policies -Itests/m4
+  -ffunction-sections -fdata-sections $(INC) -Ilibuavjam/policies -Itests/m4 -Itools/bench
 M4_LDFLAGS := $(M4_ARCH) -nostartfiles -T tests/m4/m4.ld --specs=nano.specs -Wl,--gc-sections
 QEMU_M4 := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -chardev stdio,id=uj0 \
   -semihosting-config enable=on,target=native,chardev=uj0
-M4_TESTS := tests/m4/startup.c tests/m4/m4io.h tests/m4/golden.h tests/m4/m4.ld
+M4_TESTS := tests/m4/startup.c tests/m4/m4io.h tests/m4/golden.h tests/m4/m4.ld tools/bench/bench_inputs.h
 M4_GOLDEN := tests/data/golden_none_d100.h tests/data/golden_test_q8.h tests/data/test_q8.h
 
 # The library for the M4 in DIR with OPT (M4_DIR: M4_OPT; $(BUILD)/m4-O2: -O2, for make m4-size and m4-bitcheck).

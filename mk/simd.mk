@@ -18,6 +18,6 @@ else
 $(info make: this CPU has no AVX2: the x86-64-v3 build of libuavjam is not tested here)
 endif
 
-$(BUILD)/v3/bench_step: tools/bench/step.c $(BUILD)/v3/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
-	$(CC) -std=c99 $(OPT_v3) -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data -I$(BUILD)/bench $< $(BUILD)/v3/libuavjam.a -o $@
+$(BUILD)/v3/bench_step: tools/bench/step.c tools/bench/bench_inputs.h $(BUILD)/v3/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
+	$(CC) -std=c99 $(OPT_v3) -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data -Itools/bench -I$(BUILD)/bench $< $(BUILD)/v3/libuavjam.a -o $@
 endif

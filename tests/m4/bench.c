@@ -15,9 +15,9 @@
 #include "registry.h"
 #include "golden.h"
 #include "m4io.h"
+#include "bench_inputs.h"
 
 #define N_STEPS 1000
-#define N_NODES 10
 
 static uavjam_sensor_t g_sensor[N_STEPS];
 static uavjam_radio_t g_radio[N_STEPS];
@@ -36,65 +36,8 @@ static void put_u32(uint32_t v) {
   uj_puts(buf + i);
 }
 
-static float frand(unsigned *s) {
-  *s = *s * 1664525u + 1013904223u;
-  return (float)(*s >> 8) / 16777216.0f;
-}
-
-/* The inputs of tools/bench/step.c's setup(), for the base layout: its first k steps. */
-static void setup(int k) {
-  unsigned seed = 12345u;
-  int i, n;
-  uavjam_mission_default(&g_mission);
-  g_mission.layout = UAVJAM_LAYOUT_BASE;
-  g_mission.n_nodes = N_NODES;
-  for (n = 0; n < N_NODES; ++n) {
-    g_mission.node_pos_m[n][0] = -30.0f + 60.0f * frand(&seed);
-    g_mission.node_pos_m[n][1] = -30.0f + 60.0f * frand(&seed);
-    g_mission.node_data[n] = 10.0f;
-  }
-  g_mission.dest_m[0] = 45.0f;
-  g_mission.dest_m[1] = 45.0f;
-  g_mission.n_nfz = 2;
-  g_mission.nfz[0] = (uavjam_rect_t){{-35.0f, 10.0f}, {-20.0f, 25.0f}};
-  g_mission.nfz[1] = (uavjam_rect_t){{15.0f, -30.0f}, {30.0f, -15.0f}};
-  for (i = 0; i < k; ++i) {
-    uavjam_sensor_t *s = &g_sensor[i];
-    uavjam_radio_t *r = &g_radio[i];
-    float x = -45.0f + 0.09f * (float)i, y = -45.0f + 0.085f * (float)i;
-    memset(s, 0, sizeof *s);
-    memset(r, 0, sizeof *r);
-    s->seq = (uint32_t)i;
-    s->t_s = (float)i; /* step.c: 0.1 s; here one report per control step (dt 1 s): each is a decision */
-    s->pos_m[0] = x;
-    s->pos_m[1] = y;
-    s->vel_mps[0] = 2.0f;
-    s->vel_mps[1] = 1.5f;
-    s->heading_rad = 0.6f;
-    s->n_neighbours = 2;
-    for (n = 0; n < 2; ++n) {
-      s->neighbours[n].pos_m[0] = x + 10.0f * frand(&seed) - 5.0f;
-      s->neighbours[n].pos_m[1] = y + 10.0f * frand(&seed) - 5.0f;
-      s->neighbours[n].vel_mps[0] = frand(&seed) * 3.0f;
-      s->neighbours[n].vel_mps[1] = -frand(&seed) * 3.0f;
-      s->neighbours[n].radius_m = 1.5f;
-    }
-    s->jammer_seen = (uint8_t)(((i / 20) % 2) == 0);
-    s->jammer_pos_m[0] = x + 8.0f;
-    s->jammer_pos_m[1] = y - 6.0f;
-    s->jammer_vel_mps[0] = 1.0f;
-    s->jammer_vel_mps[1] = 0.5f;
-    r->seq = (uint32_t)i;
-    r->n_nodes = N_NODES;
-    for (n = 0; n < N_NODES; ++n) {
-      float dx = g_mission.node_pos_m[n][0] - x, dy = g_mission.node_pos_m[n][1] - y;
-      r->rsrp_w[n] = uavjam_rx_power_w(0.01f, 2.0f, uavjam_sqrtf(dx * dx + dy * dy), 50.0f);
-    }
-    r->in_w = 1e-6f;
-    r->rx_node = i > 0 ? (int32_t)(i % N_NODES) : UAVJAM_NO_NODE;
-    r->rx_data = i > 0 ? 1e-4f : 0.0f;
-  }
-}
+/* The inputs of tools/bench/step.c (tools/bench/bench_inputs.h), for the base layout: the first k steps. */
+static void setup(int k) { uj_bench_inputs(UAVJAM_LAYOUT_BASE, k, &g_mission, g_sensor, g_radio); }
 
 /* The command line (QEMU -append, semihosting SYS_GET_CMDLINE): "<mode> <policy> <K>". */
 static char g_cmdline[128];

@@ -18,73 +18,16 @@
 #include "none_d100.h"
 #include "test_q8.h"
 #include "none_d100_f32.h"
+#include "bench_inputs.h"
 
 #define N_STEPS 1000
-#define N_NODES 10
 
 static uavjam_sensor_t g_sensor[N_STEPS];
 static uavjam_radio_t g_radio[N_STEPS];
 static uavjam_mission_t g_mission;
 static uavjam_ctx_t g_ctx;
 
-static float frand(unsigned *s) {
-  *s = *s * 1664525u + 1013904223u;
-  return (float)(*s >> 8) / 16777216.0f;
-}
-
-static void setup(uint32_t layout) {
-  unsigned seed = 12345u;
-  int i, n;
-  uavjam_mission_default(&g_mission);
-  g_mission.layout = layout;
-  g_mission.n_nodes = N_NODES;
-  for (n = 0; n < N_NODES; ++n) {
-    g_mission.node_pos_m[n][0] = -30.0f + 60.0f * frand(&seed);
-    g_mission.node_pos_m[n][1] = -30.0f + 60.0f * frand(&seed);
-    g_mission.node_data[n] = 10.0f;
-  }
-  g_mission.dest_m[0] = 45.0f;
-  g_mission.dest_m[1] = 45.0f;
-  g_mission.n_nfz = 2;
-  g_mission.nfz[0] = (uavjam_rect_t){{-35.0f, 10.0f}, {-20.0f, 25.0f}};
-  g_mission.nfz[1] = (uavjam_rect_t){{15.0f, -30.0f}, {30.0f, -15.0f}};
-  for (i = 0; i < N_STEPS; ++i) {
-    uavjam_sensor_t *s = &g_sensor[i];
-    uavjam_radio_t *r = &g_radio[i];
-    float x = -45.0f + 0.09f * (float)i, y = -45.0f + 0.085f * (float)i;
-    memset(s, 0, sizeof *s);
-    memset(r, 0, sizeof *r);
-    s->seq = (uint32_t)i;
-    s->t_s = (float)i * g_mission.dt_s; /* one report per control step: every step is a decision */
-    s->pos_m[0] = x;
-    s->pos_m[1] = y;
-    s->vel_mps[0] = 2.0f;
-    s->vel_mps[1] = 1.5f;
-    s->heading_rad = 0.6f;
-    s->n_neighbours = 2;
-    for (n = 0; n < 2; ++n) {
-      s->neighbours[n].pos_m[0] = x + 10.0f * frand(&seed) - 5.0f;
-      s->neighbours[n].pos_m[1] = y + 10.0f * frand(&seed) - 5.0f;
-      s->neighbours[n].vel_mps[0] = frand(&seed) * 3.0f;
-      s->neighbours[n].vel_mps[1] = -frand(&seed) * 3.0f;
-      s->neighbours[n].radius_m = 1.5f;
-    }
-    s->jammer_seen = (uint8_t)(((i / 20) % 2) == 0);
-    s->jammer_pos_m[0] = x + 8.0f;
-    s->jammer_pos_m[1] = y - 6.0f;
-    s->jammer_vel_mps[0] = 1.0f;
-    s->jammer_vel_mps[1] = 0.5f;
-    r->seq = (uint32_t)i;
-    r->n_nodes = N_NODES;
-    for (n = 0; n < N_NODES; ++n) {
-      float dx = g_mission.node_pos_m[n][0] - x, dy = g_mission.node_pos_m[n][1] - y;
-      r->rsrp_w[n] = uavjam_rx_power_w(0.01f, 2.0f, uavjam_sqrtf(dx * dx + dy * dy), 50.0f);
-    }
-    r->in_w = 1e-6f;
-    r->rx_node = i > 0 ? (int32_t)(i % N_NODES) : UAVJAM_NO_NODE;
-    r->rx_data = i > 0 ? 1e-4f : 0.0f; /* nodes stay active: every step does full work */
-  }
-}
+static void setup(uint32_t layout) { uj_bench_inputs(layout, N_STEPS, &g_mission, g_sensor, g_radio); }
 
 static const uavjam_model_t *g_model;
 
