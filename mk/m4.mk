@@ -127,6 +127,6 @@ $(BUILD)/release/forward_count $(BUILD)/v3/forward_count: $(BUILD)/%/forward_cou
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror -Wno-unused-const-variable $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data \
 	  $< $(BUILD)/$*/libuavjam.a -o $@
 m4-bench: $(M4_DIR)/bench.elf $(M4_FWD_X86) ## Instructions per decision on the M4 (QEMU counts the library's instructions: not cycles), M4_BENCH_K decisions, beside x86
-	@bash tools/bench/m4.sh $< $(M4_BENCH_K) $(M4_FWD_X86)
+	@M4_OPT=$(M4_OPT) bash tools/bench/m4.sh $< $(M4_BENCH_K) $(M4_FWD_X86)
 
 .PHONY: m4 m4-check-symbols m4-bitcheck m4-test-build m4-bench m4-size m4-size-O2

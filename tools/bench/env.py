@@ -128,6 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     if str(repo) not in sys.path:
         sys.path.insert(0, str(repo))
     from tools.bench.numpy_baseline import NumpyWorld
+    from uavjam_rl import provenance as prov
     from uavjam_rl.world import DEFAULT_SCENARIO, World, WorldConfig
 
     scenario = args.scenario or DEFAULT_SCENARIO
@@ -140,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"   one core: pinned to CPU {cpu} (affinity {sorted(os.sched_getaffinity(0))}); "
           f"OMP/OPENBLAS/MKL_NUM_THREADS=1; OPENBLAS_CORETYPE={os.environ.get('OPENBLAS_CORETYPE', '(unset)')}; "
           f"{threadpool_report()}")
-    print(f"   python {platform.python_version()}, numpy {np.__version__}; scenario {scenario}; "
+    print(f"   python {platform.python_version()}, numpy {np.__version__}; scenario {prov.portable(str(scenario))}; "
           f"jammer {config.jammer.value}; {n_actions} actions; median of {args.reps} repetitions of ~{args.rep_seconds} s")
     print("   C = libujworld through uavjam_rl.world.World (ctypes); numpy = tools/bench/numpy_baseline.py, same physics")
     print()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # make bench, M4 part (make m4-bench): instructions per decision of libuavjam on the
-# Cortex-M4F (arm-none-eabi-gcc -O2, hard float, the DSP kernel of policy.c), counted in QEMU
+# Cortex-M4F (arm-none-eabi-gcc at M4_OPT, -Os by default: the flight build; hard float, the DSP kernel of policy.c), counted in QEMU
 # 7.2 (mps2-an386) by tests/m4/icount.sh: instructions executed in the library and the C
 # library's memory helpers, not cycles. K decisions of the inputs of tools/bench/step.c
 # (10 nodes, 2 neighbours, 2 no-fly zones), minus the same run without them.
@@ -12,7 +12,7 @@ elf=$1; k=${2:-20}; shift 2 || shift $#
 ic() { bash tests/m4/icount.sh "$elf" "$1" 2>/dev/null; }
 none=$(( $(ic "step none $k") - $(ic "setup none $k") ))
 echo "== one decision on the Cortex-M4F (QEMU mps2-an386, instructions counted by QEMU -singlestep -d exec: instructions, not cycles)"
-echo "   arm-none-eabi-gcc $(arm-none-eabi-gcc -dumpversion) -O2 -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffp-contract=off; mean of $k decisions"
+echo "   arm-none-eabi-gcc $(arm-none-eabi-gcc -dumpversion) ${M4_OPT:--Os} -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffp-contract=off; mean of $k decisions"
 printf '\n| case (M4) | instructions / decision (uavjam_step) | of which forward pass | instructions / MAC |\n|---|---:|---:|---:|\n'
 printf '| base layout, none | %d | - | - |\n' $((none / k))
 for p in q16 q8; do
