@@ -6,7 +6,7 @@ cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -
 isa=""
 for f in avx2 avx512f avx512_vnni; do grep -qw "$f" /proc/cpuinfo 2>/dev/null && isa="$isa $f"; done
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-[ -n "$(git status --porcelain --untracked-files=no 2>/dev/null)" ] && commit="$commit (work tree differs)"
+[ -n "$(git status --porcelain --untracked-files=no -- . ':!results/bench.txt' 2>/dev/null)" ] && commit="$commit (work tree differs)"
 echo "# make bench, $(date -u +%Y-%m-%d) UTC, commit $commit"
 echo "# CPU: ${cpu:-unknown}, $(nproc) cores, ISA extensions:${isa:- none of avx2/avx512f}"
 echo "# $(. /etc/os-release 2>/dev/null && echo "$PRETTY_NAME"), $(gcc --version | head -n 1), load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
