@@ -25,17 +25,6 @@ static uavjam_mission_t g_mission;
 static uavjam_ctx_t g_ctx;
 static uavjam_policy_scratch_t g_scratch;
 
-static void put_u32(uint32_t v) {
-  char buf[12];
-  int i = 11;
-  buf[i] = '\0';
-  do {
-    buf[--i] = (char)('0' + v % 10u);
-    v /= 10u;
-  } while (v && i > 0);
-  uj_puts(buf + i);
-}
-
 /* The inputs of tools/bench/step.c (tools/bench/bench_inputs.h), for the base layout: the first k steps. */
 static void setup(int k) { uj_bench_inputs(UAVJAM_LAYOUT_BASE, k, &g_mission, g_sensor, g_radio); }
 
@@ -110,13 +99,13 @@ int main(void) {
   if (strcmp(mode, "stack") == 0) {
     const uint32_t used = uj_stack_used();
     uj_puts("stack ");
-    put_u32(used - base);
+    uj_put_u32(used - base);
     uj_puts("\n");
   }
   if (strcmp(mode, "fwd") == 0 && m) {
     for (i = 0; i < k; ++i) (void)uavjam_policy_forward(m, g_feat[i], &g_scratch, &out, NULL);
   }
-  put_u32(m ? macs(m) : 0u);
+  uj_put_u32(m ? macs(m) : 0u);
   uj_puts(" macs\n");
   return 0;
 }

@@ -27,17 +27,6 @@ static uint32_t g_pass, g_fail;
 
 /* ------------------------------------------------------------ output and hashing */
 
-static void put_u32(uint32_t v) {
-  char buf[12];
-  int i = 11;
-  buf[i] = '\0';
-  do {
-    buf[--i] = (char)('0' + v % 10u);
-    v /= 10u;
-  } while (v && i > 0);
-  uj_puts(buf + i);
-}
-
 static void put_hex64(uint64_t v) {
   char buf[17];
   int i;
@@ -80,14 +69,14 @@ static void print_hash(const char *what, const char *name, uint64_t h) {
 
 static void check(int ok, const char *what, const char *name, uint32_t bad) {
   uj_puts(ok ? "ok " : "not ok ");
-  put_u32(g_pass + g_fail + 1u);
+  uj_put_u32(g_pass + g_fail + 1u);
   uj_puts(" - ");
   uj_puts(what);
   uj_puts(" ");
   uj_puts(name);
   if (!ok) {
     uj_puts(": ");
-    put_u32(bad);
+    uj_put_u32(bad);
     uj_puts(" mismatches");
   }
   uj_puts("\n");
@@ -321,7 +310,7 @@ static void mission_run(const char *name, const uavjam_model_t *model) {
   hash_u32(&h, (uint32_t)rc);
   if (rc != UAVJAM_OK) {
     uj_puts("# mission: uavjam_init refused the mission: ");
-    put_u32((uint32_t)-rc);
+    uj_put_u32((uint32_t)-rc);
     uj_puts(" (minus the code)\n");
     ++bad;
   }
@@ -409,9 +398,9 @@ int main(void) {
   uj_puts("hash total all ");
   put_hex64(g_total);
   uj_puts("\nbitcheck: ");
-  put_u32(g_pass);
+  uj_put_u32(g_pass);
   uj_puts(" passed, ");
-  put_u32(g_fail);
+  uj_put_u32(g_fail);
   uj_puts(" failed\n");
   return g_fail == 0u ? 0 : 1;
 }

@@ -13,4 +13,16 @@ void uj_stack_fill(void);
 /** Bytes of stack used since uj_stack_fill (0 on the host). */
 uint32_t uj_stack_used(void);
 
+/** v in decimal through uj_puts (no stdio on the M4). */
+static inline void uj_put_u32(uint32_t v) {
+  char buf[12];
+  int i = 11;
+  buf[i] = '\0';
+  do {
+    buf[--i] = (char)('0' + v % 10u);
+    v /= 10u;
+  } while (v && i > 0);
+  uj_puts(buf + i);
+}
+
 #endif
