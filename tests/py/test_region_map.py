@@ -2,9 +2,11 @@
 from __future__ import annotations
 
 import json
+import re
 from itertools import combinations
 from pathlib import Path
 
+import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
@@ -78,12 +80,26 @@ def test_main_writes_pngs(lib_path: Path, scenario_path: Path, tmp_path: Path,
     rc = rm.main(["--lib", str(lib_path), "--out", str(tmp_path), "--seed", "3",
                   "--scenario", str(scenario_path), "--grid", "101"])
     assert rc == 0
+    printed = capsys.readouterr().out
+    areas = {f: [float(a) for a in re.findall(rf"^{f} \([abc]\) .*reliable area ([0-9.]+)%", printed, re.M)]
+             for f in ("fig2", "fig4")}
     for name in ("fig2_regions.png", "fig4_periodic.png"):
         data = (tmp_path / name).read_bytes()
-        assert len(data) > 1000 and data[:8] == PNG_MAGIC
-    out = capsys.readouterr().out
-    assert "reliable radius of an isolated node 15.3 m" in out
-    assert str(tmp_path / "fig2_regions.png") in out
+        assert data[:8] == PNG_MAGIC
+        img = mpimg.imread(tmp_path / name)[..., :3]      # (rows, cols, rgb) in [0, 1]
+        assert img.shape[0] == round(6.4 * 110) and img.shape[1] == round(3 * 5.2 * 110)  # 3 panels, dpi 110
+        # the reliable region is drawn in #ffd21f: its share of each panel must follow the computed areas,
+        # largest without a jammer (36.6% of the area) and smaller under each attack (15.5-21.3%, 2.7-8.3%)
+        yellow = (np.abs(img - np.array([1.0, 0xd2 / 255, 0x1f / 255])) < 0.06).all(axis=2)
+        share = [float(part.mean()) for part in np.array_split(yellow, 3, axis=1)]
+        assert share[0] > 0.05, (name, share)
+        assert share[0] > 1.3 * share[1] and share[0] > 1.3 * share[2], (name, share)
+        area = areas[name[:4]]
+        assert len(area) == 3
+        for k in (1, 2):  # each panel's yellow share relative to panel (a) follows the printed reliable areas
+            assert share[k] / share[0] == pytest.approx(area[k] / area[0], rel=0.25), (name, share, area)
+    assert "reliable radius of an isolated node 15.3 m" in printed
+    assert str(tmp_path / "fig2_regions.png") in printed
 
 
 def test_broken_scenario_is_named(lib_path: Path, scenario_path: Path, tmp_path: Path) -> None:
