@@ -6,11 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "oracle.hpp"
 #include "registry.h"
 #include "world.hpp"
 
 struct uj_world {
   std::unique_ptr<uj::World> w;
+  std::unique_ptr<uj::Oracle> oracle;  // made on the first uj_world_oracle_actions
 };
 
 namespace {
@@ -162,7 +164,7 @@ uj_world_t* uj_world_create(const char* scenario_path, const uj_config_t* cfg, u
   guard([&] {
     if (!scenario_path || !cfg) throw std::invalid_argument("NULL argument");
     auto w = std::make_unique<uj::World>(uj::load_scenario(scenario_path), *cfg, n_envs);
-    out = new uj_world{std::move(w)};
+    out = new uj_world{std::move(w), nullptr};
   });
   return out;
 }
@@ -209,6 +211,22 @@ int uj_world_pilot_actions(uj_world_t* w, int32_t* actions) {
   return guard([&] {
     if (!w || !actions) throw std::invalid_argument("NULL argument");
     for (uint32_t i = 0; i < w->w->n_envs(); ++i) actions[i] = w->w->pilot_action(i);
+  });
+}
+
+int uj_world_oracle_actions(uj_world_t* w, int32_t mode, int32_t* actions) {
+  return guard([&] {
+    if (!w || !actions) throw std::invalid_argument("NULL argument");
+    if (mode != UJ_ORACLE_COLLECT_ALL && mode != UJ_ORACLE_ON_TIME) {
+      throw std::invalid_argument("oracle mode " + std::to_string(mode) + " unknown (UJ_ORACLE_COLLECT_ALL or UJ_ORACLE_ON_TIME)");
+    }
+    const uint32_t n = w->w->n_envs();
+    for (uint32_t i = 0; i < n; ++i) {
+      if (!w->w->slot(i).live) throw std::runtime_error("slot " + std::to_string(i) + ": episode ended, reset it first");
+    }
+    static_assert(uj::kOracleCollectAll == UJ_ORACLE_COLLECT_ALL && uj::kOracleOnTime == UJ_ORACLE_ON_TIME, "modes");
+    if (!w->oracle) w->oracle = std::make_unique<uj::Oracle>(*w->w);
+    for (uint32_t i = 0; i < n; ++i) actions[i] = w->oracle->action(i, mode);
   });
 }
 

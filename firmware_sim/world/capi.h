@@ -185,6 +185,24 @@ int uj_world_step(uj_world_t *w, const int32_t *actions, const float *jammer_vel
 /** The scripted pilot's action per slot (nearest active node, collect, then the goal). */
 int uj_world_pilot_actions(uj_world_t *w, int32_t *actions);
 
+#define UJ_ORACLE_COLLECT_ALL 0 /* collect every node's data, late if need be, then the goal */
+#define UJ_ORACLE_ON_TIME 1     /* skip nodes / cut collection so as to arrive by the deadline */
+
+/**
+ * The full-knowledge oracle planner's action per slot (firmware_sim/world/oracle.hpp; DESIGN.md
+ * "Oracle planner"): it reads the world's truth (nodes, the world's ledger, jammer position, power
+ * and periodic phase, the VJ, the threshold in force), plans a visiting order and collection
+ * points once per episode (again cheaply when a node is done, the periodic jammer switches or
+ * every 10 steps) and scores every action through the decoder each step. It plans without the
+ * other UAVs (each step keeps clear of them on a constant-velocity prediction), never commands a
+ * step into a no-fly zone or out of the area. The planner state is per slot and follows the
+ * slot's episode (a reset is noticed by the episode's seed, index and clock); call it once per
+ * step before uj_world_step. mode: UJ_ORACLE_COLLECT_ALL or UJ_ORACLE_ON_TIME.
+ * Returns 0, or -1 (NULL argument, unknown mode, a slot whose episode ended) with
+ * uj_world_last_error set and actions unchanged.
+ */
+int uj_world_oracle_actions(uj_world_t *w, int32_t mode, int32_t *actions);
+
 /**
  * Decisions onboard (the flight path): from the next reset on, every slot's libuavjam context
  * runs uavjam_step with the committed policy `name` (libuavjam/policies/<name>.h, through the

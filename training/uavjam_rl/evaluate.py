@@ -52,7 +52,8 @@ import numpy as np
 import numpy.typing as npt
 import torch
 
-from uavjam_rl.rollout import add_world_args, config_from_args, evaluate as play, onboard_policy, scripted_pilot
+from uavjam_rl.rollout import (add_world_args, config_from_args, evaluate as play, onboard_policy, oracle_collect_all,
+                               oracle_on_time, scripted_pilot)
 from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork, greedy_actions
 from uavjam_rl.env import outcome_arrays
@@ -90,7 +91,8 @@ def network_policy(net: QNetwork):
 def run_episodes(policy: Any, n_episodes: int, seed: int, config: WorldConfig, batch: int | None = None,
                  scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
                  progress: bool = False, onboard: str | None = None) -> npt.NDArray[Any]:
-    """Episodes 0..n-1 of `seed` under `policy` (a QNetwork, 'pilot', 'onboard', or f(obs, world)); uj_info_t rows.
+    """Episodes 0..n-1 of `seed` under `policy` (a QNetwork, 'pilot', 'oracle', 'oracle-on-time', 'onboard', or
+    f(obs, world)); uj_info_t rows.
 
     policy 'onboard' with onboard=NAME: decisions by libuavjam with the committed header NAME."""
     if isinstance(policy, str) and policy == "onboard":
@@ -101,6 +103,10 @@ def run_episodes(policy: Any, n_episodes: int, seed: int, config: WorldConfig, b
         fn = network_policy(policy)
     elif isinstance(policy, str) and policy == "pilot":
         fn = scripted_pilot
+    elif isinstance(policy, str) and policy == "oracle":
+        fn = oracle_collect_all
+    elif isinstance(policy, str) and policy == "oracle-on-time":
+        fn = oracle_on_time
     else:
         fn = policy
     batch = min(n_episodes, 5000) if batch is None else batch

@@ -45,6 +45,16 @@ def scripted_pilot(obs: npt.NDArray[np.float32], world: World) -> npt.ArrayLike:
     return world.pilot_actions()
 
 
+def oracle_collect_all(obs: npt.NDArray[np.float32], world: World) -> npt.ArrayLike:
+    """The full-knowledge oracle planner, collecting everything (late if need be)."""
+    return world.oracle_actions("collect-all")
+
+
+def oracle_on_time(obs: npt.NDArray[np.float32], world: World) -> npt.ArrayLike:
+    """The full-knowledge oracle planner, skipping or cutting collection to arrive by the deadline."""
+    return world.oracle_actions("on-time")
+
+
 def evaluate(n_episodes: int, seed: int, config: WorldConfig, batch: int = 256,
              scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
              policy: Policy = scripted_pilot, progress: bool = True,

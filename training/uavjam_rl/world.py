@@ -32,6 +32,7 @@ DEFAULT_LIB = REPO_ROOT / "build" / "release" / "libujworld.so"
 DEFAULT_SCENARIO = REPO_ROOT / "firmware_sim" / "world" / "scenario_default.json"
 
 MAX_NODES_BUFFER = 256  # upper bound of UAVJAM_MAX_NODES (config.h range check)
+ORACLE_MODES = {"collect-all": 0, "on-time": 1}  # UJ_ORACLE_COLLECT_ALL, UJ_ORACLE_ON_TIME (capi.h)
 
 F32 = npt.NDArray[np.float32]
 I32 = npt.NDArray[np.int32]
@@ -311,6 +312,8 @@ def load_library(path: str | Path | None = None) -> ctypes.CDLL:
     _prototype(dll, "uj_world_reset", c_int, _VP, _VP, _VP, _VP, _VP)
     _prototype(dll, "uj_world_step", c_int, _VP, _VP, _VP, _VP, _VP, _VP, _VP, _VP)
     _prototype(dll, "uj_world_pilot_actions", c_int, _VP, _VP)
+    if hasattr(dll, "uj_world_oracle_actions"):  # libraries built before the oracle lack it
+        _prototype(dll, "uj_world_oracle_actions", c_int, _VP, ctypes.c_int32, _VP)
     _prototype(dll, "uj_world_set_policy", c_int, _VP, ctypes.c_char_p)
     _prototype(dll, "uj_world_onboard_actions", c_int, _VP, _VP)
     _prototype(dll, "uj_world_onboard_q", c_int, _VP, _VP, _VP)
@@ -399,6 +402,7 @@ class World:
         self._trunc = np.zeros(n, np.uint8)
         self._info = np.zeros(n, INFO_DTYPE)
         self._pilot = np.zeros(n, np.int32)
+        self._oracle = np.zeros(n, np.int32)
         self._onboard = np.zeros(n, np.int32)
         self._onboard_q = np.zeros(n, np.float32)
         self._onboard_v = np.zeros(n, np.float32)
@@ -503,6 +507,15 @@ class World:
         """The scripted pilot's action per slot (a view)."""
         _check(self._dll, self._dll.uj_world_pilot_actions(self._h(), self._p["_pilot"]))
         return self._pilot
+
+    def oracle_actions(self, mode: str | int = "collect-all") -> I32:
+        """The full-knowledge oracle planner's action per slot (a view); mode 'collect-all' or 'on-time'
+        (or UJ_ORACLE_* as an int). Call once per step, before step()."""
+        m = ORACLE_MODES[mode] if isinstance(mode, str) else int(mode)
+        if not hasattr(self._dll, "uj_world_oracle_actions"):
+            raise WorldError("this libujworld.so has no uj_world_oracle_actions: rebuild it")
+        _check(self._dll, self._dll.uj_world_oracle_actions(self._h(), m, self._p["_oracle"]))
+        return self._oracle
 
     def onboard_actions(self) -> I32:
         """The onboard decision per slot (uavjam_step in each slot's context; needs `onboard`). A view."""
