@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
 
 #include "geometry.hpp"
 
@@ -395,6 +397,31 @@ void Oracle::plan(const Slot& s, OracleSlot& o, bool full) {
   o.jam_on_at_plan = on_at(s, s.t_s);
 }
 
+// Clear of no-fly zones (grown by the step margin) and inside the area on the segment a -> b.
+bool Oracle::clear(const Vec2& a, const Vec2& b) const {
+  const Scenario& sc = w_.scenario();
+  if (!inside_r(grow(sc.area, -kStepMargin), b)) return false;
+  for (const Rect& r : sc.nfz) if (segment_hits(grow(r, kStepMargin), a, b)) return false;
+  return true;
+}
+
+// Can the UAV at p with heading h still turn away from the border and the zones? Hover never
+// turns, so a UAV nosing into a wall at the slowest speed can be trapped: the heading must point
+// along 3 m of clear space, or become so within `depth` slowest turning steps.
+bool Oracle::escapable(const Vec2& p, const Vec2& h, int depth) const {
+  const Scenario& sc = w_.scenario();
+  if (clear(p, p + 3.0f * h)) return true;
+  if (depth == 0) return false;
+  const float mt = sc.max_turn_deg * (UAVJAM_PI_F / 180.0f), vmin = sc.vmax_mps / static_cast<float>(sc.n_speeds);
+  const float c = std::cos(mt), sn = std::sin(mt);
+  for (int sg = -1; sg <= 1; sg += 2) {
+    const Vec2 h2(h.x() * c - sg * h.y() * sn, sg * h.x() * sn + h.y() * c);
+    const Vec2 q = p + h2 * (vmin * sc.dt_s);
+    if (clear(p, q) && escapable(q, h2, depth - 1)) return true;
+  }
+  return false;
+}
+
 // Time to the goal from p with heading h: straight legs at top speed, the turn beyond one step's.
 float Oracle::goal_time(const Slot& s, const Vec2& p, const Vec2& h) const {
   const Scenario& sc = w_.scenario();
@@ -466,6 +493,7 @@ int32_t Oracle::action(uint32_t i, int mode) {
     float pen = 0.0f;
     if (!inside_r(inner, p1)) pen += 1e4f;
     for (const Rect& r : sc.nfz) if (segment_hits(grow(r, kStepMargin), s.pos, p1)) pen += 1e4f;
+    if (pen == 0.0f && !escapable(p1, h, 3)) pen += 1e3f;  // a heading that leads into a trap
     for (int k = 0; k < s.ep.n_other; ++k) {
       // this step at constant velocities (hard), the next 3 s likewise and the distance at the
       // step's end (soft: ORCA bends the others' paths, so keep a berth)
@@ -495,8 +523,10 @@ int32_t Oracle::action(uint32_t i, int mode) {
     const Vec2 u = way - p1;
     const float du = u.norm();
     float turn = 0.0f;
-    if (du > 1e-3f) turn = std::acos(std::clamp(h.dot(u / du), -1.0f, 1.0f)) / mt * 0.5f * std::min(1.0f, du / 3.0f);
-    const float score = (du + rest) / v + turn - amount / r_ref + pen;
+    if (du > 1e-3f) turn = std::acos(std::clamp(h.dot(u / du), -1.0f, 1.0f)) / mt * 0.5f * std::min(1.0f, du);
+    float score = (du + rest) / v + turn - amount / r_ref + pen;
+    // hover never turns: away from the target and collecting nothing it only loses the step
+    if (a == UAVJAM_ACTION_HOVER && amount <= 0.0f && du > 1.0f) score += 1.0f;
     const float tg = goal_time(s, p1, h);
     if (mode == kOracleOnTime && s.t_s + dt + tg + 1.0f > cfg.deadline_s) {
       // leaving now or later is late: this action only counts in the race to the goal
@@ -510,6 +540,7 @@ int32_t Oracle::action(uint32_t i, int mode) {
       best_goal = tg + pen;
       goal_a = static_cast<int32_t>(a);
     }
+    if (std::getenv("UJ_ORACLE_DEBUG")) std::fprintf(stderr, "t %.0f a %u p1 %.2f %.2f pen %.1f score %.3f node %d target %.2f %.2f way %.2f %.2f\n", s.t_s, a, p1.x(), p1.y(), pen, score, node, target.x(), target.y(), way.x(), way.y());
     if (score < best) {
       best = score;
       best_a = static_cast<int32_t>(a);
