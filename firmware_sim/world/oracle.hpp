@@ -78,6 +78,8 @@ class Oracle {
   void optimise_points(const Slot& s, OracleSlot& o);
   void drop_for_deadline(const Slot& s, OracleSlot& o);
   float goal_time(const Slot& s, const Vec2& p, const Vec2& h) const;
+  bool clear(const Vec2& a, const Vec2& b) const;
+  bool escapable(const Vec2& p, const Vec2& h, int depth) const;
 
   const World& w_;
   std::vector<OracleSlot> st_;
