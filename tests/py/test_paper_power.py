@@ -41,7 +41,7 @@ def test_table5_smoke(tmp_path: Path) -> None:
     assert powers == pytest.approx([1e-3, 2e-3])
     assert all(r["config"]["sinr_threshold"] == pytest.approx(3.5) and not r["config"]["vj_enabled"]
                for r in rec["results"])
-    assert len(rec["results"]) == 9 and all(r["metrics"]["episodes"] == 20 for r in rec["results"])
+    assert len(rec["results"]) == 15 and all(r["metrics"]["episodes"] == 20 for r in rec["results"])
     md = (tmp_path / "power_study.md").read_text()
     assert "Shape of the paper's Table V" in md and "Reliable-transmission radii" in md
     text = md.splitlines()
@@ -50,12 +50,12 @@ def test_table5_smoke(tmp_path: Path) -> None:
     lines = text[head + 2:end]                  # the rows of the Table V table
     cells = [[c.strip() for c in ln.strip("|").split("|")] for ln in lines]
     paper = [(i, c) for i, c in enumerate(cells) if c[2].startswith("paper")]
-    assert len(paper) == len(TABLE5_P18) and len(cells) == 9 + len(TABLE5_P18)
+    assert len(paper) == len(TABLE5_P18) and len(cells) == 15 + len(TABLE5_P18)
     for (i, c), (row, who, tex) in zip(paper, TABLE5_P18):
         above = cells[i - 1]                    # the paper's line sits under our row of the same jammer and policy
         assert c[1] == above[1] == row and above[2] == rec["sources"][who]["label"]
         sr, dr, reward = numbers.tex_cells(tex)
-        assert c[3:] == [f"{sr:g}", f"{dr:g}", "-", "-", "-", f"{reward:g}"]
+        assert c[3:] == [f"{sr:g}", f"{dr:g}", "-", "-", "-", "-", f"{reward:g}"]  # no DR (all episodes), TR, CR, NR printed
         ours = [float(x.split()[0]) for x in above[3:5]]   # our SR and DR point estimates are in the row above
         assert all(0.0 <= v <= 100.0 for v in ours)
 

@@ -102,7 +102,8 @@ def _m(value: float, lo: float, hi: float, n: int = 10) -> dict[str, float]:
 
 
 def _metrics(sr: float) -> dict[str, Any]:
-    return {"sr": _m(sr, sr - 0.05, sr + 0.05), "dr": _m(0.99, 0.98, 1.0), "tr": _m(sr, sr - 0.05, sr + 0.05),
+    return {"sr": _m(sr, sr - 0.05, sr + 0.05), "dr": _m(0.99, 0.98, 1.0), "dr_all": _m(0.97, 0.96, 0.98),
+            "tr": _m(sr, sr - 0.05, sr + 0.05),
             "cr": _m(0.0, 0.0, 0.03), "nr": _m(math.nan, math.nan, math.nan, 0), "reward": _m(50.25, 40.0, 60.5)}
 
 
@@ -143,7 +144,8 @@ def test_ground_table_puts_the_papers_row_under_each_policy() -> None:
                                                    "hst", "paper (\"Defense\", which one unstated)", "pilot"]
     defence = numbers.tex_cells(PAPER_LINES[6][4])   # SR, DR, TR, reward of the paper's Defense row
     cells = [c.strip() for c in lines[3].strip("|").split("|")][2:]
-    assert cells == [f"{defence[0]:g}", f"{defence[1]:g}", f"{defence[2]:g}", "-", "-", f"{defence[3]:g}"]
+    # SR, DR, DR (all episodes: the paper prints none), TR, CR, NR, reward
+    assert cells == [f"{defence[0]:g}", f"{defence[1]:g}", "-", f"{defence[2]:g}", "-", "-", f"{defence[3]:g}"]
 
 
 def test_causes_table_exact() -> None:
@@ -210,12 +212,16 @@ def test_earlier_results_need_the_same_policy_file(tmp_path: Path, monkeypatch: 
     cfg = rp.config_record(WorldConfig.from_scenario(DEFAULT_SCENARIO))
     rec = {"seed": 1000, "episodes": 8, "git": {"commit": "abc"}, "sources": {"x": rp.source_record(src)},
            "world_lib": rp.world_lib_record(),
-           "results": [{"row": "r", "source": "x", "config": cfg, "metrics": {"sr": 1}, "causes": {}, "wall_s": 2.0}]}
+           "results": [{"row": "r", "source": "x", "config": cfg, "metrics": {"sr": 1, "dr_all": 1}, "causes": {},
+                       "wall_s": 2.0}]}
     f = tmp_path / "table9.json"
     f.write_text(json.dumps(rec))
     got = rp.earlier_results([f], 1000, [src])
     assert list(got) == [rp.cache_key(src, cfg, 8)] and got[rp.cache_key(src, cfg, 8)]["reused_from"]["git"] == "abc"
     assert rp.earlier_results([f], 1001, [src]) == {}                  # another seed
+    old = tmp_path / "table7.json"                                     # recorded before the DR (all episodes) column
+    old.write_text(json.dumps({**rec, "results": [{**rec["results"][0], "metrics": {"sr": 1}}]}))
+    assert rp.earlier_results([old], 1000, [src]) == {}
     other = tmp_path / "table8.json"                                   # recorded with another world library build
     other.write_text(json.dumps({**rec, "world_lib": {"path": "x.so", "sha256": "0" * 64}}))
     assert rp.earlier_results([other], 1000, [src]) == {}

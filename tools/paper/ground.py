@@ -93,6 +93,8 @@ SOURCES = {
     "vj": Source("vj", "D3QN, VJ defence", "vj"),
     "hst": Source("hst", "D3QN, HST defence", "hst"),
     "pilot": Source("pilot", "scripted pilot", None, "pilot"),
+    "oracle": Source("oracle", "oracle planner, collect all", None, "oracle"),
+    "oracle_ot": Source("oracle_ot", "oracle planner, on time", None, "oracle-on-time"),
     # the same policies flown by libuavjam itself (uavjam_step, committed Q16 header): the flight path
     "none_c": Source("none_c", "no defence, C fixed point", "none", "c"),
     "vj_c": Source("vj_c", "VJ defence, C fixed point", "vj", "c"),
@@ -139,25 +141,26 @@ def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
     base = base_config()
     paper_rows = continuous_rows(base, rp.scenario_facts(DEFAULT_SCENARIO).test_positions_m)
     s = SOURCES
+    oracles = [s["oracle"], s["oracle_ot"]]   # the full-knowledge bound (DESIGN.md, Oracle planner)
     return {
-        "2": Table("2", "Table II: no defence under a continuous jammer", paper_rows, [s["none"], s["pilot"]],
-                   episodes, "the no-defence policy and the scripted pilot"),
-        "3": Table("3", "Table III: defence with a virtual jammer (VJ)", paper_rows, [s["vj"]], episodes,
-                   "the VJ policy (virtual 1e-3/3 W jammer at (0,0) in training only; none in the test)"),
-        "4": Table("4", "Table IV: defence with a higher SINR threshold (HST)", paper_rows, [s["hst"]], episodes,
-                   "the HST policy (threshold 3.9 in training, tested at 3.5)"),
+        "2": Table("2", "Table II: no defence under a continuous jammer", paper_rows, [s["none"], s["pilot"], *oracles],
+                   episodes, "the no-defence policy, the scripted pilot and the oracle planner"),
+        "3": Table("3", "Table III: defence with a virtual jammer (VJ)", paper_rows, [s["vj"], *oracles], episodes,
+                   "the VJ policy and the oracle planner (virtual 1e-3/3 W jammer at (0,0) in training only; none in the test)"),
+        "4": Table("4", "Table IV: defence with a higher SINR threshold (HST)", paper_rows, [s["hst"], *oracles], episodes,
+                   "the HST policy and the oracle planner (threshold 3.9 in training, tested at 3.5)"),
         "6": Table("6", "Table VI: periodic jammer at (0, 0)", periodic_rows(base),
-                   [s["none"], s["vj"], s["hst"], s["pilot"]], episodes,
-                   "the no-defence, VJ and HST policies, and the scripted pilot (which hovers until a node is done, "
-                   "so it waits out the jammer)"),
+                   [s["none"], s["vj"], s["hst"], s["pilot"], *oracles], episodes,
+                   "the no-defence, VJ and HST policies, the scripted pilot (which hovers until a node is done, "
+                   "so it waits out the jammer) and the oracle planner"),
         "c": Table("c", "The mission through libuavjam's fixed-point path beside PyTorch",
                    [paper_rows[0], paper_rows[1]],
                    [s["none"], s["none_c"], s["vj"], s["vj_c"], s["hst"], s["hst_c"]], episodes,
                    "each committed policy flown by PyTorch (float32, batch forward) and by libuavjam's uavjam_step "
                    "with its committed header (int8 weights, int16 activations) on the same episodes"),
         "gen": Table("gen", "Generalisation: continuous jammer at positions that are not the paper's",
-                     continuous_rows(base, gen_positions(), nojam=False), [s["none"], s["vj"], s["hst"]],
-                     min(gen_episodes, episodes), "every policy"),
+                     continuous_rows(base, gen_positions(), nojam=False), [s["none"], s["vj"], s["hst"], *oracles],
+                     min(gen_episodes, episodes), "every policy and the oracle planner"),
         "nodes": Table("nodes", "Where the data is left: per-node outcomes", node_rows(base),
                        [s["none"], s["vj"], s["hst"]], min(gen_episodes, episodes),
                        "every policy, per node: closest approach of the typical UAV and data left at the end"),
@@ -178,6 +181,12 @@ def _pilot_engine(source: Source, config: WorldConfig, episodes: int, seed: int)
     return run_episodes("pilot", episodes, seed, config)
 
 
+def _oracle_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
+    """The world's full-knowledge oracle planner (uj_world_oracle_actions), engine 'oracle' or 'oracle-on-time'."""
+    from uavjam_rl.evaluate import run_episodes
+    return run_episodes(source.engine, episodes, seed, config)
+
+
 def _c_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
     """Decisions by libuavjam (uavjam_step) with the committed policy header <policy>_d100 (uavjam_rl.evaluate --engine c)."""
     from uavjam_rl.evaluate import run_episodes
@@ -186,7 +195,8 @@ def _c_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> 
 
 
 Engine = Callable[[Source, WorldConfig, int, int], npt.NDArray[Any]]
-ENGINES: dict[str, Engine] = {"torch": _torch_engine, "pilot": _pilot_engine, "c": _c_engine}
+ENGINES: dict[str, Engine] = {"torch": _torch_engine, "pilot": _pilot_engine, "c": _c_engine,
+                              "oracle": _oracle_engine, "oracle-on-time": _oracle_engine}
 
 
 class BarProgress(rp.Progress):
@@ -354,7 +364,7 @@ def nodes_markdown(rec: Record, facts: Mapping[str, Any] | None) -> str:
 # ---------------------------------------------------------------- formatting
 def paper_for(table: str, row: str, source: str) -> Mapping[str, float] | None:
     """The paper's printed values for a row and source of table 2, 3, 4 or 6 (tools/paper/paper_numbers.json)."""
-    if source == "pilot" or table not in ROMAN:
+    if source in ("pilot", "oracle", "oracle_ot") or table not in ROMAN:
         return None
     t = ROMAN[table]
     if table == "6":   # attack rows: the no-defence policy; "Defense" rows: beside both the VJ and the HST policy

@@ -98,10 +98,12 @@ def jam_label(p_w: float) -> str:
 
 
 def sources(p: PowerSetting) -> dict[str, Source]:
-    """The policies of one node power (training/policies/<def>_<p>_d100) and the pilot."""
+    """The policies of one node power (training/policies/<def>_<p>_d100), the pilot and the oracle planner."""
     return {"none": Source("none", f"D3QN, no defence, trained at {p.label}", f"none_{p.key}"),
             "hst": Source("hst", f"D3QN, HST defence, trained at {p.label}", f"hst_{p.key}"),
-            "pilot": Source("pilot", "scripted pilot", None, "pilot")}
+            "pilot": Source("pilot", "scripted pilot", None, "pilot"),
+            "oracle": Source("oracle", "oracle planner, collect all", None, "oracle"),
+            "oracle_ot": Source("oracle_ot", "oracle planner, on time", None, "oracle-on-time")}
 
 
 def check_scenario(p: PowerSetting) -> None:
@@ -124,8 +126,8 @@ def rows_for(p: PowerSetting) -> list[Row]:
 def play(src: Source, cfg: WorldConfig, scenario: Path, episodes: int, seed: int) -> Any:
     """uj_info_t rows of episodes 0..n-1 of `seed` in the world of `scenario`."""
     from uavjam_rl.evaluate import load_policy, run_episodes
-    if src.policy is None:
-        return run_episodes("pilot", episodes, seed, cfg, scenario=scenario)
+    if src.policy is None:  # the scripted pilot or the oracle planner (engine pilot / oracle / oracle-on-time)
+        return run_episodes(src.engine, episodes, seed, cfg, scenario=scenario)
     net, meta = load_policy(rp.policy_path(src.policy))
     trained = ((meta or {}).get("scenario") or {}).get("sha256")
     want = prov.scenario_record(scenario)["sha256"]

@@ -29,7 +29,7 @@ import numpy.typing as npt
 
 from uavjam_rl import provenance as prov
 from uavjam_rl.env import outcome_arrays
-from uavjam_rl.metrics import data_ratio, summarize
+from uavjam_rl.metrics import data_ratio, mean_ci, summarize
 from uavjam_rl.scenario import Scenario, load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, WorldConfig, load_library
 
@@ -62,7 +62,8 @@ class Column:
     percent: bool
 
 
-COLUMNS: list[Column] = [Column("SR %", "sr", True), Column("DR %", "dr", True), Column("TR %", "tr", True),
+COLUMNS: list[Column] = [Column("SR %", "sr", True), Column("DR %", "dr", True),
+                         Column("DR (all episodes) %", "dr_all", True), Column("TR %", "tr", True),
                          Column("CR %", "cr", True), Column("NR %", "nr", True), Column("reward", "reward", False)]
 
 
@@ -199,7 +200,7 @@ def earlier_results(files: Iterable[Path], seed: int, sources: Iterable[Source])
         for r in rec["results"]:
             srec = rec["sources"].get(r["source"], {})
             k = (r["source"], srec.get("engine", "torch"))
-            if k not in want or "metrics" not in r:
+            if k not in want or "metrics" not in r or "dr_all" not in r["metrics"]:
                 continue
             if any(srec.get(h) != now[k].get(h) for h in ("policy_sha256", "header_sha256")):
                 continue
@@ -234,11 +235,20 @@ def evaluate_rows(sources: Sequence[Source], rows: Sequence[Row], episodes: int,
                 prog.start(src, row)
                 t1 = time.perf_counter()
                 eps = play(src, row, episodes)
-                cache[ck] = {"metrics": summarize(eps).as_dict(), "causes": failure_causes(eps),
+                cache[ck] = {"metrics": row_metrics(eps), "causes": failure_causes(eps),
                              "wall_s": round(time.perf_counter() - t1, 2)}
             prog.done(src, row, cache[ck], fresh)
             results.append({"row": row.label, "source": src.key, "config": config_record(row.config), **cache[ck]})
     return results
+
+
+def row_metrics(rows: npt.NDArray[Any]) -> dict[str, Any]:
+    """summarize(rows).as_dict() and dr_all: collected / total averaged over ALL episodes (the paper's DR is over
+    the successful ones only), with its normal-approximation 95% interval."""
+    m = summarize(rows).as_dict()
+    o = outcome_arrays(rows)
+    m["dr_all"] = dataclasses.asdict(mean_ci(data_ratio(o["collected"], o["total"]), lo=0.0, hi=1.0))
+    return m
 
 
 def failure_causes(rows: npt.NDArray[Any]) -> dict[str, Any]:
@@ -278,7 +288,7 @@ def fmt(m: Mapping[str, Any], percent: bool) -> str:
 
 def line(m: Mapping[str, Any], columns: Sequence[Column] = COLUMNS) -> str:
     """One console line of a row's metrics."""
-    return "  ".join(f"{c.header.split()[0]} {fmt(m[c.key], c.percent)}" for c in columns)
+    return "  ".join(f"{c.header.removesuffix(' %')} {fmt(m[c.key], c.percent)}" for c in columns)
 
 
 def pick(rec: Record, row: str, source: str) -> Record:
