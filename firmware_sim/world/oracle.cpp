@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include "geometry.hpp"
 
@@ -461,17 +459,38 @@ int32_t Oracle::action(uint32_t i, int mode) {
   o.steps_since_plan++;
 
   // the plan's target: the collection point of the first node with data left, else the goal
-  int node = -1;
-  for (int k = 0; k < o.n_order && node < 0; ++k) {
-    if (uavjam_ledger_is_active(&s.ledger, static_cast<uint32_t>(o.order[k]))) node = o.order[k];
+  int node = -1, after = -1;
+  for (int k = 0; k < o.n_order && after < 0; ++k) {
+    if (!uavjam_ledger_is_active(&s.ledger, static_cast<uint32_t>(o.order[k]))) continue;
+    if (node < 0) node = o.order[k];
+    else after = o.order[k];
   }
   Vec2 target = s.ep.goal;
   float r_ref = 2.0f;
   if (node >= 0) {
     const OracleCand& cd = o.cands[static_cast<size_t>(node) * kOracleCands + o.cand[node]];
     target = cd.p;
-    const float r = on_at(s, s.t_s) ? cd.r_on : cd.r_off;
+    const bool on = on_at(s, s.t_s);
+    const float r = on ? cd.r_on : cd.r_off;
     if (r > 0.0f) r_ref = r;
+    // Collecting while moving: inside the node's region, when flying straight on towards the
+    // next point keeps it reliable long enough to finish (it is the scheduled node), go there.
+    const float r_here = rate_at(s, node, s.pos, on);
+    if (r_here > 0.0f && s.ctx.obs.sched_node == node) {
+      const Vec2 nextp = after >= 0 ? o.cands[static_cast<size_t>(after) * kOracleCands + o.cand[after]].p : s.ep.goal;
+      Vec2 first;
+      (void)route(s.pos, nextp, &first);
+      const Vec2 d = first - s.pos;
+      const float len = d.norm();
+      if (len > 1e-3f) {
+        const Vec2 u = d / len;
+        const float need = s.ledger.remaining[node] / r_here * sc.vmax_mps + 1.0f;  // metres of flight
+        float l = 0.0f;
+        const float stepm = 0.5f;
+        while (l < need && l < len && rate_at(s, node, s.pos + u * (l + stepm), on) > 0.0f) l += stepm;
+        if (l >= need) target = first;
+      }
+    }
   }
   Vec2 way;
   const float rest = route(s.pos, target, &way) - (way - s.pos).norm();  // beyond the first waypoint
@@ -540,7 +559,6 @@ int32_t Oracle::action(uint32_t i, int mode) {
       best_goal = tg + pen;
       goal_a = static_cast<int32_t>(a);
     }
-    if (std::getenv("UJ_ORACLE_DEBUG")) std::fprintf(stderr, "t %.0f a %u p1 %.2f %.2f pen %.1f score %.3f node %d target %.2f %.2f way %.2f %.2f\n", s.t_s, a, p1.x(), p1.y(), pen, score, node, target.x(), target.y(), way.x(), way.y());
     if (score < best) {
       best = score;
       best_a = static_cast<int32_t>(a);
