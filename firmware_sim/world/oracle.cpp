@@ -16,6 +16,7 @@ constexpr float kCornerInflate = 2.0f; // detour corners this far out (m)
 constexpr float kCandInflate = 1.8f;   // collection points keep this far from no-fly zones (m)
 constexpr float kStepMargin = 0.2f;    // one step never ends this close to a zone or the border (m)
 constexpr float kNodeOverhead = 0.5f;  // per node in the time model: turning, settling (s)
+constexpr float kDropSlack = 3.0f;     // on time: nodes dropped while the plan arrives later than deadline + this (s)
 constexpr float kRadii[kOracleRadii] = {0.0f, 0.08f, 0.18f, 0.3f, 0.45f, 0.6f, 0.72f, 0.83f, 0.92f, 0.98f};
 
 Rect grow(const Rect& r, float m) {
@@ -287,7 +288,7 @@ void Oracle::optimise_points(const Slot& s, OracleSlot& o) {
 }
 
 void Oracle::drop_for_deadline(const Slot& s, OracleSlot& o) {
-  const float limit = w_.config().deadline_s - 1.0f;
+  const float limit = w_.config().deadline_s + kDropSlack;
   std::array<int, UAVJAM_MAX_NODES> tmp;
   float cur = eval(s, o, o.order.data(), o.n_order, s.t_s, s.pos, nullptr);
   while (o.n_order > 0 && cur > limit) {
