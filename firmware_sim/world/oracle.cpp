@@ -16,6 +16,7 @@ constexpr float kCornerInflate = 2.0f; // detour corners this far out (m)
 constexpr float kCandInflate = 1.8f;   // collection points keep this far from no-fly zones (m)
 constexpr float kStepMargin = 0.2f;    // one step never ends this close to a zone or the border (m)
 constexpr float kNodeOverhead = 0.5f;  // per node in the time model: turning, settling (s)
+constexpr float kBerth = 2.0f;         // soft clearance from the other UAVs over the next 3 s (m)
 constexpr float kDropSlack = 3.0f;     // on time: nodes dropped while the plan arrives later than deadline + this (s)
 constexpr float kRadii[kOracleRadii] = {0.0f, 0.08f, 0.18f, 0.3f, 0.45f, 0.6f, 0.72f, 0.83f, 0.92f, 0.98f};
 
@@ -515,15 +516,13 @@ int32_t Oracle::action(uint32_t i, int mode) {
     for (const Rect& r : sc.nfz) if (segment_hits(grow(r, kStepMargin), s.pos, p1)) pen += 1e4f;
     if (pen == 0.0f && !escapable(p1, h, 3)) pen += 1e3f;  // a heading that leads into a trap
     for (int k = 0; k < s.ep.n_other; ++k) {
-      // this step at constant velocities (hard), the next 3 s likewise and the distance at the
-      // step's end (soft: ORCA bends the others' paths, so keep a berth)
+      // this step at constant velocities (hard) and the next 3 s likewise (soft: ORCA bends the
+      // others' paths, so keep a berth; a wider one makes a UAV flying alongside push ours away)
       const Vec2 r0 = s.opos[k] - s.pos, vr = s.ovel[k] - vv;
       const float dmin = min_distance(r0, vr, dt);
       if (dmin < rsum + 0.3f) pen += 1e3f;
       const float dh = min_distance(r0, vr, 3.0f * dt);
-      if (dh < rsum + 2.0f) pen += 3.0f * (rsum + 2.0f - dh);
-      const float de = (r0 + vr * dt).norm();
-      if (de < rsum + 3.0f) pen += rsum + 3.0f - de;
+      if (dh < rsum + kBerth) pen += 3.0f * (rsum + kBerth - dh);
     }
     // data this step: the node the world schedules, at the world's sub-steps
     float amount = 0.0f;
