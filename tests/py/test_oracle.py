@@ -19,7 +19,7 @@ SEED = 4343  # no table or training run uses it
 
 @pytest.fixture(scope="module")
 def cfg() -> WorldConfig:
-    return WorldConfig.from_scenario(vj_enabled=False)
+    return WorldConfig.from_scenario(vj_enabled=False, deadline_s=100.0)  # the tight case, whatever the file says
 
 
 def test_oracle_actions_checks_its_mode(cfg: WorldConfig) -> None:

@@ -97,6 +97,7 @@ uj_config_t base() {
   uj_config_t c;
   if (uj_config_default(kScenario, &c) != 0) std::fprintf(stderr, "%s\n", uj_world_last_error());
   c.vj_enabled = 0;
+  c.deadline_s = 100.0f;  // the tight case, whatever deadline the scenario file carries
   return c;
 }
 
