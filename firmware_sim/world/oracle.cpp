@@ -315,6 +315,59 @@ void Oracle::drop_for_deadline(const Slot& s, OracleSlot& o) {
   }
 }
 
+// Inserts the wanted nodes not in the order, each at its cheapest position: the nearest to the tour
+// (start, goal, nodes in it) first, or the farthest first.
+void Oracle::insert_missing(const Slot& s, OracleSlot& o, const uint8_t* want, int nn, bool farthest) const {
+  std::array<uint8_t, UAVJAM_MAX_NODES> in;
+  for (int i = 0; i < nn; ++i) in[i] = 0;
+  for (int k = 0; k < o.n_order; ++k) in[o.order[k]] = 1;
+  std::array<int, UAVJAM_MAX_NODES> tmp;
+  for (;;) {
+    int pick = -1;
+    float pd = farthest ? -1.0f : INFINITY;
+    for (int i = 0; i < nn; ++i) {
+      if (!want[i] || in[i]) continue;
+      float d = std::min((s.ep.nodes[i] - s.pos).norm(), (s.ep.nodes[i] - s.ep.goal).norm());
+      for (int k = 0; k < o.n_order; ++k) d = std::min(d, (s.ep.nodes[i] - s.ep.nodes[o.order[k]]).norm());
+      if (farthest ? d > pd : d < pd) {
+        pd = d;
+        pick = i;
+      }
+    }
+    if (pick < 0) break;
+    int bpos = 0;
+    float bt = INFINITY;
+    for (int pos = 0; pos <= o.n_order; ++pos) {
+      int m = 0;
+      for (int k = 0; k < pos; ++k) tmp[m++] = o.order[k];
+      tmp[m++] = pick;
+      for (int k = pos; k < o.n_order; ++k) tmp[m++] = o.order[k];
+      const float t = eval(s, o, tmp.data(), m, s.t_s, s.pos, nullptr);
+      if (t < bt) {
+        bt = t;
+        bpos = pos;
+      }
+    }
+    for (int k = o.n_order; k > bpos; --k) o.order[k] = o.order[k - 1];
+    o.order[bpos] = pick;
+    o.n_order++;
+    in[pick] = 1;
+  }
+}
+
+// 2-opt / or-opt and point moves: the full round on a new plan, one cheap pass on a kept one.
+void Oracle::improve(const Slot& s, OracleSlot& o, bool full) {
+  if (full) {
+    optimise_order(s, o, 4);
+    optimise_points(s, o);
+    optimise_order(s, o, 2);
+    optimise_points(s, o);
+  } else {
+    optimise_points(s, o);
+    optimise_order(s, o, 1);
+  }
+}
+
 void Oracle::plan(const Slot& s, OracleSlot& o, bool full) {
   if (full || w_.config().jammer_kind == UJ_JAMMER_UAV) make_cands(s, o);
   const int nmax = static_cast<int>(o.cands.size() / kOracleCands);
@@ -346,50 +399,25 @@ void Oracle::plan(const Slot& s, OracleSlot& o, bool full) {
     for (int k = 0; k < o.n_order; ++k) if (o.order[k] < nn && want[o.order[k]]) o.order[m++] = o.order[k];
     o.n_order = m;
   }
-  // insertion of the missing nodes: nearest to the tour first, each at its cheapest position
-  std::array<uint8_t, UAVJAM_MAX_NODES> in;
-  for (int i = 0; i < nn; ++i) in[i] = 0;
-  for (int k = 0; k < o.n_order; ++k) in[o.order[k]] = 1;
-  std::array<int, UAVJAM_MAX_NODES> tmp;
-  while (o.n_order < n_want) {
-    int pick = -1;
-    float pd = INFINITY;
-    for (int i = 0; i < nn; ++i) {
-      if (!want[i] || in[i]) continue;
-      float d = std::min((s.ep.nodes[i] - s.pos).norm(), (s.ep.nodes[i] - s.ep.goal).norm());
-      for (int k = 0; k < o.n_order; ++k) d = std::min(d, (s.ep.nodes[i] - s.ep.nodes[o.order[k]]).norm());
-      if (d < pd) {
-        pd = d;
-        pick = i;
-      }
+  if (full) {  // two starts (nearest and farthest insertion), each improved; the better plan is kept
+    const std::array<int, UAVJAM_MAX_NODES> cand0 = o.cand;
+    insert_missing(s, o, want.data(), nn, false);
+    improve(s, o, true);
+    const float t_near = eval(s, o, o.order.data(), o.n_order, s.t_s, s.pos, nullptr);
+    const std::array<int, UAVJAM_MAX_NODES> ord_near = o.order, cand_near = o.cand;
+    const int n_near = o.n_order;
+    o.cand = cand0;
+    o.n_order = 0;
+    insert_missing(s, o, want.data(), nn, true);
+    improve(s, o, true);
+    if (!(eval(s, o, o.order.data(), o.n_order, s.t_s, s.pos, nullptr) < t_near)) {
+      o.order = ord_near;
+      o.cand = cand_near;
+      o.n_order = n_near;
     }
-    if (pick < 0) break;
-    int bpos = 0;
-    float bt = INFINITY;
-    for (int pos = 0; pos <= o.n_order; ++pos) {
-      int m = 0;
-      for (int k = 0; k < pos; ++k) tmp[m++] = o.order[k];
-      tmp[m++] = pick;
-      for (int k = pos; k < o.n_order; ++k) tmp[m++] = o.order[k];
-      const float t = eval(s, o, tmp.data(), m, s.t_s, s.pos, nullptr);
-      if (t < bt) {
-        bt = t;
-        bpos = pos;
-      }
-    }
-    for (int k = o.n_order; k > bpos; --k) o.order[k] = o.order[k - 1];
-    o.order[bpos] = pick;
-    o.n_order++;
-    in[pick] = 1;
-  }
-  if (full) {
-    optimise_order(s, o, 4);
-    optimise_points(s, o);
-    optimise_order(s, o, 2);
-    optimise_points(s, o);
   } else {
-    optimise_points(s, o);
-    optimise_order(s, o, 1);
+    insert_missing(s, o, want.data(), nn, false);
+    improve(s, o, false);
   }
   if (o.mode == kOracleOnTime) drop_for_deadline(s, o);
   o.steps_since_plan = 0;

@@ -74,6 +74,8 @@ class Oracle {
   float node_finish(const Slot& s, const OracleSlot& o, int i, int c, const Vec2& from, float t_dep,
                     float* t_arr) const;
   void plan(const Slot& s, OracleSlot& o, bool full);
+  void insert_missing(const Slot& s, OracleSlot& o, const uint8_t* want, int nn, bool farthest) const;
+  void improve(const Slot& s, OracleSlot& o, bool full);
   void optimise_order(const Slot& s, OracleSlot& o, int passes);
   void optimise_points(const Slot& s, OracleSlot& o);
   void drop_for_deadline(const Slot& s, OracleSlot& o);

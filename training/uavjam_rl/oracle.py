@@ -85,7 +85,10 @@ def markdown(rec: dict[str, Any]) -> str:
              "is the paper's (over on-time, collision-free episodes); DR (all episodes) averages collected/total over "
              "every episode. 'oracle, collect all' collects everything even if late; 'oracle, on time' skips or cuts "
              "collection so as to arrive by the deadline (DESIGN.md, Oracle planner). The scripted pilot hovers over "
-             "each node until it is silent and avoids nothing.", ""]
+             "each node until it is silent and avoids nothing.", "",
+             f"Scenario `{rec['scenario']['path']}` (hash {rec['scenario']['fnv1a32']}, sha256 "
+             f"{str(rec['scenario'].get('sha256'))[:16]}...), its deadline replaced by each block's; no VJ; "
+             f"git {str(rec['git'].get('commit'))[:12]}{' (dirty tree)' if rec['git'].get('dirty') else ''}.", ""]
     for d in rec["deadlines"]:
         lines += [f"## Deadline {d:g} s", "",
                   "| setting | who | " + " | ".join(h for _, h in COLS) + " |",
