@@ -42,7 +42,10 @@ engine, or the scripted pilot) x a list of metric columns (COLUMNS). An engine i
 ENGINES: "c" (libuavjam's uavjam_step with the committed header libuavjam/policies/<policy>_d100.h,
 as uavjam_rl.evaluate --engine c) is there already, so a C line in a table is one more source, e.g.
 Source("none_c", "D3QN, no defence, C fixed point", "none", "c") in `tables()`. Headers exist
-for the policies exported with `make export` (none, vj and hst).
+for the policies exported with `make export` (none, vj and hst). Engines "oracle" and
+"oracle-on-time" fly the world's full-knowledge oracle planner (uj_world_oracle_actions; DESIGN.md,
+Oracle planner): it is a row of Tables II, III, IV, VI and gen in both modes, the bound beside the
+policies. Every table has DR over the successful episodes (the paper's) and over all episodes.
 """
 from __future__ import annotations
 

@@ -14,7 +14,8 @@ logs in training/logs/fig9/fig9_<algo>_s<seed>/ (progress.csv, validation.csv, p
           retrained for that node power with no jammer and with a continuous jammer at (0, 0) of
           the paper's two powers (1e-3 and 2e-3 W; 2e-3 and 4e-3 W), the HST policy (threshold 3.9
           in training) retrained for that node power on the same rows (the paper's "Defense" row is
-          the stronger jammer), and the scripted pilot for scale. Episodes 0..N-1 of seed 1000 per
+          the stronger jammer), the scripted pilot for scale and the oracle planner (both modes) as
+          the bound. Episodes 0..N-1 of seed 1000 per
           row, test threshold 3.5. One JSON per node power: results/power/table5_<p>.json.
   radii   reliable-transmission radii of libuavjam's channel model for every power setting, with
           and without each jammer (results/power/radii.json), and the jammer power that makes an
