@@ -60,6 +60,7 @@ class AgentConfig:
     target_sync: int = 1000         # gradient updates between hard target syncs (paper: N_r)
     buffer_capacity: int = 1_000_000
     n_step: int = 1                 # n-step returns (paper: 1); the target bootstraps with gamma**n
+    margin: float = 0.8             # large-margin loss's margin (DQfD), used with demonstrations only
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
@@ -116,6 +117,29 @@ class QNetwork(nn.Module):
             return v + a - a.mean(dim=1, keepdim=True)
         return self.q(self.body(obs))
 
+    def forward_bn(self, obs: torch.Tensor, bn_train: bool) -> torch.Tensor:
+        """forward() with batch-norm forced to train (batch statistics, running statistics
+        updated as nn.BatchNorm1d does) or eval (running statistics) mode, whatever the
+        module's mode; the module's mode is not touched.
+
+        Same arithmetic as forward() in that mode (tests/py/test_train.py checks it); the
+        learner uses it because toggling nn.Module.train()/eval() on both nets per update
+        cost about 6% of a training run in Python (profiled)."""
+        h = obs
+        mods = list(self.body)
+        for i in range(0, len(mods), 3):
+            lin, bn = mods[i], mods[i + 1]
+            assert isinstance(lin, nn.Linear) and isinstance(bn, nn.BatchNorm1d)
+            h = F.linear(h, lin.weight, lin.bias)
+            if bn_train and bn.num_batches_tracked is not None:
+                bn.num_batches_tracked.add_(1)
+            h = F.relu(F.batch_norm(h, bn.running_mean, bn.running_var, bn.weight, bn.bias, bn_train,
+                                    0.1 if bn.momentum is None else bn.momentum, bn.eps))
+        if self.dueling:
+            v, a = self.value(h), self.advantage(h)
+            return v + a - a.mean(dim=1, keepdim=True)
+        return self.q(h)
+
     def arch(self) -> dict[str, Any]:
         return {"obs_size": self.obs_size, "n_actions": self.n_actions,
                 "hidden": list(self.hidden), "dueling": self.dueling}
@@ -138,14 +162,9 @@ class QNetwork(nn.Module):
 
 @torch.no_grad()
 def greedy_actions(net: QNetwork, obs: npt.NDArray[np.float32] | torch.Tensor) -> npt.NDArray[np.int64]:
-    """argmax_a Q(obs, a) with batch-norm in eval mode (the net's mode is restored)."""
-    was_training = net.training
-    net.eval()
+    """argmax_a Q(obs, a) with batch-norm in eval mode (the net's mode is not touched)."""
     x = torch.as_tensor(obs, dtype=torch.float32)
-    q = net(x)
-    if was_training:
-        net.train()
-    return q.argmax(dim=1).numpy()
+    return net.forward_bn(x, bn_train=False).argmax(dim=1).numpy()
 
 
 # ---------------------------------------------------------------- replay
@@ -174,11 +193,13 @@ class ReplayBuffer:
         self.actions = np.zeros(c, np.int64)
         self.rewards = np.zeros(c, np.float32)
         self.dones = np.zeros(c, np.float32)
+        self.expert = np.full(c, -1, np.int64)
         self._alloc = True
 
     def add(self, obs: npt.ArrayLike, actions: npt.ArrayLike, rewards: npt.ArrayLike,
-            next_obs: npt.ArrayLike, dones: npt.ArrayLike) -> None:
-        """Add a batch of transitions (first axis: transitions)."""
+            next_obs: npt.ArrayLike, dones: npt.ArrayLike, expert: npt.ArrayLike | None = None) -> None:
+        """Add a batch of transitions (first axis: transitions). `expert`: a demonstrator's action
+        for each obs (the label of the large-margin loss), -1 or None where there is none."""
         if not self._alloc:
             self._allocate()
         obs = np.asarray(obs, np.float32)
@@ -191,6 +212,7 @@ class ReplayBuffer:
         self.actions[idx] = np.asarray(actions, np.int64)
         self.rewards[idx] = np.asarray(rewards, np.float32)
         self.dones[idx] = np.asarray(dones, np.float32)
+        self.expert[idx] = -1 if expert is None else np.asarray(expert, np.int64)
         self.pos = int((self.pos + n) % self.capacity)
         self.size = int(min(self.size + n, self.capacity))
 
@@ -205,6 +227,7 @@ class ReplayBuffer:
             "rewards": torch.from_numpy(self.rewards[idx]),
             "next_obs": torch.from_numpy(self.next_obs[idx]),
             "dones": torch.from_numpy(self.dones[idx]),
+            "expert": torch.from_numpy(self.expert[idx]),
         }
 
     def __len__(self) -> int:
@@ -225,6 +248,7 @@ class NStepCollector:
         self.n, self.gamma = int(n), float(gamma)
         self.obs = np.zeros((self.n, n_envs, obs_size), np.float32)
         self.act = np.zeros((self.n, n_envs), np.int64)
+        self.lab = np.full((self.n, n_envs), -1, np.int64)
         self.rew = np.zeros((self.n, n_envs), np.float64)
         self.count = np.zeros(n_envs, np.int64)
         self.t = 0
@@ -239,20 +263,29 @@ class NStepCollector:
     def push(self, obs: npt.ArrayLike, actions: npt.ArrayLike, rewards: npt.ArrayLike,
              next_obs: npt.ArrayLike, dones: npt.ArrayLike) -> tuple[npt.NDArray[Any], ...]:
         """Add one step of every env; returns (obs, actions, returns, next_obs, dones) ready to store."""
+        return self.push_labeled(obs, actions, rewards, next_obs, dones, None)[:5]
+
+    def push_labeled(self, obs: npt.ArrayLike, actions: npt.ArrayLike, rewards: npt.ArrayLike,
+                     next_obs: npt.ArrayLike, dones: npt.ArrayLike, labels: npt.ArrayLike | None
+                     ) -> tuple[npt.NDArray[Any], ...]:
+        """push() with a label per obs (a demonstrator's action, -1: none) that travels with its
+        obs; returns (obs, actions, returns, next_obs, dones, labels)."""
+        lab = np.full(np.shape(actions), -1, np.int64) if labels is None else np.asarray(labels, np.int64)
         if self.n == 1:
             return (np.asarray(obs, np.float32), np.asarray(actions), np.asarray(rewards, np.float32),
-                    np.asarray(next_obs, np.float32), np.asarray(dones, np.float32))
+                    np.asarray(next_obs, np.float32), np.asarray(dones, np.float32), lab)
         next_obs = np.asarray(next_obs, np.float32)
         dones = np.asarray(dones, np.bool_)
         k = self.t % self.n
-        self.obs[k], self.act[k], self.rew[k] = obs, actions, rewards
+        self.obs[k], self.act[k], self.rew[k], self.lab[k] = obs, actions, rewards, lab
         self.count += 1
-        o_l, a_l, r_l, n_l, d_l = [], [], [], [], []
+        o_l, a_l, r_l, n_l, d_l, l_l = [], [], [], [], [], []
         full = np.flatnonzero((self.count == self.n) & ~dones)
         if full.size:
             s0 = self.t - self.n + 1
             o_l.append(self.obs[s0 % self.n, full])
             a_l.append(self.act[s0 % self.n, full])
+            l_l.append(self.lab[s0 % self.n, full])
             r_l.append(self._ret(full, s0))
             n_l.append(next_obs[full])
             d_l.append(np.zeros(full.size, np.float32))
@@ -263,6 +296,7 @@ class NStepCollector:
             for s0 in range(self.t - c + 1, self.t + 1):
                 o_l.append(self.obs[s0 % self.n, ee])
                 a_l.append(self.act[s0 % self.n, ee])
+                l_l.append(self.lab[s0 % self.n, ee])
                 r_l.append(self._ret(ee, s0))
                 n_l.append(next_obs[ee])
                 d_l.append(np.ones(1, np.float32))
@@ -271,9 +305,9 @@ class NStepCollector:
         if not o_l:
             d = self.obs.shape[2]
             return (np.zeros((0, d), np.float32), np.zeros(0, np.int64), np.zeros(0, np.float32),
-                    np.zeros((0, d), np.float32), np.zeros(0, np.float32))
+                    np.zeros((0, d), np.float32), np.zeros(0, np.float32), np.zeros(0, np.int64))
         return (np.concatenate(o_l), np.concatenate(a_l), np.concatenate(r_l).astype(np.float32),
-                np.concatenate(n_l), np.concatenate(d_l))
+                np.concatenate(n_l), np.concatenate(d_l), np.concatenate(l_l))
 
 
 # ---------------------------------------------------------------- learning
@@ -284,20 +318,28 @@ def td_target(online: QNetwork, target: QNetwork, rewards: torch.Tensor, next_ob
     """y = r + gamma * (1 - done) * Q_target(s', a*), both nets with batch-norm in eval mode.
 
     a* = argmax_a' Q_online(s', a') (double) or argmax_a' Q_target(s', a') (max target).
-    The nets' modes are restored.
+    The nets' modes are not touched (QNetwork.forward_bn).
     """
-    modes = (online.training, target.training)
-    online.eval()
-    target.eval()
-    q_next_target = target(next_obs)
+    q_next_target = target.forward_bn(next_obs, bn_train=False)
     if double:
-        a_star = online(next_obs).argmax(dim=1, keepdim=True)
+        a_star = online.forward_bn(next_obs, bn_train=False).argmax(dim=1, keepdim=True)
     else:
         a_star = q_next_target.argmax(dim=1, keepdim=True)
     q_next = q_next_target.gather(1, a_star).squeeze(1)
-    online.train(modes[0])
-    target.train(modes[1])
     return rewards + gamma * (1.0 - dones) * q_next
+
+
+def margin_loss(q_all: torch.Tensor, expert: torch.Tensor, margin: float) -> torch.Tensor:
+    """DQfD's supervised large-margin loss, mean over the rows with expert >= 0 (0 if none):
+    max_a [Q(s, a) + margin * (a != a_E)] - Q(s, a_E), which is >= 0 and 0 exactly when
+    Q(s, a_E) exceeds every other action's Q by at least the margin."""
+    rows = expert >= 0
+    if not bool(rows.any()):
+        return q_all.sum() * 0.0
+    q = q_all[rows]
+    a_e = expert[rows].view(-1, 1)
+    bonus = torch.full_like(q, float(margin)).scatter_(1, a_e, 0.0)
+    return ((q + bonus).max(dim=1).values - q.gather(1, a_e).squeeze(1)).mean()
 
 
 class Agent:
@@ -309,7 +351,9 @@ class Agent:
         self.target = QNetwork(obs_size, n_actions, cfg.hidden, cfg.dueling)
         self.target.load_state_dict(self.q.state_dict())
         self.target.eval()
-        self.opt = torch.optim.Adam(self.q.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+        # fused: one kernel over all parameters (profiled: Adam's per-tensor Python loop was
+        # ~10% of an update); same update rule as the default implementation.
+        self.opt = torch.optim.Adam(self.q.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay, fused=True)
         self.updates = 0
 
     def act(self, obs: npt.NDArray[np.float32], epsilon: float, rng: np.random.Generator
@@ -321,25 +365,33 @@ class Agent:
             actions[explore] = rng.integers(0, self.q.n_actions, size=int(explore.sum()))
         return actions
 
-    def loss(self, batch: Mapping[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
-        """(TD loss with the online net in train mode, mean Q(s, a)). Targets: eval mode."""
+    def loss(self, batch: Mapping[str, torch.Tensor], margin_weight: float = 0.0
+             ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(TD loss with the online net in train mode, mean Q(s, a)). Targets: eval mode.
+
+        margin_weight > 0 adds DQfD's large-margin term (Hester et al. 2018) over the rows that
+        carry a demonstrator's action a_E (batch["expert"] >= 0):
+            margin_weight * mean( max_a [Q(s, a) + m * (a != a_E)] - Q(s, a_E) ),  m = cfg.margin
+        which pushes Q(s, a_E) above every other action's Q by m; at 0 the loss is the plain TD loss."""
         y = td_target(self.q, self.target, batch["rewards"], batch["next_obs"], batch["dones"],
                       self.cfg.gamma ** self.cfg.n_step, self.cfg.double)
-        self.q.train()
-        q_sa = self.q(batch["obs"]).gather(1, batch["actions"].view(-1, 1)).squeeze(1)
+        q_all = self.q.forward_bn(batch["obs"], bn_train=True)
+        q_sa = q_all.gather(1, batch["actions"].view(-1, 1)).squeeze(1)
         if self.cfg.loss == "mse":
             loss = F.mse_loss(q_sa, y)
         else:
             loss = F.smooth_l1_loss(q_sa, y)
+        if margin_weight > 0.0 and "expert" in batch:
+            loss = loss + margin_weight * margin_loss(q_all, batch["expert"], self.cfg.margin)
         return loss, q_sa.detach().mean()
 
-    def update(self, batch: Mapping[str, torch.Tensor]) -> tuple[float, float]:
+    def update(self, batch: Mapping[str, torch.Tensor], margin_weight: float = 0.0) -> tuple[float, float]:
         """One gradient step; hard target sync every cfg.target_sync updates. Returns (loss, mean Q)."""
-        loss, q_mean = self.loss(batch)
+        loss, q_mean = self.loss(batch, margin_weight)
         self.opt.zero_grad(set_to_none=True)
         loss.backward()
         if self.cfg.grad_clip > 0:
-            nn.utils.clip_grad_norm_(self.q.parameters(), self.cfg.grad_clip)
+            nn.utils.clip_grad_norm_(self.q.parameters(), self.cfg.grad_clip, foreach=True)
         self.opt.step()
         self.updates += 1
         if self.updates % self.cfg.target_sync == 0:
