@@ -166,7 +166,7 @@ def test_same_seed_same_trajectories_whatever_batch_or_slot(config: WorldConfig)
             o, r, f, g = runs[n][e]
             assert np.array_equal(o, o1) and np.array_equal(r, r1) and np.array_equal(f, f1), (e, n)
             assert g == g1
-        assert g1 == pytest.approx(r1.sum(), abs=1e-3)
+        assert g1 == pytest.approx(r1.sum(), rel=1e-6, abs=1e-3)  # float32 sums over up to 300 steps
 
 
 def test_different_seeds_differ(config: WorldConfig) -> None:

@@ -15,6 +15,7 @@ import pytest
 
 from uavjam_rl import evaluate as ev
 from uavjam_rl.onnx_export import export_policy
+from uavjam_rl.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 POLICY = ROOT / "training/policies/none_d100/policy.pt"
@@ -87,7 +88,8 @@ def test_a_hovering_callable_never_arrives(agent_module: str, tmp_path: Path) ->
                     "--no-progress", "--per-episode", str(csv_path)]) == 0
     rows = _rows(csv_path)
     assert [int(r["episode_index"]) for r in rows] == list(range(12))
-    assert all(r["arrived"] == "0" and r["steps"] == "150" and float(r["collected"]) == 0.0 for r in rows)
+    horizon = str(int(load_scenario().time.horizon_s))  # 1.5 x the scenario's deadline, in 1 s steps
+    assert all(r["arrived"] == "0" and r["steps"] == horizon and float(r["collected"]) == 0.0 for r in rows)
 
 
 def test_bad_policies_are_refused(agent_module: str, tmp_path: Path) -> None:

@@ -168,7 +168,7 @@ def test_step_from_the_same_state_agrees_without_other_uavs(tmp_path: Path, jamm
 
 def test_trajectories_with_other_uavs_follow_the_c_world() -> None:
     """No re-synchronisation: ORCA, collisions and no-fly entries along random-action episodes."""
-    n, steps = 32, 150
+    n, steps = 32, int(load_scenario().time.horizon_s)  # 1 s steps up to the horizon
     rng = np.random.default_rng(5)
     with World(n) as w:
         w.reset(SEED, np.arange(n))

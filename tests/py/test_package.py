@@ -41,7 +41,7 @@ def test_gymnasium_make_in_a_fresh_interpreter_outside_the_repo(tmp_path: Path) 
     r = _fresh(code, tmp_path)
     assert r.returncode == 0, r.stderr
     name, *rest = r.stdout.split(" ", 1)
-    assert name == "UavJamEnv" and "(149,) 150" in rest[0], r.stdout
+    assert name == "UavJamEnv" and f"(149,) {horizon_steps()}" in rest[0], r.stdout
     v = _fresh("import gymnasium as gym; v = gym.make_vec('uavjam/UavJam-v0', num_envs=5); "
                "print(type(v).__name__, v.reset(seed=1)[0].shape)", tmp_path)
     assert v.returncode == 0 and v.stdout.split() == ["UavJamVectorEnv", "(5,", "149)"], v.stderr
@@ -70,8 +70,8 @@ def test_missing_world_library_names_the_make_target_and_the_variable(tmp_path: 
 def test_spec_horizon_is_where_the_world_truncates() -> None:
     spec = gym.spec(ENV_ID)
     doc = json.loads(DEFAULT_SCENARIO.read_text())["time"]
-    assert (doc["dt_s"], doc["deadline_s"], doc["horizon_factor"]) == (1.0, 100.0, 1.5)
-    assert spec.max_episode_steps == horizon_steps() == 150
+    assert (doc["dt_s"], doc["deadline_s"], doc["horizon_factor"]) == (1.0, 200.0, 1.5)
+    assert spec.max_episode_steps == horizon_steps() == 300
     assert horizon_steps(deadline_s=80.0) == 120
     for deadline, want in ((100.0, 150), (60.0, 90)):
         env = UavJamEnv(WorldConfig.from_scenario(deadline_s=deadline))
@@ -83,13 +83,13 @@ def test_spec_horizon_is_where_the_world_truncates() -> None:
             assert not term and n <= 1000
         assert n == want == env.horizon_steps and info["steps"] == want
         env.close()
-    wrapped = gym.make(ENV_ID)  # TimeLimit at the spec's 150 agrees with the world
+    wrapped = gym.make(ENV_ID)  # TimeLimit at the spec's 300 agrees with the world
     wrapped.reset(seed=11)
-    for k in range(1, 151):
+    for k in range(1, 301):
         _, _, _, trunc, _ = wrapped.step(0)
-        assert trunc == (k == 150)
+        assert trunc == (k == 300)
     wrapped.close()
-    with pytest.raises(ValueError, match="max_episode_steps=150"):
+    with pytest.raises(ValueError, match="max_episode_steps=300"):
         gym.make_vec(ENV_ID, num_envs=2, max_episode_steps=100)
 
 

@@ -2,8 +2,9 @@
 with no jammer and with a continuous 1e-3/3 W jammer at (0, 0), reproduces its committed per-episode record
 exactly (evaluation is deterministic). Regenerate the records with `make policy-record`.
 
-The world is the test world of every table: deadline 100 s, the scenario's threshold 3.5 (the HST policy was
-trained at 3.9) and no virtual jammer (the VJ policy's is present in training only)."""
+The world is the test world of every table in the scenario each policy was trained in (found by the sha256 its
+provenance records: scenario_v1_d100.json for the v1 policies) at its training deadline, the scenario's threshold
+3.5 (the HST policy was trained at 3.9) and no virtual jammer (the VJ policy's is present in training only)."""
 from __future__ import annotations
 
 import csv
@@ -14,6 +15,7 @@ from typing import Any
 import pytest
 
 from uavjam_rl.evaluate import PER_EPISODE_FIELDS, load_policy, per_episode_rows, run_episodes
+from uavjam_rl.scenario import policy_scenario
 from uavjam_rl.world import JammerKind, WorldConfig
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -40,10 +42,18 @@ def _policy(name: str) -> tuple[Any, dict[str, Any] | None]:
     return load_policy(policy_path(name))
 
 
-def _config(case: str) -> WorldConfig:
+def _world(name: str) -> tuple[Path, float]:
+    """(the committed scenario the policy was trained in, its training deadline)."""
+    _, meta = _policy(name)
+    assert meta is not None
+    return policy_scenario(meta), float(meta["world_config"]["deadline_s"])
+
+
+def _config(case: str, name: str = "none") -> WorldConfig:
+    scn, deadline = _world(name)
     if case == "jammer_0_0":
-        return WorldConfig.from_scenario(deadline_s=100.0, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))
-    return WorldConfig.from_scenario(deadline_s=100.0)
+        return WorldConfig.from_scenario(scn, deadline_s=deadline, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))
+    return WorldConfig.from_scenario(scn, deadline_s=deadline)
 
 
 @pytest.mark.parametrize("name", POLICIES)
@@ -65,7 +75,7 @@ def test_test_world_has_no_defence_in_it() -> None:
 @pytest.mark.parametrize("name", POLICIES)
 def test_committed_policy_reproduces_record(name: str, case: str) -> None:
     net, _ = _policy(name)
-    rows = per_episode_rows(run_episodes(net, EPISODES, SEED, _config(case)))
+    rows = per_episode_rows(run_episodes(net, EPISODES, SEED, _config(case, name), scenario=_world(name)[0]))
     want = _read(record_path(name, case))
     assert len(want) == EPISODES == len(rows)
     for i, (got, exp) in enumerate(zip(rows, want)):

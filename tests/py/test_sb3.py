@@ -16,9 +16,12 @@ from stable_baselines3.common.env_checker import check_env  # noqa: E402
 
 from uavjam_rl.env import UavJamEnv, UavJamVectorEnv  # noqa: E402
 from uavjam_rl.sb3 import UavJamSB3VecEnv  # noqa: E402
+from uavjam_rl.scenario import load_scenario  # noqa: E402
+from uavjam_rl.world import WorldConfig  # noqa: E402
 
 SEED = 1_000_123  # a training seed
 N = 6
+HORIZON = int(load_scenario().time.horizon_s)  # steps (1 s each) to the world's truncation
 
 
 def _actions(step: int) -> np.ndarray:
@@ -65,7 +68,7 @@ def test_terminal_observation_is_the_single_envs_final_observation() -> None:
     played: dict[int, list[int]] = {i: [] for i in range(N)}  # episode -> actions, per current episode
     current = list(range(N))
     finals: dict[int, tuple[list[int], np.ndarray, float]] = {}
-    for t in range(200):
+    for t in range(HORIZON + 60):  # past the horizon: every slot ended at least one episode
         a = _actions(t)
         for i in range(N):
             played.setdefault(current[i], []).append(int(a[i]))
@@ -85,7 +88,7 @@ def test_terminal_observation_is_the_single_envs_final_observation() -> None:
             total += r
             assert (term or trunc) == (k == len(acts) - 1)
         assert np.array_equal(obs, final), e
-        assert total == pytest.approx(ret, abs=1e-3)
+        assert total == pytest.approx(ret, rel=1e-6, abs=1e-3)  # float32 sums over up to 300 steps
     single.close()
 
 
@@ -110,7 +113,8 @@ def one_torch_thread() -> Iterator[None]:
 
 def test_dqn_learns_through_the_adapter(one_torch_thread: None) -> None:
     n, steps = 16, 4000
-    env = UavJamSB3VecEnv(n)
+    # a 100 s mission (horizon 150 steps), so that 250 steps per slot end episodes
+    env = UavJamSB3VecEnv(n, WorldConfig.from_scenario(deadline_s=100.0))
     model = DQN("MlpPolicy", env, learning_starts=1000, train_freq=2, gradient_steps=1, batch_size=64,
                 buffer_size=10_000, target_update_interval=500, policy_kwargs={"net_arch": [64, 64]},
                 seed=SEED, device="cpu", verbose=0)  # SB3 seeds the env with it: world seed SEED

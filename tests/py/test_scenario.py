@@ -67,7 +67,7 @@ def test_numbers_are_the_files_not_float32() -> None:
     scn = load_scenario()
     assert scn.channel.node_power_w == 0.01 and scn.channel.noise_w == 1e-6
     assert scn.jammers.periodic[0].power_w == 0.0004 and scn.channel.sinr_threshold_train_hst == 3.9
-    assert scn.time.horizon_s == 150.0
+    assert scn.time.horizon_s == 300.0  # 1.5 x the 200 s deadline of version 2
     p16 = load_scenario(DEFAULT_SCENARIO.parent / "scenario_node_power_p16.json")
     assert p16.channel.node_power_w == 0.025118864 != float(np.float32(0.025118864))
 
@@ -198,3 +198,19 @@ def test_no_scenario_fact_typed_in(rel: str) -> None:
     for what, rx in TYPED_IN.items():
         m = rx.search(text)
         assert m is None, f"{rel} types in {what} ({m.group(0)!r}): read it from the scenario"
+
+
+def test_the_v1_scenario_is_found_by_the_v1_policies_hash() -> None:
+    """The v1 policies recorded scenario_default.json's sha256 at version 1; scenario_v1_d100.json is those
+    bytes, so policy_scenario() finds it, and it differs from today's default in the deadline and the goal rule
+    only (besides its version)."""
+    from uavjam_rl.scenario import V1_SCENARIO, committed_scenario, policy_scenario
+    meta = json.loads((REPO_ROOT / "training/policies/none_d100/provenance.json").read_text())
+    assert policy_scenario(meta) == V1_SCENARIO
+    assert committed_scenario(prov.sha256_file(DEFAULT_SCENARIO)) == DEFAULT_SCENARIO
+    with pytest.raises(LookupError):
+        committed_scenario("0" * 64)
+    v1, v2 = load_scenario(V1_SCENARIO), load_scenario()
+    assert (v1.time.deadline_s, v2.time.deadline_s) == (100.0, 200.0)
+    assert (v1.reward.goal_on_time_only, v2.reward.goal_on_time_only) == (True, False)
+    assert v1.channel == v2.channel and v1.nodes == v2.nodes and v1.jammers == v2.jammers

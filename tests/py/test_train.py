@@ -14,6 +14,7 @@ from torch import nn
 from uavjam_rl import evaluate as ev
 from uavjam_rl import train as tr
 from uavjam_rl.d3qn import Agent, AgentConfig, QNetwork, ReplayBuffer, greedy_actions, td_target
+from uavjam_rl.scenario import committed_scenario
 
 OBS, NA = 149, 37
 
@@ -103,6 +104,10 @@ class _Table(nn.Module):
         self.modes.append(self.training)
         return self.table[obs[:, 0].long()]
 
+    def forward_bn(self, obs: torch.Tensor, bn_train: bool) -> torch.Tensor:
+        self.modes.append(bn_train)
+        return self.table[obs[:, 0].long()]
+
 
 def test_double_target_uses_online_argmax_evaluated_by_target() -> None:
     online = _Table([[1.0, 5.0, 2.0], [0.0, 0.0, 9.0]])
@@ -117,9 +122,35 @@ def test_double_target_uses_online_argmax_evaluated_by_target() -> None:
     assert torch.allclose(y, torch.tensor([1.0 + 0.5 * 3.0, 2.0 + 0.5 * 6.0, 3.0]))
     y_max = td_target(online, target, r, s2, done, gamma=0.5, double=False)  # type: ignore[arg-type]
     assert torch.allclose(y_max, torch.tensor([1.0 + 0.5 * 10.0, 2.0 + 0.5 * 8.0, 3.0]))
-    # batch-norm in eval mode for targets, modes restored afterwards
+    # batch-norm in eval mode for targets, the modules' modes untouched
+    assert online.modes and target.modes
     assert not any(online.modes) and not any(target.modes)
     assert online.training and target.training
+
+
+@pytest.mark.parametrize("dueling", [True, False])
+def test_forward_bn_is_forward_in_that_mode(dueling: bool) -> None:
+    """forward_bn(x, train) computes what forward(x) computes in that module mode, and updates
+    the running statistics (and num_batches_tracked) exactly as the module does."""
+    torch.manual_seed(3)
+    a = QNetwork(OBS, NA, (32, 16), dueling=dueling)
+    b = QNetwork(OBS, NA, (32, 16), dueling=dueling)
+    b.load_state_dict(a.state_dict())
+    x = torch.randn(64, OBS)
+    for _ in range(3):  # train mode: batch statistics, running statistics move
+        ya = a.train()(x)
+        yb = b.eval().forward_bn(x, bn_train=True)
+        assert torch.allclose(ya, yb, atol=1e-6)
+        x = x * 1.5 + 0.3
+    for k, v in a.state_dict().items():
+        assert torch.equal(v, b.state_dict()[k]), k
+    assert int(a.body[1].num_batches_tracked) == 3
+    ye = a.eval()(x)  # eval mode: running statistics, nothing moves
+    yf = b.train().forward_bn(x, bn_train=False)
+    assert torch.allclose(ye, yf, atol=1e-6)
+    assert b.training
+    for k, v in a.state_dict().items():
+        assert torch.equal(v, b.state_dict()[k]), k
 
 
 def test_acting_uses_eval_mode_batchnorm() -> None:
@@ -225,10 +256,12 @@ def _recipe_of(run: str) -> str:
 def test_recipe_gives_the_committed_runs_arguments(pj: Path) -> None:
     """--recipe plus what the Makefile still passes (defence, algo, seed, scenario, out) is how each committed
     policy and Fig. 9 log was made: every argument its provenance records, the same value."""
-    rec = json.loads(pj.read_text())["args"]
+    doc = json.loads(pj.read_text())
+    rec = doc["args"]
+    # the scenario by the bytes it was trained in (its recorded path may hold a newer version since)
+    scn = committed_scenario(doc["scenario"]["sha256"])
     argv = ["--recipe", _recipe_of(pj.parent.name), "--seed", str(rec["seed"]), "--out", rec["out"],
-            "--scenario", str(REPO / rec["scenario"]) if not Path(rec["scenario"]).is_absolute() else rec["scenario"],
-            "--algo", rec["algo"]]
+            "--scenario", str(scn), "--algo", rec["algo"]]
     if _recipe_of(pj.parent.name) != "fig9":
         argv += ["--defence", rec["defence"]]
     got = tr._jsonable(dataclasses.asdict(tr.parse_args(argv)))
@@ -243,7 +276,8 @@ def test_explicit_flags_override_the_recipe() -> None:
     assert a.recipe == "ground-d100"
     b = tr.parse_args([])
     assert (b.n_step, b.reward_scale, b.recipe) == (1, 1.0, "")
-    assert b.deadline == 100.0  # the scenario's time.deadline_s
+    assert b.deadline == 200.0  # the scenario's time.deadline_s (version 2)
+    assert tr.parse_args(["--recipe", "ground-d100"]).deadline == 100.0  # scenario v1's
     with pytest.raises(SystemExit):
         tr.parse_args(["--recipe", "no-such-recipe"])
 
@@ -261,7 +295,9 @@ def test_every_flag_has_help(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_recipe_is_recorded_in_provenance(tmp_path: Path) -> None:
-    rc = tr.main(["--recipe", "power-d100", "--out", str(tmp_path), "--total-steps", "96", "--n-envs", "16",
+    p18 = REPO / "firmware_sim/world/scenario_node_power_p18.json"  # as the Makefile passes it
+    rc = tr.main(["--recipe", "power-d100", "--scenario", str(p18), "--out", str(tmp_path), "--total-steps", "96",
+                  "--n-envs", "16",
                   "--learning-starts", "64", "--batch-size", "16", "--hidden", "16", "--eval-every", "0",
                   "--eval-episodes", "4", "--checkpoint-every", "0", "--log-every", "32", "--no-progress"])
     assert rc == 0

@@ -59,6 +59,7 @@ from uavjam_rl.d3qn import QNetwork, greedy_actions
 from uavjam_rl.env import outcome_arrays
 from uavjam_rl.metrics import Metrics, summarize
 from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, World, WorldConfig, policy_info
+from uavjam_rl.scenario import policy_scenario
 
 PER_EPISODE_FIELDS = ("episode_index", "seed", "success", "on_time", "arrived", "collided",
                       "n_collisions", "nfz", "n_nfz", "collected", "total", "return", "t_s", "steps")
@@ -225,6 +226,31 @@ def describe(config: WorldConfig) -> str:
     return f"jammer {jam}, deadline {config.deadline_s:g} s, threshold {config.sinr_threshold:g}"
 
 
+def _policy_world_defaults(args: argparse.Namespace) -> None:
+    """--scenario / --deadline left out: a policy with provenance is evaluated in the committed scenario it was
+    trained in (found by its sha256: the v1 policies' scenario_default.json is now scenario_v1_d100.json) at
+    its training deadline; anything else in the default scenario at its deadline."""
+    meta = None
+    if args.policy is not None:
+        pj = Path(args.policy).with_name("provenance.json")
+        if pj.exists():
+            meta = json.loads(pj.read_text())
+    if args.scenario is None:
+        args.scenario = DEFAULT_SCENARIO
+        if meta is not None:
+            try:
+                args.scenario = policy_scenario(meta)
+            except LookupError as e:
+                print(f"note: {e}; evaluating in {DEFAULT_SCENARIO.name}", file=sys.stderr)
+            if args.scenario != DEFAULT_SCENARIO:
+                print(f"note: the policy was trained in {args.scenario.name}, evaluated there (--scenario to "
+                      f"override)", file=sys.stderr)
+    if args.deadline is None and meta is not None:
+        d = meta.get("world_config", {}).get("deadline_s")
+        if d is not None:
+            args.deadline = float(d)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m uavjam_rl.evaluate", description=__doc__.splitlines()[0])
     src = p.add_mutually_exclusive_group(required=True)
@@ -247,10 +273,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--allow-train-seeds", action="store_true",
                    help=f"permit --seed >= {prov.TRAIN_SEED_BASE} (those are training/validation seeds)")
     add_world_args(p)
+    # --scenario and --deadline default to the policy's own (its provenance), else the scenario file's
+    p.set_defaults(scenario=None)
     args = p.parse_args(argv)
     if args.seed >= prov.TRAIN_SEED_BASE and not args.allow_train_seeds:
         p.error(f"--seed {args.seed} is in the training/validation range (>= {prov.TRAIN_SEED_BASE})")
     torch.set_num_threads(args.threads)
+    _policy_world_defaults(args)
 
     config = config_from_args(args)
     meta = None

@@ -217,3 +217,29 @@ def load_scenario(path: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = 
     except WorldError as e:
         raise ScenarioError(str(e)) from None
     return Scenario.from_c(c, path)
+
+
+SCENARIO_DIR = DEFAULT_SCENARIO.parent
+# The scenario of the v1 policies (none/vj/hst_d100, Table V, Fig. 9): scenario_default.json as it was at
+# version 1 (deadline 100 s, goal reward on time only), kept byte for byte so their recorded sha256 finds it.
+V1_SCENARIO = SCENARIO_DIR / "scenario_v1_d100.json"
+
+
+def committed_scenario(sha256: str) -> Path:
+    """The committed scenario file (firmware_sim/world/*.json) whose bytes have this sha256.
+
+    A policy's provenance records its scenario's path and sha256; the path may since hold a newer
+    version, the hash names the file it was trained in. Raises LookupError if none matches."""
+    import hashlib
+    for p in sorted(SCENARIO_DIR.glob("*.json")):
+        if hashlib.sha256(p.read_bytes()).hexdigest() == sha256:
+            return p
+    raise LookupError(f"no committed scenario in {SCENARIO_DIR} has sha256 {sha256}")
+
+
+def policy_scenario(meta: dict[str, Any]) -> Path:
+    """The committed scenario a policy was trained in, from its provenance (training/policies/*/provenance.json)."""
+    rec = meta.get("scenario") or {}
+    if "sha256" not in rec:
+        raise LookupError("provenance has no scenario sha256")
+    return committed_scenario(str(rec["sha256"]))

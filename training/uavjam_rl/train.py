@@ -42,9 +42,10 @@ import sys
 import time
 from collections import deque
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
+import numpy.typing as npt
 import torch
 from tqdm import tqdm
 
@@ -53,8 +54,8 @@ from uavjam_rl.d3qn import ALGOS, LOSSES, Agent, AgentConfig, NStepCollector, Re
 from uavjam_rl.env import UavJamVectorEnv
 from uavjam_rl.evaluate import run_episodes
 from uavjam_rl.metrics import data_ratio, summarize
-from uavjam_rl.scenario import load_scenario
-from uavjam_rl.world import DEFAULT_SCENARIO, Layout, WorldConfig
+from uavjam_rl.scenario import V1_SCENARIO, load_scenario
+from uavjam_rl.world import DEFAULT_SCENARIO, Layout, World, WorldConfig
 
 
 def _opt(default: Any, help: str) -> Any:
@@ -104,6 +105,16 @@ class Args:
     target_sync: int = _opt(1000, "gradient updates between hard target syncs")
     buffer_capacity: int = _opt(1_000_000, "replay buffer size (clipped to total_steps)")
     n_step: int = _opt(1, "n-step returns (paper: 1)")
+    # demonstrations (optional; off by default): DQfD's large-margin loss on a demonstrator's actions
+    demo: str = _opt("", "demonstrator: '' (none) | pilot (the world's scripted pilot) | oracle | oracle-on-time "
+                         "(the world's full-knowledge planner, uj_world_oracle_actions)")
+    demo_act_steps: int = _opt(0, "demo: env steps at the start in which the demonstrator acts (epsilon-noised by "
+                                  "--demo-eps) instead of the agent")
+    demo_eps: float = _opt(0.1, "demo: probability of a uniform action in place of the demonstrator's while it acts")
+    demo_weight: float = _opt(1.0, "demo: weight of the large-margin loss at the start")
+    demo_anneal_steps: int = _opt(0, "demo: env steps over which the margin weight falls linearly to 0; after "
+                                     "that the loss is the plain D3QN TD loss (required > 0 with --demo)")
+    margin: float = _opt(0.8, "demo: margin of the large-margin loss (in reward units after --reward-scale)")
     # schedule
     eps_start: float = _opt(0.5, "epsilon at the start")
     eps_end: float = _opt(0.1, "epsilon after the decay")
@@ -116,6 +127,9 @@ class Args:
     eval_episodes: int = _opt(256, "greedy validation episodes")
     checkpoint_every: int = _opt(250_000, "env steps between checkpoint.pt writes (0: off)")
     progress: bool = _opt(True, "progress bar on stderr")
+    stop_sr: float = _opt(0.0, "stop at the first validation with SR >= this and DR >= --stop-dr (0: off; "
+                               "make bench-train uses 0.98)")
+    stop_dr: float = _opt(0.0, "see --stop-sr")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -126,17 +140,19 @@ class Recipe:
     values: dict[str, Any]
 
 
-# The schedule of the committed policies (training/policies/*/provenance.json "args" records it).
+# The schedule of the v1 policies (training/policies/*_d100/provenance.json "args" records it), trained in
+# scenario version 1 (scenario_v1_d100.json: deadline 100 s, goal reward on time only).
 _COMMITTED = {"total_steps": 3_000_000, "max_wall_s": 1800.0, "eps_decay_steps": 400_000, "eval_every": 100_000,
               "reward_scale": 0.1, "n_step": 3, "target_sync": 2000, "replay_ratio": 0.0625}
 RECIPES: dict[str, Recipe] = {
-    "ground-d100": Recipe("the committed no-defence / VJ / HST policies (none_d100, vj_d100, hst_d100): 30 min "
-                          "on one core, the scenario's deadline", dict(_COMMITTED)),
+    "ground-d100": Recipe("the v1 no-defence / VJ / HST policies (none_d100, vj_d100, hst_d100): 30 min on one "
+                          "core, in scenario v1 (deadline 100 s)", {**_COMMITTED, "scenario": str(V1_SCENARIO)}),
     "power-d100": Recipe("the committed Table V policies (none/hst x p18/p16): as ground-d100 in 20 min, with "
                          "--scenario firmware_sim/world/scenario_node_power_<p>.json",
                          {**_COMMITTED, "max_wall_s": 1200.0}),
-    "fig9": Recipe("one Fig. 9 run (DQN / DDQN / D3QN, pick with --algo): the HST setting, 500k env steps",
-                   {**_COMMITTED, "defence": "hst", "total_steps": 500_000, "max_wall_s": 0.0, "eval_every": 50_000}),
+    "fig9": Recipe("one Fig. 9 run (DQN / DDQN / D3QN, pick with --algo): the HST setting, 500k env steps, "
+                   "scenario v1", {**_COMMITTED, "defence": "hst", "total_steps": 500_000, "max_wall_s": 0.0,
+                                   "eval_every": 50_000, "scenario": str(V1_SCENARIO)}),
 }
 
 
@@ -194,6 +210,12 @@ def parse_args(argv: Sequence[str] | None = None) -> Args:
         p.error(f"--loss must be one of {LOSSES}")
     if len(a.vj_pos) != 2:
         p.error("--vj-pos takes X Y")
+    if a.demo not in DEMONSTRATORS:
+        p.error(f"--demo must be one of {', '.join(repr(d) for d in DEMONSTRATORS)}, got {a.demo!r}")
+    if a.demo and a.demo_anneal_steps <= 0:
+        p.error("--demo needs --demo-anneal-steps > 0 (the run must end on the plain D3QN loss)")
+    if a.demo and (a.demo_act_steps > a.demo_anneal_steps):
+        p.error("--demo-act-steps must not exceed --demo-anneal-steps")
     if math.isnan(a.deadline):
         a = dataclasses.replace(a, deadline=load_scenario(a.scenario, a.lib or None).time.deadline_s)
     return a
@@ -216,7 +238,23 @@ def agent_config(a: Args) -> AgentConfig:
     return AgentConfig(algo=a.algo, hidden=a.hidden, lr=a.lr, weight_decay=a.weight_decay,
                        batch_size=a.batch_size, gamma=a.gamma, loss=a.loss, grad_clip=a.grad_clip,
                        target_sync=a.target_sync, buffer_capacity=min(a.buffer_capacity, a.total_steps),
-                       n_step=a.n_step)
+                       n_step=a.n_step, margin=a.margin)
+
+
+Demonstrator = Callable[[World], npt.NDArray[np.int32]]
+DEMONSTRATORS: dict[str, Demonstrator | None] = {
+    "": None,
+    "pilot": lambda w: w.pilot_actions().copy(),
+    "oracle": lambda w: w.oracle_actions("collect-all").copy(),
+    "oracle-on-time": lambda w: w.oracle_actions("on-time").copy(),
+}
+
+
+def margin_weight_at(step: int, a: Args) -> float:
+    """The large-margin loss's weight: demo_weight falling linearly to 0 over demo_anneal_steps."""
+    if not a.demo:
+        return 0.0
+    return a.demo_weight * max(0.0, 1.0 - step / a.demo_anneal_steps)
 
 
 def epsilon_at(step: int, a: Args) -> float:
@@ -324,7 +362,7 @@ def build(a: Args, rng: np.random.Generator) -> Setup:
 
 # ---------------------------------------------------------------- logging
 PROGRESS_FIELDS = ["env_steps", "updates", "episodes", "mean_return", "sr", "dr", "tr", "cr", "nr",
-                   "loss", "q_mean", "epsilon", "wall_s", "env_steps_per_s", "updates_per_s"]
+                   "loss", "q_mean", "epsilon", "margin_weight", "wall_s", "env_steps_per_s", "updates_per_s"]
 VALIDATION_FIELDS = ["env_steps", "updates", "wall_s", "episodes", "sr", "dr", "tr", "cr", "nr", "return", "score"]
 
 
@@ -403,7 +441,7 @@ def _finished_episodes(info: dict[str, Any], recent: deque[dict[str, float]]) ->
 
 
 def _progress_row(step: int, updates: int, episodes: int, recent: deque[dict[str, float]], losses: list[float],
-                  qs: list[float], eps: float, now: float, t_start: float, last: tuple[float, int, int]
+                  qs: list[float], eps: float, mw: float, now: float, t_start: float, last: tuple[float, int, int]
                   ) -> dict[str, Any]:
     """One progress.csv row: scalars over the last 100 training episodes and the updates since the last row."""
     last_t, last_step, last_upd = last
@@ -417,7 +455,7 @@ def _progress_row(step: int, updates: int, episodes: int, recent: deque[dict[str
         "cr": np.mean([e["collided"] for e in recent]) if recent else "",
         "nr": np.mean([e["nfz"] for e in recent]) if recent else "",
         "loss": np.mean(losses) if losses else "", "q_mean": np.mean(qs) if qs else "",
-        "epsilon": eps, "wall_s": round(now - t_start, 2),
+        "epsilon": eps, "margin_weight": mw, "wall_s": round(now - t_start, 2),
         "env_steps_per_s": round((step - last_step) / max(now - last_t, 1e-9), 1),
         "updates_per_s": round((updates - last_upd) / max(now - last_t, 1e-9), 1),
     }
@@ -445,16 +483,27 @@ def train_loop(a: Args, su: Setup, logs: Logs, out: Path) -> tuple[int, int, str
     stop_reason = "total_steps"
     bar = tqdm(total=a.total_steps, unit="step", unit_scale=True, disable=not a.progress,
                file=sys.stderr, mininterval=2.0, smoothing=0.05)
+    demonstrator = DEMONSTRATORS[a.demo]
     while step < a.total_steps:
         eps = epsilon_at(step, a)
-        actions = agent.act(obs, eps, su.rng)
+        mw = margin_weight_at(step, a)
+        # the demonstrator's action for this obs (the world holds the same state): the label of
+        # the margin loss while its weight is > 0, and the behaviour while step < demo_act_steps
+        labels = demonstrator(env.world) if demonstrator is not None and mw > 0.0 else None
+        if labels is not None and step < a.demo_act_steps:
+            actions = labels.astype(np.int64)
+            noisy = su.rng.random(actions.shape[0]) < a.demo_eps
+            if noisy.any():
+                actions[noisy] = su.rng.integers(0, su.n_actions, size=int(noisy.sum()))
+        else:
+            actions = agent.act(obs, eps, su.rng)
         next_obs, rewards, term, trunc, info = env.step(actions)
         done = term | trunc
         real_next = info["final_obs"] if "final_obs" in info else next_obs
         if a.late_penalty and "final_info" in info:
             late = info["_final_info"] & ~info["final_info"]["on_time"]
             rewards = rewards - a.late_penalty * late
-        tr = su.nstep.push(obs, actions, rewards * a.reward_scale, real_next, done)
+        tr = su.nstep.push_labeled(obs, actions, rewards * a.reward_scale, real_next, done, labels)
         if tr[0].shape[0]:
             su.rb.add(*tr)
         obs = next_obs
@@ -465,7 +514,7 @@ def train_loop(a: Args, su: Setup, logs: Logs, out: Path) -> tuple[int, int, str
         if step >= a.learning_starts:
             update_credit += a.replay_ratio * env.num_envs
             while update_credit >= 1.0:
-                loss, qm = agent.update(su.rb.sample(su.acfg.batch_size))
+                loss, qm = agent.update(su.rb.sample(su.acfg.batch_size), mw)
                 losses.append(loss)
                 qs.append(qm)
                 update_credit -= 1.0
@@ -473,7 +522,7 @@ def train_loop(a: Args, su: Setup, logs: Logs, out: Path) -> tuple[int, int, str
         if step >= next_log or step >= a.total_steps:
             next_log += a.log_every
             now = time.time()
-            row = _progress_row(step, agent.updates, episodes, recent, losses, qs, eps, now, t_start, last)
+            row = _progress_row(step, agent.updates, episodes, recent, losses, qs, eps, mw, now, t_start, last)
             logs.progress(row)
             losses.clear()
             qs.clear()
@@ -481,7 +530,11 @@ def train_loop(a: Args, su: Setup, logs: Logs, out: Path) -> tuple[int, int, str
             bar.set_postfix_str(_bar_text(row, eps, agent.updates), refresh=False)
         if step >= next_eval:
             next_eval += a.eval_every
-            tqdm.write(f"[valid {step}] {_valid_text(validate(a, su, logs, step))}", file=sys.stderr)
+            v = validate(a, su, logs, step)
+            tqdm.write(f"[valid {step}] {_valid_text(v)}", file=sys.stderr)
+            if a.stop_sr > 0 and v["sr"] >= a.stop_sr and v["dr"] >= a.stop_dr:
+                stop_reason = "bar"
+                break
         if step >= next_ckpt:
             next_ckpt += a.checkpoint_every
             checkpoint(a, su, out, step, episodes)
