@@ -124,6 +124,24 @@ uj_scenario_t flatten(const uj::Scenario& s) {
   o.alpha7_jammer = f.num("reward.alpha7_jammer");
   o.jammer_buffer_m = f.num("reward.jammer_buffer_m");
   o.goal_on_time_only = s.goal_reward_on_time_only ? 1 : 0;
+  o.uj_radius_m = f.num("uav_jammer.radius_m");
+  o.uj_sensing_radius_m = f.num("uav_jammer.sensing_radius_m");
+  o.uj_max_turn_deg = f.num("uav_jammer.max_turn_deg");
+  o.uj_n_speeds = s.uj.n_speeds;
+  o.uj_n_headings = s.uj.n_headings;
+  f.rect("uav_jammer.start_area_m", &o.uj_start_area_m);
+  f.rect("uav_jammer.goal_area_m", &o.uj_goal_area_m);
+  o.uj_arrival_radius_m = f.num("uav_jammer.arrival_radius_m");
+  o.uj_deadline_s = f.num("uav_jammer.deadline_s");
+  o.uj_tau = s.uj.tau;
+  o.uj_sinr_floor = f.num("uav_jammer.sinr_floor");
+  o.uj_alpha1_sinr = f.num("uav_jammer.reward.alpha1_sinr");
+  o.uj_alpha_closing_per_m = f.num("uav_jammer.reward.alpha_closing_per_m");
+  o.uj_alpha2_collision = f.num("uav_jammer.reward.alpha2_collision");
+  o.uj_collision_buffer_m = f.num("uav_jammer.reward.collision_buffer_m");
+  o.uj_alpha3_nfz = f.num("uav_jammer.reward.alpha3_nfz");
+  o.uj_alpha4_time = f.num("uav_jammer.reward.alpha4_time");
+  o.uj_alpha5_goal = f.num("uav_jammer.reward.alpha5_goal");
   return o;
 }
 }  // namespace

@@ -144,6 +144,25 @@ typedef struct {
   double alpha7_jammer;
   double jammer_buffer_m;
   int32_t goal_on_time_only;          /**< reward.goal_on_time_only (0/1) */
+  /* uav_jammer.* (the intelligent UAV jammer; altitude, powers, top speed: jam_uav_* above) */
+  double uj_radius_m;
+  double uj_sensing_radius_m;
+  double uj_max_turn_deg;
+  int32_t uj_n_speeds;
+  int32_t uj_n_headings;
+  uj_rect_t uj_start_area_m;
+  uj_rect_t uj_goal_area_m;
+  double uj_arrival_radius_m;
+  double uj_deadline_s;                /**< the jammer's deadline (uj_config_t.jammer_deadline_s defaults to it) */
+  int32_t uj_tau;                      /**< history length, = UAVJAM_TAU */
+  double uj_sinr_floor;                /**< S_b: the SINR term pays only above it */
+  double uj_alpha1_sinr;               /**< uav_jammer.reward.alpha1_sinr (x 1/S^V) */
+  double uj_alpha_closing_per_m;       /**< uav_jammer.reward.alpha_closing_per_m (x (d_JV(t) - d_JV(t+1))) */
+  double uj_alpha2_collision;
+  double uj_collision_buffer_m;
+  double uj_alpha3_nfz;
+  double uj_alpha4_time;
+  double uj_alpha5_goal;
 } uj_scenario_t;
 
 /**

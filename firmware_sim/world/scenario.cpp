@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavjam/config.h"
+
 namespace uj {
 namespace {
 
@@ -191,6 +193,30 @@ Scenario load_scenario(const std::string& path) {
   const json& uav_powers = r.list("jammers.uav_jammer_powers_w", kMaxJammerList);
   for (size_t i = 0; i < uav_powers.size(); ++i) {
     s.jam_uav_powers_w.push_back(r.num(uav_powers[i], "jammers.uav_jammer_powers_w[" + std::to_string(i) + "]", 0.0f, 100.0f));
+  }
+  {
+    Scenario::UavJammer& j = s.uj;
+    j.radius_m = r.num("uav_jammer.radius_m", 0.0f, 100.0f);
+    j.sensing_radius_m = r.num("uav_jammer.sensing_radius_m", 1e-3f, 1e5f);
+    j.max_turn_deg = r.num("uav_jammer.max_turn_deg", 1e-3f, 180.0f);
+    j.n_speeds = r.integer("uav_jammer.n_speeds", 1, UAVJAM_MAX_SPEEDS);
+    j.n_headings = r.integer("uav_jammer.n_headings", 1, UAVJAM_MAX_HEADINGS);
+    j.start_area = r.rect("uav_jammer.start_area_m");
+    j.goal_area = r.rect("uav_jammer.goal_area_m");
+    j.arrival_radius_m = r.num("uav_jammer.arrival_radius_m", 1e-3f, 1e4f);
+    j.deadline_s = r.num("uav_jammer.deadline_s", 1.0f, 1e5f);
+    j.tau = r.integer("uav_jammer.tau", UAVJAM_TAU, UAVJAM_TAU);  // the jammer layout's history length
+    j.sinr_floor = r.num("uav_jammer.sinr_floor", 1e-9f, 1e6f);
+    j.a1_sinr = r.num("uav_jammer.reward.alpha1_sinr", 0.0f, 1e6f);
+    j.a_closing_per_m = r.num("uav_jammer.reward.alpha_closing_per_m", 0.0f, 1e6f);
+    j.a2_collision = r.num("uav_jammer.reward.alpha2_collision", 0.0f, 1e6f);
+    j.collision_buffer_m = r.num("uav_jammer.reward.collision_buffer_m", 1e-3f, 1e4f);
+    j.a3_nfz = r.num("uav_jammer.reward.alpha3_nfz", 0.0f, 1e6f);
+    j.a4_time = r.num("uav_jammer.reward.alpha4_time", 0.0f, 1e6f);
+    j.a5_goal = r.num("uav_jammer.reward.alpha5_goal", 0.0f, 1e6f);
+    if (j.max_turn_deg > 180.0f || (j.n_speeds * j.n_headings + 1) > UAVJAM_MAX_ACTIONS) {
+      throw std::runtime_error("scenario " + path + ": uav_jammer action set too large");
+    }
   }
   s.a1_data = r.num("reward.alpha1_data", 0.0f, 1e6f);
   s.a2_collision = r.num("reward.alpha2_collision", 0.0f, 1e6f);

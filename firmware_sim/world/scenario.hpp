@@ -58,6 +58,15 @@ struct Scenario {
   std::vector<std::array<float, 2>> jam_test_pos_m;  // ground jammer positions of the tables
   std::vector<PeriodicJammer> jam_periodic;          // periodic ground jammers of the tables
   std::vector<float> jam_uav_powers_w;               // UAV jammer powers of the tables
+  // the intelligent UAV jammer (uav_jammer.*; its altitude, powers and top speed are the jam_uav_* above)
+  struct UavJammer {
+    float radius_m, sensing_radius_m, max_turn_deg, arrival_radius_m, deadline_s, sinr_floor;
+    int n_speeds, n_headings, tau;  // tau == UAVJAM_TAU (the loader refuses any other value)
+    Rect start_area, goal_area;
+    // reward (paper Section IV-C): alpha1 / S^V above the floor, closing per metre, collision (buffer),
+    // no-fly zone or area, time, goal
+    float a1_sinr, a_closing_per_m, a2_collision, collision_buffer_m, a3_nfz, a4_time, a5_goal;
+  } uj;
   // reward
   float a1_data, a2_collision, collision_buffer_m, a3_nfz, a4_time, a5_goal, a6_step, a7_jammer,
       jammer_buffer_m;

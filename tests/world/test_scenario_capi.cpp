@@ -39,7 +39,7 @@ static void test_default_fields() {
   const int rc = uj_scenario_load(kScenario, &s);
   CHECK(rc == 0, "rc %d: %s", rc, uj_world_last_error());
   if (rc != 0) return;
-  CHECK(std::strcmp(s.name, "default") == 0 && s.version == 1, "name %s version %d", s.name, s.version);
+  CHECK(std::strcmp(s.name, "default") == 0 && s.version == 2, "name %s version %d", s.name, s.version);
   CHECK(rect_is(s.area_m, -50, -50, 50, 50) && s.area_outside_is_no_fly == 1, "area");
   CHECK(s.n_no_fly_zones == 2 && rect_is(s.no_fly_zones_m[0], -35, 10, -20, 25) &&
             rect_is(s.no_fly_zones_m[1], 15, -30, 30, -15),
@@ -60,6 +60,16 @@ static void test_default_fields() {
   CHECK(s.vj_power_w == 0.00033333333 && s.jam_ground_continuous_power_w == 0.00033333333, "jammer powers");
   CHECK(s.n_jam_uav_powers == 2 && s.jam_uav_powers_w[1] == 0.0001 && s.jam_uav_altitude_m == 30.0, "UAV jammer");
   CHECK(s.alpha2_collision == 30.0 && s.alpha3_nfz == 20.0 && s.goal_on_time_only == 1, "reward");
+  CHECK(s.uj_radius_m == 1.5 && s.uj_sensing_radius_m == 25.0 && s.uj_max_turn_deg == 60.0 && s.uj_n_speeds == 4 &&
+            s.uj_n_headings == 9 && s.uj_tau == 5,
+        "UAV jammer agent");
+  CHECK(rect_is(s.uj_start_area_m, -50, 40, -40, 50) && rect_is(s.uj_goal_area_m, 40, 40, 50, 50) &&
+            s.uj_arrival_radius_m == 2.5 && s.uj_deadline_s == 150.0 && s.uj_sinr_floor == 0.5,
+        "UAV jammer areas, deadline, floor");
+  CHECK(s.uj_alpha1_sinr == 5.0 && s.uj_alpha_closing_per_m == 1.0 && s.uj_alpha2_collision == 30.0 &&
+            s.uj_collision_buffer_m == 3.0 && s.uj_alpha3_nfz == 20.0 && s.uj_alpha4_time == 0.5 &&
+            s.uj_alpha5_goal == 20.0,
+        "UAV jammer reward");
 }
 
 static void test_agrees_with_the_world() {
@@ -106,6 +116,10 @@ static void test_refusals_name_the_field() {
                                                                                              1e-4}); }),
           "'jammers.uav_jammer_powers_w' has 9 entries");
   refused(edited("name", [](json& j) { j["scenario"] = std::string(64, 'x'); }), "'scenario'");
+  refused(edited("tau", [](json& j) { j["uav_jammer"]["tau"] = 6; }), "'uav_jammer.tau' = 6 outside [5, 5]");
+  refused(edited("jdeadline", [](json& j) { j["uav_jammer"].erase("deadline_s"); }), "'uav_jammer.deadline_s'");
+  refused(edited("jfloor", [](json& j) { j["uav_jammer"]["reward"].erase("alpha1_sinr"); }),
+          "'uav_jammer.reward.alpha1_sinr'");
   refused("/tmp/test_scenario_capi_no_such_file.json", "cannot open");
   uj_scenario_t s;
   CHECK(uj_scenario_load(nullptr, &s) == -1 && uj_scenario_load(kScenario, nullptr) == -1, "NULL arguments");

@@ -9,7 +9,7 @@ validating loader (scenario.cpp) through the C ABI (uj_scenario_load in
 firmware_sim/world/capi.h, bound in uavjam_rl.world), so every Python reader sees
 exactly the values the world uses, and a broken file is refused with the loader's
 message naming the field. The sections mirror the file's (channel, nodes, time,
-typical_uav, other_uavs, jammers, reward) and fields keep the file's key names.
+typical_uav, other_uavs, jammers, uav_jammer, reward) and fields keep the file's key names.
 
 Numbers: each real number is the file's value as the loader parsed it (a double,
 so 0.01 reads 0.01); the world itself uses it rounded to float32.
@@ -135,6 +135,37 @@ class Jammers:
 
 
 @dataclasses.dataclass(frozen=True)
+class UavJammerReward:
+    """The intelligent jammer's reward constants (paper Section IV-C, R^J)."""
+
+    alpha1_sinr: float                 # x 1/S^V of the typical UAV, paid only above sinr_floor
+    alpha_closing_per_m: float         # x (d_JV(t) - d_JV(t+1))
+    alpha2_collision: float
+    collision_buffer_m: float
+    alpha3_nfz: float
+    alpha4_time: float
+    alpha5_goal: float
+
+
+@dataclasses.dataclass(frozen=True)
+class UavJammer:
+    """The intelligent UAV jammer (altitude, powers, top speed: `Jammers.uav_jammer_*`)."""
+
+    radius_m: float
+    sensing_radius_m: float
+    max_turn_deg: float
+    n_speeds: int
+    n_headings: int
+    start_area_m: Rect
+    goal_area_m: Rect
+    arrival_radius_m: float
+    deadline_s: float
+    tau: int                           # history length of the jammer layout (= UAVJAM_TAU)
+    sinr_floor: float                  # S_b
+    reward: UavJammerReward
+
+
+@dataclasses.dataclass(frozen=True)
 class Reward:
     alpha1_data: float
     alpha2_collision: float
@@ -166,6 +197,7 @@ class Scenario:
     typical_uav: TypicalUav
     other_uavs: OtherUavs
     jammers: Jammers
+    uav_jammer: UavJammer
     reward: Reward
 
     @classmethod
@@ -200,6 +232,13 @@ class Scenario:
                 uav_jammer_altitude_m=_f(c.jam_uav_altitude_m),
                 uav_jammer_powers_w=tuple(_f(c.jam_uav_powers_w[i]) for i in range(c.n_jam_uav_powers)),
                 uav_jammer_max_speed_mps=_f(c.jam_uav_max_speed_mps)),
+            uav_jammer=UavJammer(
+                _f(c.uj_radius_m), _f(c.uj_sensing_radius_m), _f(c.uj_max_turn_deg), int(c.uj_n_speeds),
+                int(c.uj_n_headings), rect(c.uj_start_area_m), rect(c.uj_goal_area_m), _f(c.uj_arrival_radius_m),
+                _f(c.uj_deadline_s), int(c.uj_tau), _f(c.uj_sinr_floor),
+                UavJammerReward(_f(c.uj_alpha1_sinr), _f(c.uj_alpha_closing_per_m), _f(c.uj_alpha2_collision),
+                                _f(c.uj_collision_buffer_m), _f(c.uj_alpha3_nfz), _f(c.uj_alpha4_time),
+                                _f(c.uj_alpha5_goal))),
             reward=Reward(_f(c.alpha1_data), _f(c.alpha2_collision), _f(c.collision_buffer_m), _f(c.alpha3_nfz),
                           _f(c.alpha4_time), _f(c.alpha5_goal), _f(c.alpha6_step), _f(c.alpha7_jammer),
                           _f(c.jammer_buffer_m), bool(c.goal_on_time_only)),
