@@ -55,7 +55,7 @@ TEST_EXTRA_BINS :=   # TAP executables that make test runs after the CMocka/C++ 
 BENCH_EXTRA :=       # targets that make bench runs after its own parts (before make size)
 APT_PACKAGES := build-essential pkg-config valgrind libcmocka-dev libeigen3-dev nlohmann-json3-dev libglib2.0-0 python3-venv
 
-.PHONY: bench-body qat qat-all paper export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
+.PHONY: golden-jammer bench-body qat qat-all paper export-one train-power train-fig9 policies-release policies-asan export policy-record train-none train-vj train-hst paper-ground world-release world-asan tests-release tests-asan all help deps test test-c test-py bench demo size install clean check-symbols check-source lib-release lib-asan
 
 ##@ Build
 all: lib-release check-symbols check-source ## Build libuavjam.a and libuavjam.so (release) and check them
@@ -115,6 +115,16 @@ check-source: ## Fail if libuavjam/ sources mention heap or stdio calls or inclu
 	@if grep -nE '#\s*include\s*<(stdio|stdlib|math)\.h>' -r libuavjam --include='*.c' --include='*.h'; then \
 	  echo "check-source: forbidden include in libuavjam/"; exit 1; fi
 	@echo "check-source: no heap, stdio or libm in libuavjam/"
+
+# Golden vectors of the jammer feature layout: written by a C generator against the release library
+# (inputs stored in the header, so the test reads exactly what the generator fed it).
+$(BUILD)/release/tools/gen_jammer_golden: tools/build/gen_jammer_golden.c tools/build/jfeat_pack.h $(BUILD)/release/libuavjam.a
+	mkdir -p $(dir $@) && $(CC) -std=c99 -Wall -Wextra -Werror $(DETERMINISM) -O2 $(INC) -Itools/build $< $(BUILD)/release/libuavjam.a -o $@
+
+golden-jammer: $(BUILD)/release/tools/gen_jammer_golden ## Regenerate tests/data/golden_features_jammer.h (jammer layout golden vectors)
+	$< > tests/data/golden_features_jammer.h.tmp && mv tests/data/golden_features_jammer.h.tmp tests/data/golden_features_jammer.h
+
+$(foreach v,release asan v3,$(BUILD)/$(v)/tests/test_features_jammer): tests/data/golden_features_jammer.h tools/build/jfeat_pack.h
 
 SIZE_POLICY ?= none_d100
 size: $(BUILD)/release/libuavjam.a ## Code/data/bss of libuavjam.a and of one linked policy ($(SIZE_POLICY)), RAM of the context, stack depth of uavjam_step

@@ -22,9 +22,14 @@ static const char k_desc_base[] = "uavjam.features.v1 layout=base" UJ_DESC_COMMO
 static const char k_desc_ijdef[] = "uavjam.features.v1 layout=ijdef" UJ_DESC_COMMON
     " jam=" UJ_STR(UAVJAM_TAU) "x" UJ_STR(UAVJAM_FEAT_JAM_W);
 
+static const char k_desc_jammer[] = "uavjam.features.v1 layout=jammer" UJ_DESC_COMMON
+    " uav=" UJ_STR(UAVJAM_TAU) "x" UJ_STR(UAVJAM_FEAT_JUAV_W) " jnodes=" UJ_STR(UAVJAM_FEAT_NODES) "x" UJ_STR(
+        UAVJAM_FEAT_JNODE_W);
+
 const char *uavjam_features_descriptor(uint32_t layout) {
   if (layout == UAVJAM_LAYOUT_BASE) return k_desc_base;
   if (layout == UAVJAM_LAYOUT_IJDEF) return k_desc_ijdef;
+  if (layout == UAVJAM_LAYOUT_JAMMER) return k_desc_jammer;
   return NULL;
 }
 
@@ -42,6 +47,7 @@ uint32_t uavjam_features_hash(uint32_t layout) {
 uint32_t uavjam_features_size(uint32_t layout) {
   if (layout == UAVJAM_LAYOUT_BASE) return UAVJAM_FEAT_N_BASE;
   if (layout == UAVJAM_LAYOUT_IJDEF) return UAVJAM_FEAT_N_IJDEF;
+  if (layout == UAVJAM_LAYOUT_JAMMER) return UAVJAM_FEAT_N_JAMMER;
   return 0u;
 }
 
@@ -264,7 +270,7 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
   float dg;
   int err;
 
-  if (!in || !out || n_feat == 0u) return UAVJAM_EINVAL;
+  if (!in || !out || n_feat == 0u || layout == UAVJAM_LAYOUT_JAMMER) return UAVJAM_EINVAL;
   if (n_out < n_feat) return UAVJAM_ESCRATCH;
   err = check_in(in, layout);
   if (err != UAVJAM_OK) return err;
@@ -277,4 +283,163 @@ int uavjam_features_build(const uavjam_feat_in_t *in, uint32_t layout, float *ou
   build_time(in, dg, out + UAVJAM_FEAT_OFF_TIME);
   if (layout == UAVJAM_LAYOUT_IJDEF) build_jammer(in, &fr, out);
   return (int)n_feat;
+}
+
+/* ------------------------------------------------------------ layout jammer */
+
+static int finite_in(float x, float lim) { return uavjam_isfinitef(x) && x >= -lim && x <= lim; }
+
+/* Finite, inside the input domain of config.h, counts in range, arrays present. */
+static int check_jin(const uavjam_jfeat_in_t *in) {
+  uint32_t i;
+  const float scal[] = {in->pos_m[0], in->pos_m[1], in->vel_mps[0], in->vel_mps[1], in->heading_unit[0],
+                        in->heading_unit[1], in->dest_m[0], in->dest_m[1], in->radius_m, in->vmax_mps,
+                        in->deadline_s, in->elapsed_s, in->height_diff_m};
+  for (i = 0; i < sizeof scal / sizeof scal[0]; ++i) {
+    if (!uavjam_isfinitef(scal[i])) return UAVJAM_ENONFINITE;
+  }
+  if (!finite_in(in->pos_m[0], UAVJAM_MAX_ABS_POS_M) || !finite_in(in->pos_m[1], UAVJAM_MAX_ABS_POS_M) ||
+      !finite_in(in->dest_m[0], UAVJAM_MAX_ABS_POS_M) || !finite_in(in->dest_m[1], UAVJAM_MAX_ABS_POS_M) ||
+      !finite_in(in->vel_mps[0], UAVJAM_MAX_ABS_VEL_MPS) || !finite_in(in->vel_mps[1], UAVJAM_MAX_ABS_VEL_MPS) ||
+      !finite_in(in->heading_unit[0], 2.0f) || !finite_in(in->heading_unit[1], 2.0f) ||
+      !(in->vmax_mps >= UAVJAM_MIN_VMAX_MPS && in->vmax_mps <= UAVJAM_MAX_VMAX_MPS) ||
+      !(in->deadline_s > 0.0f && in->deadline_s <= UAVJAM_MAX_DEADLINE_S) ||
+      !(in->elapsed_s >= 0.0f && in->elapsed_s <= UAVJAM_MAX_T_S) ||
+      !(in->radius_m >= 0.0f && in->radius_m <= UAVJAM_MAX_RADIUS_M) ||
+      !(in->height_diff_m >= 0.0f && in->height_diff_m <= UAVJAM_MAX_ABS_POS_M)) {
+    return UAVJAM_EINVAL;
+  }
+  if (in->n_nfz > UAVJAM_MAX_NFZ || in->n_neighbours > UAVJAM_MAX_NEIGHBOURS || in->n_nodes > UAVJAM_MAX_NODES ||
+      in->n_uav > UAVJAM_TAU) {
+    return UAVJAM_ERANGE;
+  }
+  if ((in->n_nfz && !in->nfz) || (in->n_neighbours && !in->neighbours) ||
+      (in->n_nodes && (!in->node_pos_m || !in->node_remaining)) ||
+      (in->n_uav && (!in->uav_pos_m || !in->uav_vel_mps))) {
+    return UAVJAM_EINVAL;
+  }
+  for (i = 0; i < in->n_nfz; ++i) {
+    const uavjam_rect_t *r = &in->nfz[i];
+    if (!finite_in(r->min_m[0], UAVJAM_MAX_ABS_POS_M) || !finite_in(r->min_m[1], UAVJAM_MAX_ABS_POS_M) ||
+        !finite_in(r->max_m[0], UAVJAM_MAX_ABS_POS_M) || !finite_in(r->max_m[1], UAVJAM_MAX_ABS_POS_M)) {
+      return uavjam_isfinitef(r->min_m[0] + r->min_m[1] + r->max_m[0] + r->max_m[1]) ? UAVJAM_EINVAL
+                                                                                  : UAVJAM_ENONFINITE;
+    }
+    if (!(r->min_m[0] <= r->max_m[0] && r->min_m[1] <= r->max_m[1])) return UAVJAM_EINVAL;
+  }
+  for (i = 0; i < in->n_neighbours; ++i) {
+    const uavjam_neighbour_t *nb = &in->neighbours[i];
+    if (!uavjam_isfinitef(nb->pos_m[0]) || !uavjam_isfinitef(nb->pos_m[1]) || !uavjam_isfinitef(nb->vel_mps[0]) ||
+        !uavjam_isfinitef(nb->vel_mps[1]) || !uavjam_isfinitef(nb->radius_m)) {
+      return UAVJAM_ENONFINITE;
+    }
+    if (!finite_in(nb->pos_m[0], UAVJAM_MAX_ABS_POS_M) || !finite_in(nb->pos_m[1], UAVJAM_MAX_ABS_POS_M) ||
+        !finite_in(nb->vel_mps[0], UAVJAM_MAX_ABS_VEL_MPS) || !finite_in(nb->vel_mps[1], UAVJAM_MAX_ABS_VEL_MPS) ||
+        !(nb->radius_m >= 0.0f && nb->radius_m <= UAVJAM_MAX_RADIUS_M)) {
+      return UAVJAM_EINVAL;
+    }
+  }
+  for (i = 0; i < in->n_uav; ++i) {
+    if (!uavjam_isfinitef(in->uav_pos_m[i][0]) || !uavjam_isfinitef(in->uav_pos_m[i][1]) ||
+        !uavjam_isfinitef(in->uav_vel_mps[i][0]) || !uavjam_isfinitef(in->uav_vel_mps[i][1])) {
+      return UAVJAM_ENONFINITE;
+    }
+    if (!finite_in(in->uav_pos_m[i][0], UAVJAM_MAX_ABS_POS_M) || !finite_in(in->uav_pos_m[i][1], UAVJAM_MAX_ABS_POS_M) ||
+        !finite_in(in->uav_vel_mps[i][0], UAVJAM_MAX_ABS_VEL_MPS) ||
+        !finite_in(in->uav_vel_mps[i][1], UAVJAM_MAX_ABS_VEL_MPS)) {
+      return UAVJAM_EINVAL;
+    }
+  }
+  for (i = 0; i < in->n_nodes; ++i) {
+    if (!uavjam_isfinitef(in->node_pos_m[i][0]) || !uavjam_isfinitef(in->node_pos_m[i][1]) ||
+        !uavjam_isfinitef(in->node_remaining[i])) {
+      return UAVJAM_ENONFINITE;
+    }
+    if (!finite_in(in->node_pos_m[i][0], UAVJAM_MAX_ABS_POS_M) || !finite_in(in->node_pos_m[i][1], UAVJAM_MAX_ABS_POS_M)) {
+      return UAVJAM_EINVAL;
+    }
+  }
+  return UAVJAM_OK;
+}
+
+/* The typical UAV's history, newest first, in the jammer's current frame. */
+static void build_juav(const uavjam_jfeat_in_t *in, const frame_t *fr, float *out) {
+  uint32_t i;
+  for (i = 0; i < in->n_uav; ++i) {
+    float fx, fy, d, bx, by, vx, vy;
+    float *o = out + UAVJAM_FEAT_OFF_JUAV + i * UAVJAM_FEAT_JUAV_W;
+    rel(fr, in->uav_pos_m[i][0] - in->pos_m[0], in->uav_pos_m[i][1] - in->pos_m[1], &fx, &fy, &d, &bx, &by);
+    to_frame(fr, in->uav_vel_mps[i][0], in->uav_vel_mps[i][1], &vx, &vy);
+    o[0] = 1.0f;
+    o[1] = clipf(fx / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[2] = clipf(fy / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[3] = clipf(d / UAVJAM_FEAT_POS_NORM_M, 0.0f, 2.0f);
+    o[4] = clipf(vx / in->vmax_mps, -4.0f, 4.0f);
+    o[5] = clipf(vy / in->vmax_mps, -4.0f, 4.0f);
+    o[6] = clipf(in->height_diff_m / UAVJAM_FEAT_POS_NORM_M, 0.0f, 4.0f);
+  }
+}
+
+/* Active nodes nearest to the typical UAV (ref) first: position from the jammer, distance and bearing from ref. */
+static void build_jnodes(const uavjam_jfeat_in_t *in, const frame_t *fr, float *out) {
+  uavjam_feat_in_t v; /* next_nearest's view: the reference point and the nodes */
+  float k = 0.0f;
+  uint32_t i, j = in->n_nodes;
+  memset(&v, 0, sizeof v);
+  if (in->n_uav > 0u) {
+    v.pos_m[0] = in->uav_pos_m[0][0];
+    v.pos_m[1] = in->uav_pos_m[0][1];
+  } else {
+    v.pos_m[0] = in->pos_m[0];
+    v.pos_m[1] = in->pos_m[1];
+  }
+  v.n_nodes = in->n_nodes;
+  v.node_pos_m = in->node_pos_m;
+  v.node_remaining = in->node_remaining;
+  for (i = 0; i < UAVJAM_FEAT_NODES && next_nearest(&v, NULL, UJ_NEAR_NODE, in->n_nodes, &k, &j); ++i) {
+    float fx, fy, d, bx, by, ux, uy, dv, bvx, bvy;
+    float *o = out + UAVJAM_FEAT_OFF_JNODES + i * UAVJAM_FEAT_JNODE_W;
+    rel(fr, in->node_pos_m[j][0] - in->pos_m[0], in->node_pos_m[j][1] - in->pos_m[1], &fx, &fy, &d, &bx, &by);
+    rel(fr, in->node_pos_m[j][0] - v.pos_m[0], in->node_pos_m[j][1] - v.pos_m[1], &ux, &uy, &dv, &bvx, &bvy);
+    o[0] = 1.0f;
+    o[1] = clipf(fx / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[2] = clipf(fy / UAVJAM_FEAT_POS_NORM_M, -2.0f, 2.0f);
+    o[3] = clipf(dv / UAVJAM_FEAT_POS_NORM_M, 0.0f, 2.0f);
+    o[4] = bvx;
+    o[5] = bvy;
+  }
+}
+
+int uavjam_jammer_features_build(const uavjam_jfeat_in_t *in, float *out, uint32_t n_out) {
+  uavjam_feat_in_t v; /* the jammer as the base blocks' own aircraft (own, no-fly zones, neighbours, time) */
+  frame_t fr;
+  float dg;
+  int err;
+
+  if (!in || !out) return UAVJAM_EINVAL;
+  if (n_out < UAVJAM_FEAT_N_JAMMER) return UAVJAM_ESCRATCH;
+  err = check_jin(in);
+  if (err != UAVJAM_OK) return err;
+  memset(&v, 0, sizeof v);
+  memcpy(v.pos_m, in->pos_m, sizeof v.pos_m);
+  memcpy(v.vel_mps, in->vel_mps, sizeof v.vel_mps);
+  memcpy(v.heading_unit, in->heading_unit, sizeof v.heading_unit);
+  memcpy(v.dest_m, in->dest_m, sizeof v.dest_m);
+  v.radius_m = in->radius_m;
+  v.vmax_mps = in->vmax_mps;
+  v.deadline_s = in->deadline_s;
+  v.elapsed_s = in->elapsed_s;
+  v.n_nfz = in->n_nfz;
+  v.nfz = in->nfz;
+  v.n_neighbours = in->n_neighbours;
+  v.neighbours = in->neighbours;
+  memset(out, 0, sizeof(float) * UAVJAM_FEAT_N_JAMMER);
+  make_frame(&v, &fr, &dg);
+  build_own(&v, &fr, dg, out + UAVJAM_FEAT_OFF_OWN);
+  build_nfz(&v, &fr, out);
+  build_neighbours(&v, &fr, out);
+  build_juav(in, &fr, out);
+  build_jnodes(in, &fr, out);
+  build_time(&v, dg, out + UAVJAM_FEAT_OFF_JTIME);
+  return (int)UAVJAM_FEAT_N_JAMMER;
 }

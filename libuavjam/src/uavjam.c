@@ -107,7 +107,10 @@ static int check_mission_fields(const uavjam_mission_t *m, uint32_t *field) {
   }
   if (m->n_nodes > UAVJAM_MAX_NODES) return refuse(field, UAVJAM_FIELD_N_NODES, UAVJAM_ERANGE);
   if (m->n_nfz > UAVJAM_MAX_NFZ) return refuse(field, UAVJAM_FIELD_NFZ, UAVJAM_ERANGE);
-  if (uavjam_features_size(m->layout) == 0u) return refuse(field, UAVJAM_FIELD_LAYOUT, UAVJAM_EINVAL);
+  /* the jammer layout is built by uavjam_jammer_features_build, not from the UAV's reports */
+  if (uavjam_features_size(m->layout) == 0u || m->layout == UAVJAM_LAYOUT_JAMMER) {
+    return refuse(field, UAVJAM_FIELD_LAYOUT, UAVJAM_EINVAL);
+  }
   if (m->envelope_mode != UAVJAM_ENVELOPE_REFUSE && m->envelope_mode != UAVJAM_ENVELOPE_REPORT) {
     return refuse(field, UAVJAM_FIELD_ENVELOPE_MODE, UAVJAM_EINVAL);
   }

@@ -268,7 +268,7 @@ static void test_layout_sizes(void **state) {
   assert_int_equal(uavjam_features_size(UAVJAM_LAYOUT_IJDEF), 174);
 #endif
   assert_true(UAVJAM_OBS_MAX >= UAVJAM_FEAT_N_IJDEF);
-  assert_int_equal(uavjam_features_size(2), 0);
+  assert_int_equal(uavjam_features_size(3), 0);
   assert_int_equal(uavjam_features_size(0xffffffffu), 0);
 }
 
@@ -299,8 +299,8 @@ static void test_layout_hashes(void **state) {
   assert_int_equal(hj, fnv1a32(dj));
   /* stable across calls */
   assert_int_equal(uavjam_features_hash(UAVJAM_LAYOUT_BASE), hb);
-  assert_int_equal(uavjam_features_hash(2), 0);
-  assert_null(uavjam_features_descriptor(2));
+  assert_int_equal(uavjam_features_hash(3), 0);
+  assert_null(uavjam_features_descriptor(3));
 }
 
 /* UAV at (0, 0), destination (0, 10): u = (0, 1); a world vector v maps to
@@ -890,7 +890,7 @@ static void test_build_errors(void **state) {
   float *o = g_out;
   assert_int_equal(uavjam_features_build(NULL, UAVJAM_LAYOUT_BASE, o, UAVJAM_OBS_MAX), UAVJAM_EINVAL);
   assert_int_equal(uavjam_features_build(&in, UAVJAM_LAYOUT_BASE, NULL, UAVJAM_OBS_MAX), UAVJAM_EINVAL);
-  assert_int_equal(uavjam_features_build(&in, 2u, o, UAVJAM_OBS_MAX), UAVJAM_EINVAL);
+  assert_int_equal(uavjam_features_build(&in, 3u, o, UAVJAM_OBS_MAX), UAVJAM_EINVAL);
   assert_int_equal(uavjam_features_build(&in, UAVJAM_LAYOUT_BASE, o, UAVJAM_FEAT_N_BASE - 1),
                    UAVJAM_ESCRATCH);
   assert_int_equal(uavjam_features_build(&in, UAVJAM_LAYOUT_IJDEF, o, UAVJAM_FEAT_N_IJDEF - 1),
