@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "oracle.hpp"
 #include "registry.h"
@@ -174,6 +175,8 @@ int uj_config_default(const char* scenario_path, uj_config_t* cfg) {
     cfg->vj_power_w = s.vj_power_w;
     cfg->deadline_s = s.deadline_s;
     cfg->layout = UAVJAM_LAYOUT_BASE;
+    cfg->jammer_agent = 0;
+    cfg->jammer_deadline_s = s.uj.deadline_s;
   });
 }
 
@@ -221,6 +224,57 @@ int uj_world_step(uj_world_t* w, const int32_t* actions, const float* jammer_vel
     }
     for (uint32_t i = 0; i < n; ++i) {
       w->w->step(i, actions[i], jammer_vel, obs + static_cast<size_t>(i) * d, reward, terminated, truncated, info);
+    }
+  });
+}
+
+uint32_t uj_world_jammer_obs_size(const uj_world_t* w) { return w ? w->w->jobs_size() : 0u; }
+uint32_t uj_world_jammer_n_actions(const uj_world_t* w) { return w ? w->w->jn_actions() : 0u; }
+
+int uj_world_jammer_obs(const uj_world_t* w, float* jammer_obs) {
+  return guard([&] {
+    if (!w || !jammer_obs) throw std::invalid_argument("NULL argument");
+    if (!w->w->jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+    const uint32_t d = w->w->jobs_size();
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      std::memcpy(jammer_obs + static_cast<size_t>(i) * d, w->w->slot(i).jobs.data(), sizeof(float) * d);
+    }
+  });
+}
+
+int uj_world_step_jammer(uj_world_t* w, const int32_t* actions, const int32_t* jammer_actions, float* obs,
+                         float* reward, uint8_t* terminated, uint8_t* truncated, uj_info_t* info, float* jammer_obs,
+                         float* jammer_reward, uint8_t* jammer_terminated, uint8_t* jammer_truncated,
+                         uj_jammer_info_t* jammer_info) {
+  return guard([&] {
+    if (!w || !jammer_actions || !obs || !reward || !terminated || !truncated || !info || !jammer_obs ||
+        !jammer_reward || !jammer_terminated || !jammer_truncated || !jammer_info) {
+      throw std::invalid_argument("NULL argument");
+    }
+    uj::World& wd = *w->w;
+    if (!wd.jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+    const uint32_t n = wd.n_envs(), d = wd.obs_size();
+    std::vector<int32_t> a(n);
+    for (uint32_t i = 0; i < n; ++i) {  // all or nothing: check every slot before stepping any
+      const uj::Slot& s = wd.slot(i);
+      if (!s.live) throw std::runtime_error("slot " + std::to_string(i) + ": episode ended, reset it first");
+      if (actions) {
+        a[i] = actions[i];
+      } else {
+        if (s.onboard_action < 0) throw std::runtime_error("actions NULL needs an onboard policy (uj_world_set_policy, then reset)");
+        a[i] = s.onboard_action;
+      }
+      if (a[i] < 0 || static_cast<uint32_t>(a[i]) >= wd.n_actions()) {
+        throw std::out_of_range("slot " + std::to_string(i) + ": action " + std::to_string(a[i]) + " out of range");
+      }
+      if (jammer_actions[i] < 0 || static_cast<uint32_t>(jammer_actions[i]) >= wd.jn_actions()) {
+        throw std::out_of_range("slot " + std::to_string(i) + ": jammer action " + std::to_string(jammer_actions[i]) +
+                                " out of range");
+      }
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+      wd.step_jammer(i, a[i], jammer_actions[i], obs + static_cast<size_t>(i) * d, reward, terminated, truncated, info,
+                     jammer_obs, jammer_reward, jammer_terminated, jammer_truncated, jammer_info);
     }
   });
 }

@@ -38,6 +38,12 @@ typedef struct {
   float deadline_s;           /**< mission deadline; horizon = horizon_factor x deadline */
   uint32_t layout;            /**< UAVJAM_LAYOUT_BASE or UAVJAM_LAYOUT_IJDEF */
   int32_t jammer_reward;      /**< 1: add the jammer-distance reward term (ijdef defence) */
+  /** 1: the UAV jammer is an agent (needs UJ_JAMMER_UAV): it starts and lands in the scenario's
+   *  uav_jammer areas, flies the actions given to uj_world_step_jammer (its own velocity set,
+   *  decoded by libuavjam) and gets its observation (layout UAVJAM_LAYOUT_JAMMER) and reward
+   *  (paper Section IV-C). uj_world_step is refused while it is on. */
+  int32_t jammer_agent;
+  float jammer_deadline_s;    /**< the jammer agent's deadline (uj_config_default: uav_jammer.deadline_s) */
 } uj_config_t;
 
 /** Per-episode outcome, valid in the step where the episode ends (and kept until reset). */
@@ -55,6 +61,19 @@ typedef struct {
   int32_t steps;
   int32_t done;           /**< 1 when the episode ended in this step */
 } uj_info_t;
+
+/** The jammer agent's episode so far (uj_world_step_jammer), valid like uj_info_t. */
+typedef struct {
+  float ret;              /**< undiscounted jammer return so far */
+  float sinr_return;      /**< of which the SINR term (alpha1 / S^V above the floor) */
+  float closing_return;   /**< of which the closing term */
+  float min_dist_m;       /**< smallest horizontal distance to the typical UAV at a step's end */
+  int32_t landed;         /**< reached its destination (it lands: no motion, no jamming after) */
+  int32_t on_time;        /**< landed by its deadline */
+  int32_t n_collisions;   /**< steps with a collision (UAVs at its height only) */
+  int32_t n_nfz;          /**< steps whose path crossed a no-fly zone or tried to leave the area */
+  int32_t steps;
+} uj_jammer_info_t;
 
 typedef struct uj_world uj_world_t;
 
@@ -200,6 +219,35 @@ int uj_world_reset(uj_world_t *w, const uint64_t *seeds, const uint64_t *episode
  */
 int uj_world_step(uj_world_t *w, const int32_t *actions, const float *jammer_vel, float *obs,
                   float *reward, uint8_t *terminated, uint8_t *truncated, uj_info_t *info);
+
+/**
+ * Size of the jammer agent's observation (UAVJAM_FEAT_N_JAMMER) and its number of actions
+ * (1 + uav_jammer.n_speeds x n_headings); 0 for a world without a jammer agent.
+ */
+uint32_t uj_world_jammer_obs_size(const uj_world_t *w);
+uint32_t uj_world_jammer_n_actions(const uj_world_t *w);
+
+/**
+ * The jammer agent's current observation per slot (n_envs x uj_world_jammer_obs_size): after
+ * uj_world_reset this is its first observation. Fails without a jammer agent.
+ */
+int uj_world_jammer_obs(const uj_world_t *w, float *jammer_obs);
+
+/**
+ * Step every slot with the typical UAV's action and the jammer agent's action (the world must
+ * have jammer_agent set). actions NULL: the typical UAV flies its onboard decision
+ * (uj_world_set_policy; refused without one). Writes what uj_world_step writes, and per slot the
+ * jammer's next observation, reward, terminated (the episode ended by the typical UAV's arrival or
+ * after the jammer landed), truncated (the horizon, the jammer still flying) and its info. The
+ * jammer's episode is the slot's: after it lands its reward is 0 until the slot ends. Its action
+ * set is libuavjam's (uavjam_actions_*) with the jammer's limits; the area is a wall for it (a
+ * step that would leave it stops at the border and is penalised like a no-fly-zone entry).
+ * All or nothing like uj_world_step (slots live, both actions in range).
+ */
+int uj_world_step_jammer(uj_world_t *w, const int32_t *actions, const int32_t *jammer_actions, float *obs,
+                         float *reward, uint8_t *terminated, uint8_t *truncated, uj_info_t *info,
+                         float *jammer_obs, float *jammer_reward, uint8_t *jammer_terminated,
+                         uint8_t *jammer_truncated, uj_jammer_info_t *jammer_info);
 
 /** The scripted pilot's action per slot (nearest active node, collect, then the goal). */
 int uj_world_pilot_actions(uj_world_t *w, int32_t *actions);

@@ -40,6 +40,7 @@ enum Stream : uint64_t {
   kStreamOthers = 3,
   kStreamJammer = 4,
   kStreamOtherGoals = 5,
+  kStreamJammerAgent = 6,  // the UAV jammer agent's start and goal
 };
 
 }  // namespace uj

@@ -78,6 +78,16 @@ World::World(const Scenario& s, const uj_config_t& cfg, uint32_t n_envs)
   }
   n_actions_ = uavjam_actions_count(&set);
   horizon_s_ = cfg.deadline_s * s.horizon_factor;
+  if (cfg.jammer_agent) {
+    if (cfg.jammer_kind != UJ_JAMMER_UAV) throw std::runtime_error("config: jammer_agent needs jammer_kind UJ_JAMMER_UAV");
+    if (!(cfg.jammer_deadline_s > 0.0f)) throw std::runtime_error("config: jammer_deadline_s must be > 0");
+    if (!(s.jam_uav_vmax_mps > 0.0f)) throw std::runtime_error("scenario: the jammer agent needs uav_jammer_max_speed_mps > 0");
+    if (uavjam_actions_init(&jset_, s.jam_uav_vmax_mps, s.uj.max_turn_deg * (UAVJAM_PI_F / 180.0f),
+                            static_cast<uint32_t>(s.uj.n_speeds), static_cast<uint32_t>(s.uj.n_headings)) != UAVJAM_OK) {
+      throw std::runtime_error("scenario: invalid uav_jammer action set");
+    }
+    jn_actions_ = uavjam_actions_count(&jset_);
+  }
 }
 
 Episode World::make_episode(uint64_t seed, uint64_t index) const {
@@ -120,6 +130,13 @@ Episode World::make_episode(uint64_t seed, uint64_t index) const {
   Rng gj(seed, index, kStreamJammer);
   e.periodic_phase_s = gj.uniform(0.0f, 60.0f);
   e.vj_pos = cfg_.vj_random_pos ? uniform_in(gj, scn_.area) : Vec2(cfg_.vj_pos_m[0], cfg_.vj_pos_m[1]);
+  if (cfg_.jammer_agent) {  // its own stream: every other episode is unchanged
+    Rng ga(seed, index, kStreamJammerAgent);
+    e.jstart = uniform_in(ga, scn_.uj.start_area);
+    e.jgoal = uniform_in(ga, scn_.uj.goal_area);
+  } else {
+    e.jstart = e.jgoal = Vec2::Zero();
+  }
   return e;
 }
 
@@ -137,6 +154,7 @@ Vec2 World::new_other_goal(Slot& s, int k) const {
 }
 
 bool World::jammer_on(const Slot& s, float t_s) const {
+  if (cfg_.jammer_agent && s.jlanded) return false;  // a landed jammer agent is silent
   switch (cfg_.jammer_kind) {
     case UJ_JAMMER_NONE: return false;
     case UJ_JAMMER_PERIODIC: {  // in double, so the on/off edges do not move by float rounding
@@ -259,7 +277,97 @@ void World::reset(uint32_t i, uint64_t seed, uint64_t episode, float* obs) {
   s.info.episode = episode;
   s.info.total = s.ep.data_total;
   s.live = true;
+  if (cfg_.jammer_agent) {
+    s.jpos = s.ep.jstart;
+    const Vec2 jg = s.ep.jgoal - s.ep.jstart;
+    const float ja = uavjam_atan2f(jg.y(), jg.x());
+    uavjam_sincosf(ja, &sn, &cs);
+    s.jheading = Vec2(cs, sn);
+    s.jlanded = false;
+    s.n_uhist = 1;
+    s.uhist_pos[0] = s.pos;
+    s.uhist_vel[0] = s.vel;
+    std::memset(&s.jinfo, 0, sizeof s.jinfo);
+    s.jinfo.min_dist_m = (s.jpos - s.pos).norm();
+  }
   observe(s, obs);
+  if (cfg_.jammer_agent) jammer_observe(s);
+}
+
+bool World::jammer_same_height() const {
+  const float dh = std::fabs(scn_.altitude_m - cfg_.jammer_altitude_m);
+  return dh < scn_.uj.radius_m + std::max(scn_.radius_m, scn_.other_radius_m);
+}
+
+// The jammer agent's observation: libuavjam's jammer layout from what it senses and eavesdrops.
+void World::jammer_observe(Slot& s) const {
+  uavjam_jfeat_in_t in;
+  std::memset(&in, 0, sizeof in);
+  in.pos_m[0] = s.jpos.x();
+  in.pos_m[1] = s.jpos.y();
+  in.vel_mps[0] = s.jvel.x();
+  in.vel_mps[1] = s.jvel.y();
+  in.heading_unit[0] = s.jheading.x();
+  in.heading_unit[1] = s.jheading.y();
+  in.dest_m[0] = s.ep.jgoal.x();
+  in.dest_m[1] = s.ep.jgoal.y();
+  in.radius_m = scn_.uj.radius_m;
+  in.vmax_mps = scn_.jam_uav_vmax_mps;
+  in.deadline_s = cfg_.jammer_deadline_s;
+  in.elapsed_s = s.t_s;
+  in.n_nfz = mission_template_.n_nfz;
+  in.nfz = mission_template_.nfz;
+  std::array<uavjam_neighbour_t, UAVJAM_MAX_NEIGHBOURS> nb;
+  if (jammer_same_height()) {  // UAVs at its height inside its sensing radius: the typical UAV, then the others
+    const float rs2 = scn_.uj.sensing_radius_m * scn_.uj.sensing_radius_m;
+    auto add = [&](const Vec2& p, const Vec2& v, float r) {
+      if (in.n_neighbours >= UAVJAM_MAX_NEIGHBOURS || (p - s.jpos).squaredNorm() > rs2) return;
+      nb[in.n_neighbours++] = uavjam_neighbour_t{{p.x(), p.y()}, {v.x(), v.y()}, r};
+    };
+    add(s.pos, s.vel, scn_.radius_m);
+    for (int k = 0; k < s.ep.n_other; ++k) add(s.opos[k], s.ovel[k], scn_.other_radius_m);
+  }
+  in.neighbours = nb.data();
+  float up[UAVJAM_TAU][2], uv[UAVJAM_TAU][2];
+  for (int r = 0; r < s.n_uhist; ++r) {
+    up[r][0] = s.uhist_pos[r].x();
+    up[r][1] = s.uhist_pos[r].y();
+    uv[r][0] = s.uhist_vel[r].x();
+    uv[r][1] = s.uhist_vel[r].y();
+  }
+  in.n_uav = static_cast<uint32_t>(s.n_uhist);
+  in.uav_pos_m = up;
+  in.uav_vel_mps = uv;
+  in.height_diff_m = std::fabs(scn_.altitude_m - cfg_.jammer_altitude_m);
+  float np[UAVJAM_MAX_NODES][2];
+  for (int n = 0; n < s.ep.n_nodes; ++n) {
+    np[n][0] = s.ep.nodes[n].x();
+    np[n][1] = s.ep.nodes[n].y();
+  }
+  in.n_nodes = static_cast<uint32_t>(s.ep.n_nodes);
+  in.node_pos_m = np;
+  in.node_remaining = s.ledger.remaining;  // which nodes are active (eavesdropped), not how much they hold
+  const int n = uavjam_jammer_features_build(&in, s.jobs.data(), static_cast<uint32_t>(s.jobs.size()));
+  if (n != static_cast<int>(UAVJAM_FEAT_N_JAMMER)) {
+    throw std::runtime_error(std::string("uavjam_jammer_features_build refused the world's state: ") +
+                             uavjam_strerror(n));
+  }
+}
+
+JammerReward World::jammer_reward(const JammerStep& js) const {
+  const Scenario::UavJammer& u = scn_.uj;
+  JammerReward r{0, 0, 0, 0, 0, 0, 0};
+  if (js.sinr_next > u.sinr_floor) r.sinr = u.a1_sinr / js.sinr_next;
+  r.closing = u.a_closing_per_m * (js.d0_m - js.d1_m);
+  // dmin_m here is the clearance: distance minus the two radii (INFINITY: no UAV at its height)
+  if (js.dmin_m < -scn_.collision_tolerance_m) r.collision = -u.a2_collision;
+  else if (js.dmin_m <= u.collision_buffer_m) r.collision = -u.a2_collision * (1.0f - std::max(js.dmin_m, 0.0f) / u.collision_buffer_m);
+  if (js.nfz) r.nfz = -u.a3_nfz;
+  const float tmin = js.dgoal_m / scn_.jam_uav_vmax_mps;
+  if (js.left_s < tmin) r.time = u.a4_time * (js.left_s - tmin);
+  if (js.arrived && js.left_s >= -1e-4f) r.goal = u.a5_goal;
+  r.total = r.sinr + r.closing + r.collision + r.nfz + r.time + r.goal;
+  return r;
 }
 
 // What the command makes of the UAV's motion this step (the world re-enforces the limits).
@@ -440,17 +548,95 @@ bool World::account(Slot& s, float r, float amount, const Contacts& c, bool arri
 
 void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs, float* reward_out,
                  uint8_t* terminated, uint8_t* truncated, uj_info_t* info) {
+  if (cfg_.jammer_agent) throw std::runtime_error("the jammer is an agent in this world: step it with uj_world_step_jammer");
+  step_impl(i, action, jammer_vel, -1, obs, reward_out, terminated, truncated, info, nullptr, nullptr);
+}
+
+void World::step_jammer(uint32_t i, int32_t action, int32_t jaction, float* obs, float* reward, uint8_t* terminated,
+                        uint8_t* truncated, uj_info_t* info, float* jobs, float* jreward, uint8_t* jterminated,
+                        uint8_t* jtruncated, uj_jammer_info_t* jinfo) {
+  if (!cfg_.jammer_agent) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+  if (jaction < 0 || static_cast<uint32_t>(jaction) >= jn_actions_) throw std::runtime_error("jammer action out of range");
+  JammerReward jr;
+  JammerStep js;
+  step_impl(i, action, nullptr, jaction, obs, reward, terminated, truncated, info, &jr, &js);
+  Slot& s = slots_[i];
+  jreward[i] = jr.total;
+  // its episode is the slot's: terminated by the typical UAV's arrival or after its own landing
+  jterminated[i] = s.info.done && (terminated[i] || s.jlanded);
+  jtruncated[i] = s.info.done && !jterminated[i];
+  jinfo[i] = s.jinfo;
+  std::memcpy(jobs + static_cast<size_t>(i) * UAVJAM_FEAT_N_JAMMER, s.jobs.data(), sizeof(float) * UAVJAM_FEAT_N_JAMMER);
+}
+
+void World::step_impl(uint32_t i, int32_t action, const float* jammer_vel, int32_t jaction, float* obs,
+                      float* reward_out, uint8_t* terminated, uint8_t* truncated, uj_info_t* info, JammerReward* jr,
+                      JammerStep* js) {
   Slot& s = slots_[i];
   if (!s.live) throw std::runtime_error("step on a slot whose episode ended: reset it first");
   if (action < 0 || static_cast<uint32_t>(action) >= n_actions_) throw std::runtime_error("action out of range");
+  const float dt = scn_.dt_s;
 
   const Motion m = command_motion(s, action);
   const std::array<Vec2, kMaxOther> onew = other_velocities(s);
-  const Vec2 jv = uav_jammer_velocity(i, jammer_vel);
+  Vec2 jv = Vec2::Zero(), jend = s.jpos, jhead = s.jheading;
+  bool jwall = false, jwas_landed = s.jlanded;
+  if (jr && !s.jlanded) {  // the jammer agent's action: libuavjam's decoder with its limits; the area is a wall
+    float vel[2], nh[2];
+    const float hu[2] = {s.jheading.x(), s.jheading.y()};
+    if (uavjam_actions_decode(&jset_, static_cast<uint32_t>(jaction), hu, vel, nh) != UAVJAM_OK) {
+      throw std::runtime_error("uavjam_actions_decode refused a valid jammer action");
+    }
+    jv = Vec2(vel[0], vel[1]);
+    const float sp = jv.norm();
+    if (sp > scn_.jam_uav_vmax_mps) jv *= scn_.jam_uav_vmax_mps / sp;
+    if (jv.squaredNorm() > 0.0f) jhead = Vec2(nh[0], nh[1]).normalized();
+    jend = s.jpos + jv * dt;
+    if (!inside(scn_.area, jend)) {
+      jwall = true;
+      jend = Vec2(std::clamp(jend.x(), scn_.area.min[0], scn_.area.max[0]),
+                  std::clamp(jend.y(), scn_.area.min[1], scn_.area.max[1]));
+      jv = (jend - s.jpos) / dt;
+    }
+  } else if (!jr) {
+    jv = uav_jammer_velocity(i, jammer_vel);
+  }
   const int32_t sched = s.ctx.obs.sched_node;
   const float amount = collect_data(s, sched, m.vel, jv);
   const Contacts c = contacts(s, m.vel, onew);
+  float jclear = INFINITY;
+  bool jnfz = jwall;
+  if (jr && !jwas_landed) {  // the jammer's contacts during the step, from the positions before it
+    if (jammer_same_height()) {
+      jclear = min_distance(s.pos - s.jpos, m.vel - jv, dt) - (scn_.uj.radius_m + scn_.radius_m);
+      for (int k = 0; k < s.ep.n_other; ++k) {
+        jclear = std::min(jclear, min_distance(s.opos[k] - s.jpos, onew[k] - jv, dt) -
+                                      (scn_.uj.radius_m + scn_.other_radius_m));
+      }
+    }
+    for (const Rect& r : scn_.nfz) jnfz = jnfz || segment_hits(r, s.jpos, jend);
+  }
+  const float d0 = (s.jpos - s.pos).norm();
   advance(s, m, c.end_m, onew, jv);
+  if (jr) {
+    s.jpos = jend;  // exactly the (walled) end point
+    s.jheading = jhead;
+    for (int r = std::min(s.n_uhist, UAVJAM_TAU - 1); r > 0; --r) {  // the typical UAV as the jammer tracks it
+      s.uhist_pos[r] = s.uhist_pos[r - 1];
+      s.uhist_vel[r] = s.uhist_vel[r - 1];
+    }
+    s.uhist_pos[0] = s.pos;
+    s.uhist_vel[0] = s.vel;
+    s.n_uhist = std::min(s.n_uhist + 1, static_cast<int>(UAVJAM_TAU));
+  }
+  bool jarrived = false;
+  if (jr && !jwas_landed) {  // landing first, so the typical UAV's next report has a silent jammer
+    jarrived = (s.ep.jgoal - s.jpos).norm() <= scn_.uj.arrival_radius_m;
+    if (jarrived) {
+      s.jlanded = true;
+      s.jvel = Vec2::Zero();
+    }
+  }
   const float dgoal = (s.ep.goal - s.pos).norm();
   const bool arrived = dgoal <= scn_.arrival_radius_m;
   const float r = reward(s, amount, c, dgoal, arrived);
@@ -464,6 +650,35 @@ void World::step(uint32_t i, int32_t action, const float* jammer_vel, float* obs
   terminated[i] = arrived;
   truncated[i] = trunc;
   info[i] = s.info;
+  if (jr) {
+    // 10. the jammer's reward (paper Section IV-C): the typical UAV's SINR at t+1 from its own reports
+    // (RSRP of the node it schedules next over its interference-plus-noise report), closing, contacts
+    *jr = JammerReward{0, 0, 0, 0, 0, 0, 0};
+    if (!jwas_landed) {
+      const int32_t nsched = s.ctx.obs.sched_node;
+      js->sinr_next = nsched != UAVJAM_NO_NODE && s.radio.in_w > 0.0f ? s.radio.rsrp_w[nsched] / s.radio.in_w : -1.0f;
+      js->d0_m = d0;
+      js->d1_m = (s.jpos - s.pos).norm();
+      js->dmin_m = jclear;
+      js->nfz = jnfz;
+      js->left_s = cfg_.jammer_deadline_s - s.t_s;
+      js->dgoal_m = (s.ep.jgoal - s.jpos).norm();
+      js->arrived = jarrived;
+      *jr = jammer_reward(*js);
+      s.jinfo.ret += jr->total;
+      s.jinfo.sinr_return += jr->sinr;
+      s.jinfo.closing_return += jr->closing;
+      s.jinfo.min_dist_m = std::min(s.jinfo.min_dist_m, js->d1_m);
+      if (jclear < -scn_.collision_tolerance_m) s.jinfo.n_collisions++;
+      if (jnfz) s.jinfo.n_nfz++;
+      if (jarrived) {
+        s.jinfo.landed = 1;
+        s.jinfo.on_time = js->left_s >= -1e-4f;
+      }
+    }
+    s.jinfo.steps++;
+    jammer_observe(s);
+  }
   if (s.info.done) s.live = false;
 }
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct Episode {
   std::array<Vec2, kMaxOther> other_start, other_goal;
   float periodic_phase_s = 0.0f;
   Vec2 vj_pos;
+  Vec2 jstart, jgoal;  // the UAV jammer agent's start and destination (jammer_agent only)
 };
 
 struct Slot {
@@ -54,6 +56,28 @@ struct Slot {
   // from uavjam_step on the slot's own context; -1 otherwise.
   int32_t onboard_action = -1;
   uavjam_cmd_t cmd;
+  // The UAV jammer agent (uj_config_t.jammer_agent): heading, landing, the typical UAV as it tracks
+  // it (newest first, UAVJAM_TAU steps), its last observation and episode counters.
+  Vec2 jheading = Vec2(1.0f, 0.0f);
+  bool jlanded = false;
+  int n_uhist = 0;
+  std::array<Vec2, UAVJAM_TAU> uhist_pos, uhist_vel;
+  std::array<float, UAVJAM_FEAT_N_JAMMER> jobs{};
+  uj_jammer_info_t jinfo;
+};
+
+// The jammer agent's reward terms of one step (paper Section IV-C), for World::jammer_reward.
+struct JammerStep {
+  float sinr_next = -1.0f;  // S^V_{t+1} from the typical UAV's reports (< 0: no node scheduled)
+  float d0_m = 0.0f, d1_m = 0.0f;  // jammer - typical UAV horizontal distance before and after
+  float dmin_m = INFINITY;  // continuous minimum distance to a UAV at its height (INFINITY: none)
+  bool nfz = false;         // its path crossed a no-fly zone or tried to leave the area
+  float left_s = 0.0f;      // its deadline minus the time after the step
+  float dgoal_m = 0.0f;     // its distance to its destination after the step
+  bool arrived = false;     // within its arrival radius after the step
+};
+struct JammerReward {
+  float total, sinr, closing, collision, nfz, time, goal;
 };
 
 class World {
@@ -70,6 +94,21 @@ class World {
   void step(uint32_t i, int32_t action, const float* jammer_vel, float* obs, float* reward,
             uint8_t* terminated, uint8_t* truncated, uj_info_t* info);
   int32_t pilot_action(uint32_t i) const;
+  // The jammer agent (cfg.jammer_agent): one step of slot i with both aircraft's actions; the
+  // jammer's outputs at index i of its arrays (jobs: jobs_size() per slot).
+  void step_jammer(uint32_t i, int32_t action, int32_t jaction, float* obs, float* reward, uint8_t* terminated,
+                   uint8_t* truncated, uj_info_t* info, float* jobs, float* jreward, uint8_t* jterminated,
+                   uint8_t* jtruncated, uj_jammer_info_t* jinfo);
+  bool jammer_agent() const { return cfg_.jammer_agent != 0; }
+  uint32_t jobs_size() const { return jammer_agent() ? static_cast<uint32_t>(UAVJAM_FEAT_N_JAMMER) : 0u; }
+  uint32_t jn_actions() const { return jammer_agent() ? jn_actions_ : 0u; }
+  const uavjam_actions_t& jammer_actions() const { return jset_; }
+  // The jammer's reward terms for one step (pure: the scenario's constants and these inputs).
+  JammerReward jammer_reward(const JammerStep& js) const;
+  // Whether UAVs at the typical UAV's altitude are at the jammer's height (discs that can touch).
+  bool jammer_same_height() const;
+  // For tests: the slot, writable (to build a situation by hand).
+  Slot& slot_for_test(uint32_t i) { return slots_[i]; }
   // Decisions onboard: from the next reset on, each slot's context runs uavjam_step with this
   // model (checked against the layout by uavjam_init) and Slot::onboard_action holds its action.
   // nullptr: observations only (training decides outside).
@@ -100,6 +139,9 @@ class World {
   float reward(const Slot& s, float amount, const Contacts& c, float dgoal_m, bool arrived) const;
   bool account(Slot& s, float r, float amount, const Contacts& c, bool arrived) const;
 
+  void step_impl(uint32_t i, int32_t action, const float* jammer_vel, int32_t jaction, float* obs, float* reward,
+                 uint8_t* terminated, uint8_t* truncated, uj_info_t* info, JammerReward* jr, JammerStep* js);
+  void jammer_observe(Slot& s) const;
   void sense(Slot& s, uavjam_sensor_t& sensor, uavjam_radio_t& radio) const;
   void observe(Slot& s, float* obs);
   Vec2 new_other_goal(Slot& s, int k) const;
@@ -111,6 +153,8 @@ class World {
   float horizon_s_;
   std::vector<Slot> slots_;
   const uavjam_model_t* model_ = nullptr;
+  uavjam_actions_t jset_{};   // the jammer agent's velocity set
+  uint32_t jn_actions_ = 0;
 };
 
 }  // namespace uj

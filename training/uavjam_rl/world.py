@@ -84,6 +84,8 @@ class UjConfig(ctypes.Structure):
         ("deadline_s", ctypes.c_float),
         ("layout", ctypes.c_uint32),
         ("jammer_reward", ctypes.c_int32),
+        ("jammer_agent", ctypes.c_int32),
+        ("jammer_deadline_s", ctypes.c_float),
     ]
 
 
@@ -187,6 +189,8 @@ class WorldConfig:
     deadline_s: float
     layout: Layout
     jammer_reward: bool
+    jammer_agent: bool = False         # the UAV jammer is an agent (uavjam_rl.jammer_env; needs jammer="uav")
+    jammer_deadline_s: float = 0.0     # its deadline (from_scenario: uav_jammer.deadline_s)
 
     def __post_init__(self) -> None:
         # Accept plain strings and sequences; store the canonical types.
@@ -220,6 +224,7 @@ class WorldConfig:
             vj_enabled=bool(c.vj_enabled), vj_random_pos=bool(c.vj_random_pos),
             vj_pos=(c.vj_pos_m[0], c.vj_pos_m[1]), vj_power_w=c.vj_power_w,
             deadline_s=c.deadline_s, layout=layout, jammer_reward=bool(c.jammer_reward),
+            jammer_agent=bool(c.jammer_agent), jammer_deadline_s=c.jammer_deadline_s,
         )
 
     def to_c(self) -> UjConfig:
@@ -237,6 +242,8 @@ class WorldConfig:
         c.deadline_s = self.deadline_s
         c.layout = _LAYOUT_CODE[self.layout]
         c.jammer_reward = int(self.jammer_reward)
+        c.jammer_agent = int(self.jammer_agent)
+        c.jammer_deadline_s = self.jammer_deadline_s
         return c
 
 
