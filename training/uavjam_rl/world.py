@@ -111,6 +111,26 @@ class UjInfo(ctypes.Structure):
 INFO_DTYPE: np.dtype[Any] = np.dtype(UjInfo)
 assert INFO_DTYPE.itemsize == ctypes.sizeof(UjInfo)
 
+
+class UjJammerInfo(ctypes.Structure):
+    """uj_jammer_info_t, field for field (the jammer agent's episode so far)."""
+
+    _fields_ = [
+        ("ret", ctypes.c_float),
+        ("sinr_return", ctypes.c_float),
+        ("closing_return", ctypes.c_float),
+        ("min_dist_m", ctypes.c_float),
+        ("landed", ctypes.c_int32),
+        ("on_time", ctypes.c_int32),
+        ("n_collisions", ctypes.c_int32),
+        ("n_nfz", ctypes.c_int32),
+        ("steps", ctypes.c_int32),
+    ]
+
+
+JAMMER_INFO_DTYPE: np.dtype[Any] = np.dtype(UjJammerInfo)
+assert JAMMER_INFO_DTYPE.itemsize == ctypes.sizeof(UjJammerInfo)
+
 SCENARIO_NAME_LEN, SCENARIO_MAX_NFZ, SCENARIO_MAX_LIST = 64, 4, 8  # UJ_SCENARIO_*
 
 
@@ -271,6 +291,20 @@ def _bind_scenario(dll: ctypes.CDLL) -> None:
     dll._uj_scenario_bound = True  # type: ignore[attr-defined]
 
 
+def _bind_jammer(dll: ctypes.CDLL) -> None:
+    """Prototypes of the jammer-agent calls, on first use (a library built before them still steps worlds)."""
+    if getattr(dll, "_uj_jammer_bound", False):
+        return
+    if not hasattr(dll, "uj_world_step_jammer"):
+        raise WorldError(f"{dll._name} has no uj_world_step_jammer: it predates the jammer agent; rebuild it with "
+                         f"`make world-release` in {REPO_ROOT}")
+    for name in ("uj_world_jammer_obs_size", "uj_world_jammer_n_actions"):
+        _prototype(dll, name, ctypes.c_uint32, _VP)
+    _prototype(dll, "uj_world_jammer_obs", ctypes.c_int, _VP, _VP)
+    _prototype(dll, "uj_world_step_jammer", ctypes.c_int, *([_VP] * 13))
+    dll._uj_jammer_bound = True  # type: ignore[attr-defined]
+
+
 def policy_names(lib: str | Path | None = None) -> list[str]:
     """Names of the committed policy headers compiled into libujworld.so (libuavjam/policies/*.h)."""
     dll = load_library(lib)
@@ -425,6 +459,18 @@ class World:
         self._node_rem = np.zeros(MAX_NODES_BUFFER, np.float32)
         self._goal = np.zeros(2, np.float32)
         self._live = np.zeros(n, np.bool_)
+        # The UAV jammer agent (config.jammer_agent): its observation, actions, reward and episode.
+        self.jammer_obs_size = self.jammer_n_actions = 0
+        if self.config.jammer_agent:
+            _bind_jammer(self._dll)
+            self.jammer_obs_size = int(self._dll.uj_world_jammer_obs_size(handle))
+            self.jammer_n_actions = int(self._dll.uj_world_jammer_n_actions(handle))
+        self._jobs = np.zeros((n, max(self.jammer_obs_size, 1)), np.float32)
+        self._jactions = np.zeros(n, np.int32)
+        self._jreward = np.zeros(n, np.float32)
+        self._jterm = np.zeros(n, np.uint8)
+        self._jtrunc = np.zeros(n, np.uint8)
+        self._jinfo = np.zeros(n, JAMMER_INFO_DTYPE)
         self._p = {k: v.ctypes.data for k, v in vars(self).items() if isinstance(v, np.ndarray)}
         if self.n_other == 0:  # a zero-size buffer may have a dangling address
             self._p["_other_xy"] = None
@@ -513,6 +559,54 @@ class World:
             raise WorldError(_last_error(self._dll))
         self._live &= self._info["done"] == 0
         return self._obs, self._reward, self._term.view(np.bool_), self._trunc.view(np.bool_), self._info
+
+    # -- the UAV jammer agent (config.jammer_agent)
+    def _need_jammer(self) -> None:
+        if not self.config.jammer_agent:
+            raise WorldError("this world has no jammer agent: WorldConfig(jammer='uav', jammer_agent=True)")
+
+    def jammer_obs(self) -> F32:
+        """The jammer agent's current observation per slot, (n_envs, jammer_obs_size), a view."""
+        self._need_jammer()
+        _check(self._dll, self._dll.uj_world_jammer_obs(self._h(), self._p["_jobs"]))
+        return self._jobs
+
+    def step_jammer(self, actions: npt.ArrayLike | None, jammer_actions: npt.ArrayLike
+                    ) -> tuple[F32, F32, Bool, Bool, npt.NDArray[Any], F32, F32, Bool, Bool, npt.NDArray[Any]]:
+        """Step every slot with the typical UAV's actions (None: its onboard policy) and the jammer's.
+
+        Returns (obs, reward, terminated, truncated, info, jammer_obs, jammer_reward,
+        jammer_terminated, jammer_truncated, jammer_info), views; jammer_info is a structured
+        array of uj_jammer_info_t (JAMMER_INFO_DTYPE). The jammer's episode ends with the slot's.
+        """
+        self._need_jammer()
+        h = self._h()
+        if not self._live.all():
+            dead = np.flatnonzero(~self._live)
+            raise WorldError(f"step on slots whose episode ended or never started: {dead[:8].tolist()}; reset them first")
+        p = self._p
+        p_a = None
+        if actions is not None:
+            a = np.asarray(actions)
+            if a.shape != (self.n_envs,) or (a.size and (a.min() < 0 or a.max() >= self.n_actions)):
+                raise ValueError(f"actions must have shape ({self.n_envs},) and lie in [0, {self.n_actions})")
+            self._actions[:] = a
+            p_a = p["_actions"]
+        elif self.onboard is None:
+            raise WorldError("actions=None needs an onboard policy (World(onboard=name))")
+        ja = np.asarray(jammer_actions)
+        if ja.shape != (self.n_envs,) or (ja.size and (ja.min() < 0 or ja.max() >= self.jammer_n_actions)):
+            raise ValueError(f"jammer_actions must have shape ({self.n_envs},) and lie in [0, {self.jammer_n_actions})")
+        self._jactions[:] = ja
+        rc = self._dll.uj_world_step_jammer(h, p_a, p["_jactions"], p["_obs"], p["_reward"], p["_term"], p["_trunc"],
+                                            p["_info"], p["_jobs"], p["_jreward"], p["_jterm"], p["_jtrunc"],
+                                            p["_jinfo"])
+        if rc < 0:
+            self._live[:] = False
+            raise WorldError(_last_error(self._dll))
+        self._live &= self._info["done"] == 0
+        return (self._obs, self._reward, self._term.view(np.bool_), self._trunc.view(np.bool_), self._info,
+                self._jobs, self._jreward, self._jterm.view(np.bool_), self._jtrunc.view(np.bool_), self._jinfo)
 
     # -- helpers for baselines and plots
     def pilot_actions(self) -> I32:
