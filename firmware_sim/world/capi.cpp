@@ -9,11 +9,15 @@
 
 #include "oracle.hpp"
 #include "registry.h"
+#include "uavjam/blob.h"
 #include "world.hpp"
 
 struct uj_world {
   std::unique_ptr<uj::World> w;
   std::unique_ptr<uj::Oracle> oracle;  // made on the first uj_world_oracle_actions
+  // The jammer policy loaded from a blob: the bytes (8-byte aligned) and the model that points into them.
+  std::vector<uint64_t> jblob;
+  std::unique_ptr<uavjam_model_t> jblob_model;
 };
 
 namespace {
@@ -185,7 +189,7 @@ uj_world_t* uj_world_create(const char* scenario_path, const uj_config_t* cfg, u
   guard([&] {
     if (!scenario_path || !cfg) throw std::invalid_argument("NULL argument");
     auto w = std::make_unique<uj::World>(uj::load_scenario(scenario_path), *cfg, n_envs);
-    out = new uj_world{std::move(w), nullptr};
+    out = new uj_world{std::move(w), nullptr, {}, nullptr};
   });
   return out;
 }
@@ -247,16 +251,24 @@ int uj_world_step_jammer(uj_world_t* w, const int32_t* actions, const int32_t* j
                          float* jammer_reward, uint8_t* jammer_terminated, uint8_t* jammer_truncated,
                          uj_jammer_info_t* jammer_info) {
   return guard([&] {
-    if (!w || !jammer_actions || !obs || !reward || !terminated || !truncated || !info || !jammer_obs ||
+    if (!w || !obs || !reward || !terminated || !truncated || !info || !jammer_obs ||
         !jammer_reward || !jammer_terminated || !jammer_truncated || !jammer_info) {
       throw std::invalid_argument("NULL argument");
     }
     uj::World& wd = *w->w;
     if (!wd.jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
     const uint32_t n = wd.n_envs(), d = wd.obs_size();
-    std::vector<int32_t> a(n);
+    std::vector<int32_t> a(n), ja(n);
     for (uint32_t i = 0; i < n; ++i) {  // all or nothing: check every slot before stepping any
       const uj::Slot& s = wd.slot(i);
+      if (jammer_actions) {
+        ja[i] = jammer_actions[i];
+      } else {
+        if (s.jonboard_action < 0) {
+          throw std::runtime_error("jammer_actions NULL needs a jammer policy (uj_world_set_jammer_policy, then reset)");
+        }
+        ja[i] = s.jonboard_action;
+      }
       if (!s.live) throw std::runtime_error("slot " + std::to_string(i) + ": episode ended, reset it first");
       if (actions) {
         a[i] = actions[i];
@@ -267,14 +279,83 @@ int uj_world_step_jammer(uj_world_t* w, const int32_t* actions, const int32_t* j
       if (a[i] < 0 || static_cast<uint32_t>(a[i]) >= wd.n_actions()) {
         throw std::out_of_range("slot " + std::to_string(i) + ": action " + std::to_string(a[i]) + " out of range");
       }
-      if (jammer_actions[i] < 0 || static_cast<uint32_t>(jammer_actions[i]) >= wd.jn_actions()) {
-        throw std::out_of_range("slot " + std::to_string(i) + ": jammer action " + std::to_string(jammer_actions[i]) +
+      if (ja[i] < 0 || static_cast<uint32_t>(ja[i]) >= wd.jn_actions()) {
+        throw std::out_of_range("slot " + std::to_string(i) + ": jammer action " + std::to_string(ja[i]) +
                                 " out of range");
       }
     }
     for (uint32_t i = 0; i < n; ++i) {
-      wd.step_jammer(i, a[i], jammer_actions[i], obs + static_cast<size_t>(i) * d, reward, terminated, truncated, info,
+      wd.step_jammer(i, a[i], ja[i], obs + static_cast<size_t>(i) * d, reward, terminated, truncated, info,
                      jammer_obs, jammer_reward, jammer_terminated, jammer_truncated, jammer_info);
+    }
+  });
+}
+
+namespace {
+void check_jammer_model(const uj::World& wd, const uavjam_model_t* m, const std::string& what) {
+  if (!wd.jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+  const int err = uavjam_model_check(m, uavjam_features_hash(UAVJAM_LAYOUT_JAMMER), UAVJAM_FEAT_N_JAMMER, wd.jn_actions());
+  if (err != UAVJAM_OK) {
+    throw std::invalid_argument(what + " does not fit this world's jammer (layout 'jammer', " +
+                                std::to_string(UAVJAM_FEAT_N_JAMMER) + " inputs, " + std::to_string(wd.jn_actions()) +
+                                " actions): " + uavjam_strerror(err));
+  }
+}
+}  // namespace
+
+int uj_world_set_jammer_policy(uj_world_t* w, const char* name) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    if (!name || !*name) {
+      w->w->set_jammer_model(nullptr);
+      return;
+    }
+    const uavjam_model_t* m = uavjam_policy_find(name);
+    if (!m) throw std::invalid_argument(std::string("no policy named '") + name + "' in the registry");
+    check_jammer_model(*w->w, m, std::string("policy '") + name + "'");
+    w->w->set_jammer_model(m);
+  });
+}
+
+int uj_world_set_jammer_policy_blob(uj_world_t* w, const void* blob, uint64_t len_bytes) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    if (!blob || len_bytes == 0) {
+      w->w->set_jammer_model(nullptr);
+      return;
+    }
+    if (len_bytes > (uint64_t{1} << 31)) throw std::invalid_argument("policy blob larger than 2 GiB");
+    std::vector<uint64_t> buf((static_cast<size_t>(len_bytes) + 7) / 8);
+    std::memcpy(buf.data(), blob, static_cast<size_t>(len_bytes));
+    auto m = std::make_unique<uavjam_model_t>();
+    const int err = uavjam_blob_load(m.get(), buf.data(), static_cast<size_t>(len_bytes));
+    if (err != UAVJAM_OK) throw std::invalid_argument(std::string("policy blob refused: ") + uavjam_strerror(err));
+    check_jammer_model(*w->w, m.get(), "the policy blob");
+    w->w->set_jammer_model(m.get());  // the old blob (if any) is released only after the switch
+    w->jblob.swap(buf);
+    w->jblob_model.swap(m);
+  });
+}
+
+int uj_world_jammer_onboard_actions(const uj_world_t* w, int32_t* actions) {
+  return guard([&] {
+    if (!w || !actions) throw std::invalid_argument("NULL argument");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      const uj::Slot& s = w->w->slot(i);
+      if (s.jonboard_action < 0) throw std::runtime_error("no jammer onboard decision: set a jammer policy, then reset");
+      actions[i] = s.jonboard_action;
+    }
+  });
+}
+
+int uj_world_jammer_onboard_q(const uj_world_t* w, float* q, float* value) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      const uj::Slot& s = w->w->slot(i);
+      if (s.jonboard_action < 0) throw std::runtime_error("no jammer onboard decision: set a jammer policy, then reset");
+      if (q) q[i] = s.jonboard_q;
+      if (value) value[i] = s.jonboard_value;
     }
   });
 }

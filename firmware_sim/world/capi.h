@@ -244,10 +244,31 @@ int uj_world_jammer_obs(const uj_world_t *w, float *jammer_obs);
  * step that would leave it stops at the border and is penalised like a no-fly-zone entry).
  * All or nothing like uj_world_step (slots live, both actions in range).
  */
+/* jammer_actions NULL: the jammer flies its onboard policy (uj_world_set_jammer_policy(_blob)). */
 int uj_world_step_jammer(uj_world_t *w, const int32_t *actions, const int32_t *jammer_actions, float *obs,
                          float *reward, uint8_t *terminated, uint8_t *truncated, uj_info_t *info,
                          float *jammer_obs, float *jammer_reward, uint8_t *jammer_terminated,
                          uint8_t *jammer_truncated, uj_jammer_info_t *jammer_info);
+
+/**
+ * The jammer agent's own policy (a second model slot, beside uj_world_set_policy's): from the next
+ * reset on, every jammer observation runs through libuavjam's forward pass (uavjam_policy_forward,
+ * fixed point or float as the model says) and a NULL jammer_actions in uj_world_step_jammer flies
+ * its decisions. uj_world_set_jammer_policy takes a committed header by name (the registry);
+ * uj_world_set_jammer_policy_blob a policy blob (blob.h, e.g. a .ujpb file's bytes), which the world
+ * copies and validates (uavjam_blob_load). Either fails, changing nothing, for an unknown name, a
+ * malformed blob, or a model whose layout is not UAVJAM_LAYOUT_JAMMER or whose sizes do not match
+ * the world (uavjam_model_check); NULL or "" (blob: NULL or len 0) goes back to outside decisions.
+ */
+int uj_world_set_jammer_policy(uj_world_t *w, const char *name);
+int uj_world_set_jammer_policy_blob(uj_world_t *w, const void *blob, uint64_t len_bytes);
+
+/** The jammer's onboard decision per slot from its last observation (hover after landing); fails
+ *  without a jammer policy or before the reset that follows setting it. */
+int uj_world_jammer_onboard_actions(const uj_world_t *w, int32_t *actions);
+
+/** Q (of the chosen action) and V of the jammer's onboard decision per slot; either may be NULL. */
+int uj_world_jammer_onboard_q(const uj_world_t *w, float *q, float *value);
 
 /** The scripted pilot's action per slot (nearest active node, collect, then the goal). */
 int uj_world_pilot_actions(uj_world_t *w, int32_t *actions);

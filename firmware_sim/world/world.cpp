@@ -50,6 +50,9 @@ World::World(const Scenario& s, const uj_config_t& cfg, uint32_t n_envs)
     throw std::runtime_error("config: sinr_threshold and deadline_s must be > 0");
   }
   if (uavjam_features_size(cfg.layout) == 0) throw std::runtime_error("config: unknown feature layout");
+  if (cfg.layout == UAVJAM_LAYOUT_JAMMER) {
+    throw std::runtime_error("config: layout 'jammer' is the jammer agent's observation, not the typical UAV's");
+  }
   uavjam_mission_default(&mission_template_);
   mission_template_.arrival_radius_m = s.arrival_radius_m;
   mission_template_.deadline_s = cfg.deadline_s;
@@ -351,6 +354,17 @@ void World::jammer_observe(Slot& s) const {
   if (n != static_cast<int>(UAVJAM_FEAT_N_JAMMER)) {
     throw std::runtime_error(std::string("uavjam_jammer_features_build refused the world's state: ") +
                              uavjam_strerror(n));
+  }
+  s.jonboard_action = -1;
+  if (jmodel_ && !s.jlanded) {  // the jammer's own policy, through libuavjam's forward pass
+    uavjam_policy_out_t out;
+    const int err = uavjam_policy_forward(jmodel_, s.jobs.data(), &jscratch_, &out, nullptr);
+    if (err != UAVJAM_OK) throw std::runtime_error(std::string("uavjam_policy_forward (jammer): ") + uavjam_strerror(err));
+    s.jonboard_action = static_cast<int32_t>(out.action);
+    s.jonboard_q = out.q;
+    s.jonboard_value = out.value;
+  } else if (jmodel_) {
+    s.jonboard_action = static_cast<int32_t>(UAVJAM_ACTION_HOVER);  // landed: its action is ignored
   }
 }
 

@@ -64,6 +64,10 @@ struct Slot {
   std::array<Vec2, UAVJAM_TAU> uhist_pos, uhist_vel;
   std::array<float, UAVJAM_FEAT_N_JAMMER> jobs{};
   uj_jammer_info_t jinfo;
+  // With a jammer model (World::set_jammer_model): its decision for jobs, by libuavjam's forward
+  // pass; -1 otherwise (or after landing).
+  int32_t jonboard_action = -1;
+  float jonboard_q = 0.0f, jonboard_value = 0.0f;
 };
 
 // The jammer agent's reward terms of one step (paper Section IV-C), for World::jammer_reward.
@@ -107,6 +111,11 @@ class World {
   JammerReward jammer_reward(const JammerStep& js) const;
   // Whether UAVs at the typical UAV's altitude are at the jammer's height (discs that can touch).
   bool jammer_same_height() const;
+  // The jammer agent's own policy (a second model slot): from the next reset on, every jammer
+  // observation runs through uavjam_policy_forward with this model (checked by the caller against
+  // the jammer layout, see uj_world_set_jammer_policy); nullptr: decisions come from outside.
+  void set_jammer_model(const uavjam_model_t* model) { jmodel_ = model; }
+  const uavjam_model_t* jammer_model() const { return jmodel_; }
   // For tests: the slot, writable (to build a situation by hand).
   Slot& slot_for_test(uint32_t i) { return slots_[i]; }
   // Decisions onboard: from the next reset on, each slot's context runs uavjam_step with this
@@ -155,6 +164,8 @@ class World {
   const uavjam_model_t* model_ = nullptr;
   uavjam_actions_t jset_{};   // the jammer agent's velocity set
   uint32_t jn_actions_ = 0;
+  const uavjam_model_t* jmodel_ = nullptr;
+  mutable uavjam_policy_scratch_t jscratch_;  // forward-pass working memory (one world steps one slot at a time)
 };
 
 }  // namespace uj

@@ -21,13 +21,11 @@ from typing import Any
 
 import numpy as np
 
-from uavjam_rl.world import REPO_ROOT, Layout, load_library
+from uavjam_rl.world import _LAYOUT_CODE, REPO_ROOT, Layout, load_library  # _LAYOUT_CODE: UAVJAM_LAYOUT_*, one table
 
 TRAIN_SEED_BASE = 1_000_000
 VALID_SEED_BASE = 2_000_000
 EVAL_SEED_DEFAULT = 1000
-
-_LAYOUT_CODE = {Layout.BASE: 0, Layout.IJDEF: 1}
 
 
 def sha256_file(path: str | Path) -> str:

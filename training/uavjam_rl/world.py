@@ -61,10 +61,11 @@ class Layout(str, enum.Enum):
 
     BASE = "base"
     IJDEF = "ijdef"
+    JAMMER = "jammer"  # the UAV jammer agent's own layout (never the typical UAV's: the world refuses it)
 
 
 _JAMMER_CODE = {JammerKind.NONE: 0, JammerKind.CONTINUOUS: 1, JammerKind.PERIODIC: 2, JammerKind.UAV: 3}
-_LAYOUT_CODE = {Layout.BASE: 0, Layout.IJDEF: 1}
+_LAYOUT_CODE = {Layout.BASE: 0, Layout.IJDEF: 1, Layout.JAMMER: 2}
 
 
 class UjConfig(ctypes.Structure):
@@ -302,6 +303,10 @@ def _bind_jammer(dll: ctypes.CDLL) -> None:
         _prototype(dll, name, ctypes.c_uint32, _VP)
     _prototype(dll, "uj_world_jammer_obs", ctypes.c_int, _VP, _VP)
     _prototype(dll, "uj_world_step_jammer", ctypes.c_int, *([_VP] * 13))
+    _prototype(dll, "uj_world_set_jammer_policy", ctypes.c_int, _VP, ctypes.c_char_p)
+    _prototype(dll, "uj_world_set_jammer_policy_blob", ctypes.c_int, _VP, ctypes.c_char_p, ctypes.c_uint64)
+    _prototype(dll, "uj_world_jammer_onboard_actions", ctypes.c_int, _VP, _VP)
+    _prototype(dll, "uj_world_jammer_onboard_q", ctypes.c_int, _VP, _VP, _VP)
     dll._uj_jammer_bound = True  # type: ignore[attr-defined]
 
 
@@ -471,6 +476,9 @@ class World:
         self._jterm = np.zeros(n, np.uint8)
         self._jtrunc = np.zeros(n, np.uint8)
         self._jinfo = np.zeros(n, JAMMER_INFO_DTYPE)
+        self._jonboard = np.zeros(n, np.int32)
+        self._jonboard_q = np.zeros(n, np.float32)
+        self._jonboard_v = np.zeros(n, np.float32)
         self._p = {k: v.ctypes.data for k, v in vars(self).items() if isinstance(v, np.ndarray)}
         if self.n_other == 0:  # a zero-size buffer may have a dangling address
             self._p["_other_xy"] = None
@@ -571,9 +579,31 @@ class World:
         _check(self._dll, self._dll.uj_world_jammer_obs(self._h(), self._p["_jobs"]))
         return self._jobs
 
-    def step_jammer(self, actions: npt.ArrayLike | None, jammer_actions: npt.ArrayLike
+    def set_jammer_policy(self, name: str | None) -> None:
+        """The jammer's own policy from the next reset on: a committed header by name (None: outside decisions)."""
+        self._need_jammer()
+        _check(self._dll, self._dll.uj_world_set_jammer_policy(self._h(), (name or "").encode()))
+
+    def set_jammer_policy_blob(self, blob: bytes | Path | None) -> None:
+        """The jammer's own policy from a policy blob (its bytes, or a .ujpb path; None: outside decisions)."""
+        self._need_jammer()
+        data = Path(blob).read_bytes() if isinstance(blob, (str, Path)) else (blob or b"")
+        _check(self._dll, self._dll.uj_world_set_jammer_policy_blob(self._h(), data or None, len(data)))
+
+    def jammer_onboard_actions(self) -> I32:
+        """The jammer's onboard decision per slot (libuavjam's forward pass on its observation). A view."""
+        _check(self._dll, self._dll.uj_world_jammer_onboard_actions(self._h(), self._p["_jonboard"]))
+        return self._jonboard
+
+    def jammer_onboard_q(self) -> tuple[F32, F32]:
+        """Q of the jammer's onboard action and V per slot (views)."""
+        _check(self._dll, self._dll.uj_world_jammer_onboard_q(self._h(), self._p["_jonboard_q"], self._p["_jonboard_v"]))
+        return self._jonboard_q, self._jonboard_v
+
+    def step_jammer(self, actions: npt.ArrayLike | None, jammer_actions: npt.ArrayLike | None
                     ) -> tuple[F32, F32, Bool, Bool, npt.NDArray[Any], F32, F32, Bool, Bool, npt.NDArray[Any]]:
-        """Step every slot with the typical UAV's actions (None: its onboard policy) and the jammer's.
+        """Step every slot with the typical UAV's actions (None: its onboard policy) and the jammer's
+        (None: the jammer's own policy, set_jammer_policy / set_jammer_policy_blob).
 
         Returns (obs, reward, terminated, truncated, info, jammer_obs, jammer_reward,
         jammer_terminated, jammer_truncated, jammer_info), views; jammer_info is a structured
@@ -594,11 +624,14 @@ class World:
             p_a = p["_actions"]
         elif self.onboard is None:
             raise WorldError("actions=None needs an onboard policy (World(onboard=name))")
-        ja = np.asarray(jammer_actions)
-        if ja.shape != (self.n_envs,) or (ja.size and (ja.min() < 0 or ja.max() >= self.jammer_n_actions)):
-            raise ValueError(f"jammer_actions must have shape ({self.n_envs},) and lie in [0, {self.jammer_n_actions})")
-        self._jactions[:] = ja
-        rc = self._dll.uj_world_step_jammer(h, p_a, p["_jactions"], p["_obs"], p["_reward"], p["_term"], p["_trunc"],
+        p_ja = None
+        if jammer_actions is not None:
+            ja = np.asarray(jammer_actions)
+            if ja.shape != (self.n_envs,) or (ja.size and (ja.min() < 0 or ja.max() >= self.jammer_n_actions)):
+                raise ValueError(f"jammer_actions must have shape ({self.n_envs},) and lie in [0, {self.jammer_n_actions})")
+            self._jactions[:] = ja
+            p_ja = p["_jactions"]
+        rc = self._dll.uj_world_step_jammer(h, p_a, p_ja, p["_obs"], p["_reward"], p["_term"], p["_trunc"],
                                             p["_info"], p["_jobs"], p["_jreward"], p["_jterm"], p["_jtrunc"],
                                             p["_jinfo"])
         if rc < 0:
