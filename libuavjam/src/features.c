@@ -411,9 +411,12 @@ static void build_jnodes(const uavjam_jfeat_in_t *in, const frame_t *fr, float *
 }
 
 int uavjam_jammer_features_build(const uavjam_jfeat_in_t *in, float *out, uint32_t n_out) {
-  uavjam_feat_in_t v; /* the jammer as the base blocks' own aircraft (own, no-fly zones, neighbours, time) */
+  /* The blocks the jammer shares with `base` (own, no-fly zones, neighbours, time) come from the base
+   * builder itself, with the jammer as its aircraft and no nodes: one copy of that code, and its
+   * helpers keep their single caller (inlined there: the stack of uavjam_step stays as it was). */
+  uavjam_feat_in_t v;
+  float base[UAVJAM_FEAT_N_BASE];
   frame_t fr;
-  float dg;
   int err;
 
   if (!in || !out) return UAVJAM_EINVAL;
@@ -433,13 +436,14 @@ int uavjam_jammer_features_build(const uavjam_jfeat_in_t *in, float *out, uint32
   v.nfz = in->nfz;
   v.n_neighbours = in->n_neighbours;
   v.neighbours = in->neighbours;
+  err = uavjam_features_build(&v, UAVJAM_LAYOUT_BASE, base, UAVJAM_FEAT_N_BASE);
+  if (err < 0) return err; /* not reached: check_jin accepted the input */
   memset(out, 0, sizeof(float) * UAVJAM_FEAT_N_JAMMER);
-  make_frame(&v, &fr, &dg);
-  build_own(&v, &fr, dg, out + UAVJAM_FEAT_OFF_OWN);
-  build_nfz(&v, &fr, out);
-  build_neighbours(&v, &fr, out);
+  memcpy(out, base, sizeof(float) * UAVJAM_FEAT_OFF_NODES); /* own, no-fly zones, neighbours */
+  memcpy(out + UAVJAM_FEAT_OFF_JTIME, base + UAVJAM_FEAT_OFF_TIME, sizeof(float) * UAVJAM_FEAT_TIME);
+  fr.ux = base[UAVJAM_FEAT_OFF_OWN + 5]; /* the frame axis, as the own block reports it */
+  fr.uy = base[UAVJAM_FEAT_OFF_OWN + 6];
   build_juav(in, &fr, out);
   build_jnodes(in, &fr, out);
-  build_time(&v, dg, out + UAVJAM_FEAT_OFF_JTIME);
   return (int)UAVJAM_FEAT_N_JAMMER;
 }
