@@ -360,6 +360,14 @@ int uj_world_jammer_onboard_q(const uj_world_t* w, float* q, float* value) {
   });
 }
 
+int uj_world_jammer_pursuer_actions(const uj_world_t* w, int32_t* actions) {
+  return guard([&] {
+    if (!w || !actions) throw std::invalid_argument("NULL argument");
+    if (!w->w->jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) actions[i] = w->w->jammer_pursuer_action(i);
+  });
+}
+
 int uj_world_pilot_actions(uj_world_t* w, int32_t* actions) {
   return guard([&] {
     if (!w || !actions) throw std::invalid_argument("NULL argument");

@@ -270,6 +270,11 @@ int uj_world_jammer_onboard_actions(const uj_world_t *w, int32_t *actions);
 /** Q (of the chosen action) and V of the jammer's onboard decision per slot; either may be NULL. */
 int uj_world_jammer_onboard_q(const uj_world_t *w, float *q, float *value);
 
+/** A scripted jammer per slot (a pursuer: the action ending nearest to where the typical UAV will be,
+ *  never across a no-fly zone; towards its destination once time runs short; hover after landing).
+ *  For baselines and the defences' tests against jammers they were not trained on. */
+int uj_world_jammer_pursuer_actions(const uj_world_t *w, int32_t *actions);
+
 /** The scripted pilot's action per slot (nearest active node, collect, then the goal). */
 int uj_world_pilot_actions(uj_world_t *w, int32_t *actions);
 

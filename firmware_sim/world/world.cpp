@@ -696,6 +696,30 @@ void World::step_impl(uint32_t i, int32_t action, const float* jammer_vel, int32
   if (s.info.done) s.live = false;
 }
 
+int32_t World::jammer_pursuer_action(uint32_t i) const {
+  const Slot& s = slots_[i];
+  if (!cfg_.jammer_agent || s.jlanded) return static_cast<int32_t>(UAVJAM_ACTION_HOVER);
+  const float dt = scn_.dt_s;
+  const float left_s = cfg_.jammer_deadline_s - s.t_s, need_s = (s.ep.jgoal - s.jpos).norm() / scn_.jam_uav_vmax_mps;
+  const Vec2 target = left_s <= need_s + 10.0f ? s.ep.jgoal : Vec2(s.pos + s.vel * dt);
+  int32_t best = static_cast<int32_t>(UAVJAM_ACTION_HOVER);
+  float bd = INFINITY;
+  const float hu[2] = {s.jheading.x(), s.jheading.y()};
+  for (uint32_t a = 0; a < jn_actions_; ++a) {
+    float vel[2], nh[2];
+    (void)uavjam_actions_decode(&jset_, a, hu, vel, nh);
+    const Vec2 p1 = s.jpos + Vec2(vel[0], vel[1]) * dt;
+    bool hits = !inside(scn_.area, p1);
+    for (const Rect& r : scn_.nfz) hits = hits || segment_hits(r, s.jpos, p1);
+    const float d = (p1 - target).norm() + (hits ? 1e3f : 0.0f);
+    if (d < bd) {
+      bd = d;
+      best = static_cast<int32_t>(a);
+    }
+  }
+  return best;
+}
+
 int32_t World::pilot_action(uint32_t i) const {
   const Slot& s = slots_[i];
   // target: the nearest node with data left (the onboard ledger), else the goal

@@ -103,6 +103,10 @@ class World {
   void step_jammer(uint32_t i, int32_t action, int32_t jaction, float* obs, float* reward, uint8_t* terminated,
                    uint8_t* truncated, uj_info_t* info, float* jobs, float* jreward, uint8_t* jterminated,
                    uint8_t* jtruncated, uj_jammer_info_t* jinfo);
+  // A scripted jammer for baselines and tests: the action that ends the step nearest to where the
+  // typical UAV will be at its current velocity (no no-fly-zone crossing), or, once the time left is
+  // within 10 s of what its destination needs, the one nearest to its destination.
+  int32_t jammer_pursuer_action(uint32_t i) const;
   bool jammer_agent() const { return cfg_.jammer_agent != 0; }
   uint32_t jobs_size() const { return jammer_agent() ? static_cast<uint32_t>(UAVJAM_FEAT_N_JAMMER) : 0u; }
   uint32_t jn_actions() const { return jammer_agent() ? jn_actions_ : 0u; }

@@ -151,3 +151,28 @@ def test_config_checks_and_powers() -> None:
         plain.jammer_obs()
     w.close()
     plain.close()
+
+
+def test_pursuer_baseline_hurts_the_undefended_policy() -> None:
+    """The scripted pursuer (World.jammer_pursuer_actions) against the committed no-defence policy flown in C:
+    a sanity check of the jammer's world and reward, 16 episodes of seed 1000."""
+    n = 16
+    w = World(n, jammer_config(), onboard="none_d100")
+    w.reset(1000, np.arange(n))
+    ret = np.zeros(n, np.float32)
+    done_once = np.zeros(n, bool)
+    success = np.zeros(n, bool)
+    while not done_once.all():
+        ja = w.jammer_pursuer_actions()
+        assert ja.shape == (n,) and ja.min() >= 0 and ja.max() < w.jammer_n_actions
+        *_, info, _, _, _, _, jinfo = w.step_jammer(None, ja)
+        done = info["done"] != 0
+        new = done & ~done_once
+        ret[new] = jinfo["ret"][new]
+        success[new] = (info["on_time"][new] != 0) & (info["n_collisions"][new] == 0)
+        done_once |= done
+        if done.any():
+            w.reset(1000, np.arange(n) + 1000, mask=done)
+    w.close()
+    assert ret.mean() > 100.0          # following the UAV pays (a hovering jammer earns about 130 less)
+    assert success.mean() < 0.6        # and it hurts (about 17% SR over 200 episodes; 97.5% with the jammer hovering far away)

@@ -359,6 +359,30 @@ static void test_onboard_policy() {
   uj_world_destroy(w);
 }
 
+// ------------------------------------------------------------ the scripted pursuer
+static void test_pursuer() {
+  const uj::Scenario scn = uj::load_scenario(kScenario);
+  uj::World w(scn, agent_config(), 1);
+  Out o(w);
+  double pursuer = 0.0, hover = 0.0, min_d = 1e9;
+  for (uint64_t e = 0; e < 6; ++e) {
+    for (int mode = 0; mode < 2; ++mode) {
+      reset(w, 0, 77, e);
+      while (w.slot(0).live) {
+        const int32_t ja = mode == 0 ? w.jammer_pursuer_action(0) : 0;
+        step(w, 0, w.pilot_action(0), ja, o);
+      }
+      (mode == 0 ? pursuer : hover) += o.jinfo[0].ret;
+      if (mode == 0) min_d = std::min(min_d, static_cast<double>(o.jinfo[0].min_dist_m));
+      if (mode == 0) CHECK(o.jinfo[0].n_nfz == 0, "episode %d: the pursuer never crosses a no-fly zone or the wall", (int)e);
+    }
+  }
+  std::printf("# jammer return over 6 episodes against the scripted pilot: pursuer %.1f, hovering %.1f; closest %.2f m\n",
+              pursuer / 6, hover / 6, min_d);
+  CHECK(pursuer > hover, "the pursuer earns more than a hovering jammer (%g vs %g)", pursuer, hover);
+  CHECK(min_d < 3.0, "it reaches the typical UAV (closest %g m)", min_d);
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       WT_TEST("C ABI: sizes, refusals, all or nothing", test_abi),
@@ -369,6 +393,7 @@ int main() {
       WT_TEST("random actions: the jammer stays in the area, observations in range", test_random_actions_stay_in_the_area),
       WT_TEST("bit-identical for a seed, whatever the batch", test_determinism),
       WT_TEST("the typical UAV on its onboard policy (actions NULL)", test_onboard_policy),
+      WT_TEST("the scripted pursuer closes in and out-earns a hovering jammer", test_pursuer),
   };
   return cmocka_run_group_tests_name("world: UAV jammer agent", tests, nullptr, nullptr);
 }

@@ -307,6 +307,7 @@ def _bind_jammer(dll: ctypes.CDLL) -> None:
     _prototype(dll, "uj_world_set_jammer_policy_blob", ctypes.c_int, _VP, ctypes.c_char_p, ctypes.c_uint64)
     _prototype(dll, "uj_world_jammer_onboard_actions", ctypes.c_int, _VP, _VP)
     _prototype(dll, "uj_world_jammer_onboard_q", ctypes.c_int, _VP, _VP, _VP)
+    _prototype(dll, "uj_world_jammer_pursuer_actions", ctypes.c_int, _VP, _VP)
     dll._uj_jammer_bound = True  # type: ignore[attr-defined]
 
 
@@ -594,6 +595,13 @@ class World:
         """The jammer's onboard decision per slot (libuavjam's forward pass on its observation). A view."""
         _check(self._dll, self._dll.uj_world_jammer_onboard_actions(self._h(), self._p["_jonboard"]))
         return self._jonboard
+
+    def jammer_pursuer_actions(self) -> I32:
+        """The scripted pursuer's jammer action per slot (a baseline jammer; fresh array)."""
+        self._need_jammer()
+        out = np.zeros(self.n_envs, np.int32)
+        _check(self._dll, self._dll.uj_world_jammer_pursuer_actions(self._h(), out.ctypes.data))
+        return out
 
     def jammer_onboard_q(self) -> tuple[F32, F32]:
         """Q of the jammer's onboard action and V per slot (views)."""
