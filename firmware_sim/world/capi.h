@@ -44,6 +44,10 @@ typedef struct {
    *  (paper Section IV-C). uj_world_step is refused while it is on. */
   int32_t jammer_agent;
   float jammer_deadline_s;    /**< the jammer agent's deadline (uj_config_default: uav_jammer.deadline_s) */
+  /** 1: the typical UAV senses a UAV jammer wherever it is (the paper's assumption-1, Section V-A);
+   *  0 (default): only inside its sensing radius, libuavjam's velocity filter estimates it outside
+   *  (assumption-2, Section VI-C-3). */
+  int32_t jammer_always_sensed;
 } uj_config_t;
 
 /** Per-episode outcome, valid in the step where the episode ends (and kept until reset). */

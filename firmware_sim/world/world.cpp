@@ -202,7 +202,7 @@ void World::sense(Slot& s, uavjam_sensor_t& sensor, uavjam_radio_t& radio) const
     nb.vel_mps[1] = s.ovel[k].y();
     nb.radius_m = scn_.other_radius_m;
   }
-  if (cfg_.jammer_kind == UJ_JAMMER_UAV && (s.jpos - s.pos).squaredNorm() <= rs2) {
+  if (cfg_.jammer_kind == UJ_JAMMER_UAV && (cfg_.jammer_always_sensed || (s.jpos - s.pos).squaredNorm() <= rs2)) {
     sensor.jammer_seen = 1;
     sensor.jammer_pos_m[0] = s.jpos.x();
     sensor.jammer_pos_m[1] = s.jpos.y();

@@ -176,3 +176,12 @@ def test_pursuer_baseline_hurts_the_undefended_policy() -> None:
     w.close()
     assert ret.mean() > 100.0          # following the UAV pays (a hovering jammer earns about 130 less)
     assert success.mean() < 0.6        # and it hurts (about 17% SR over 200 episodes; 97.5% with the jammer hovering far away)
+
+
+def test_parallel_env_with_the_ijdef_defence_layout() -> None:
+    """The defence's world: the typical UAV sees the jammer block (ijdef, 174) and pays the jammer-distance term."""
+    for always in (False, True):
+        env = UavJamParallelEnv(config=jammer_config(layout="ijdef", jammer_reward=True, jammer_always_sensed=always))
+        assert env.observation_space(UAV).shape == (174,)
+        parallel_api_test(env, num_cycles=100)
+        env.close()

@@ -383,6 +383,29 @@ static void test_pursuer() {
   CHECK(min_d < 3.0, "it reaches the typical UAV (closest %g m)", min_d);
 }
 
+// ------------------------------------------------------------ assumption-1 / assumption-2
+static void test_sensing_assumptions() {
+  const uj::Scenario scn = uj::load_scenario(kScenario);
+  for (int always = 0; always < 2; ++always) {
+    uj_config_t cfg = agent_config();
+    cfg.layout = UAVJAM_LAYOUT_IJDEF;
+    cfg.jammer_always_sensed = always;
+    uj::World w(scn, cfg, 1);
+    Out o(w);
+    reset(w, 0, 3, 0);
+    uj::Slot& s = w.slot_for_test(0);
+    s.jpos = s.pos + Vec2(40.0f, 0.0f);  // outside the 25 m sensing radius
+    step(w, 0, 0, 0, o);
+    CHECK(s.sensor.jammer_seen == always, "always_sensed %d: jammer_seen %d at 40 m", always, s.sensor.jammer_seen);
+    s.jpos = s.pos + Vec2(10.0f, 0.0f);
+    step(w, 0, 0, 0, o);
+    CHECK(s.sensor.jammer_seen == 1, "always_sensed %d: seen at 10 m", always);
+    // the ijdef jammer block: newest row present and observed
+    const float* x = o.obs.data();
+    CHECK(x[UAVJAM_FEAT_OFF_JAM] == 1.0f && x[UAVJAM_FEAT_OFF_JAM + 4] == 1.0f, "ijdef row 0 observed");
+  }
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       WT_TEST("C ABI: sizes, refusals, all or nothing", test_abi),
@@ -394,6 +417,7 @@ int main() {
       WT_TEST("bit-identical for a seed, whatever the batch", test_determinism),
       WT_TEST("the typical UAV on its onboard policy (actions NULL)", test_onboard_policy),
       WT_TEST("the scripted pursuer closes in and out-earns a hovering jammer", test_pursuer),
+      WT_TEST("assumption-1 (always sensed) and -2 (sensing radius) for the ijdef defence", test_sensing_assumptions),
   };
   return cmocka_run_group_tests_name("world: UAV jammer agent", tests, nullptr, nullptr);
 }

@@ -87,6 +87,7 @@ class UjConfig(ctypes.Structure):
         ("jammer_reward", ctypes.c_int32),
         ("jammer_agent", ctypes.c_int32),
         ("jammer_deadline_s", ctypes.c_float),
+        ("jammer_always_sensed", ctypes.c_int32),
     ]
 
 
@@ -212,6 +213,7 @@ class WorldConfig:
     jammer_reward: bool
     jammer_agent: bool = False         # the UAV jammer is an agent (uavjam_rl.jammer_env; needs jammer="uav")
     jammer_deadline_s: float = 0.0     # its deadline (from_scenario: uav_jammer.deadline_s)
+    jammer_always_sensed: bool = False  # the typical UAV senses the UAV jammer everywhere (assumption-1)
 
     def __post_init__(self) -> None:
         # Accept plain strings and sequences; store the canonical types.
@@ -246,6 +248,7 @@ class WorldConfig:
             vj_pos=(c.vj_pos_m[0], c.vj_pos_m[1]), vj_power_w=c.vj_power_w,
             deadline_s=c.deadline_s, layout=layout, jammer_reward=bool(c.jammer_reward),
             jammer_agent=bool(c.jammer_agent), jammer_deadline_s=c.jammer_deadline_s,
+            jammer_always_sensed=bool(c.jammer_always_sensed),
         )
 
     def to_c(self) -> UjConfig:
@@ -265,6 +268,7 @@ class WorldConfig:
         c.jammer_reward = int(self.jammer_reward)
         c.jammer_agent = int(self.jammer_agent)
         c.jammer_deadline_s = self.jammer_deadline_s
+        c.jammer_always_sensed = int(self.jammer_always_sensed)
         return c
 
 
