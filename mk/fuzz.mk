@@ -1,5 +1,6 @@
 # Fuzzing with clang's libFuzzer under ASan + UBSan (tests/fuzz/): the onboard API (fuzz_api),
-# the node's wire checks and session logic (fuzz_node), the policy blob loader (fuzz_blob).
+# the node's wire checks and session logic (fuzz_node), the policy blob loader (fuzz_blob), the jammer
+# feature builder (fuzz_jfeat).
 #   make fuzz              each harness for FUZZ_SECONDS (default 600 s), then its figures
 #   make fuzz FUZZ_SECONDS=3600   longer
 #   make fuzz-seeds        regenerate the committed seed corpora (tests/fuzz/corpus/)
@@ -9,7 +10,7 @@ FUZZ_SMOKE_SECONDS ?= 30
 FUZZ_DIR := $(BUILD)/fuzz
 FUZZ_SAN := -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero -fno-sanitize-recover=all
 FUZZ_CFLAGS := -std=c99 -g -O1 $(FUZZ_SAN) $(DETERMINISM) -Wall -Wextra -Werror
-FUZZ_NAMES := api node blob
+FUZZ_NAMES := api node blob jfeat
 FUZZ_BINS := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
 
 $(FUZZ_DIR)/obj/%.o: libuavjam/src/%.c $(LIB_HDRS) | $(FUZZ_DIR)/obj
@@ -19,6 +20,9 @@ $(FUZZ_DIR)/libuavjam.a: $(patsubst libuavjam/src/%.c,$(FUZZ_DIR)/obj/%.o,$(LIB_
 	rm -f $@ && $(AR) rcs $@ $^
 
 $(FUZZ_DIR)/fuzz_api: tests/fuzz/fuzz_api.c tests/fuzz/fuzz_input.h tests/fuzz/test_model.h $(FUZZ_DIR)/libuavjam.a
+	$(or $(CLANG),clang) $(FUZZ_CFLAGS) -fsanitize=fuzzer $(INC) $< $(FUZZ_DIR)/libuavjam.a -lm -o $@
+
+$(FUZZ_DIR)/fuzz_jfeat: tests/fuzz/fuzz_jfeat.c tests/fuzz/fuzz_input.h $(FUZZ_DIR)/libuavjam.a
 	$(or $(CLANG),clang) $(FUZZ_CFLAGS) -fsanitize=fuzzer $(INC) $< $(FUZZ_DIR)/libuavjam.a -lm -o $@
 
 $(FUZZ_DIR)/fuzz_blob: tests/fuzz/fuzz_blob.c tests/fuzz/test_model.h $(FUZZ_DIR)/libuavjam.a
@@ -41,7 +45,8 @@ fuzz-build: $(FUZZ_BINS)
 fuzz: deps fuzz-build ## Fuzz each harness (API, node wire/session, blob loader) for FUZZ_SECONDS (600) under ASan + UBSan
 	bash tests/fuzz/run.sh $(FUZZ_SECONDS) $(FUZZ_DIR) $(FUZZ_BINS)
 
-# The seed corpora: api and node from tests/fuzz/make_seeds.py, blob from fuzz_blob.c itself.
+# The seed corpora: api and node from tests/fuzz/make_seeds.py, blob from fuzz_blob.c itself; jfeat has two
+# committed seeds (an empty input and one plausible scene of in-range counts and values).
 $(FUZZ_DIR)/write_seed_blob: tests/fuzz/fuzz_blob.c tests/fuzz/test_model.h $(BUILD)/release/libuavjam.a
 	$(CC) -std=c99 -O1 -DUJ_FUZZ_WRITE_SEED $(INC) $< $(BUILD)/release/libuavjam.a -lm -o $@
 fuzz-seeds: deps $(FUZZ_DIR)/write_seed_blob ## Regenerate the committed seed corpora tests/fuzz/corpus/
