@@ -5,14 +5,19 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "oracle.hpp"
 #include "registry.h"
+#include "uavjam/blob.h"
 #include "world.hpp"
 
 struct uj_world {
   std::unique_ptr<uj::World> w;
   std::unique_ptr<uj::Oracle> oracle;  // made on the first uj_world_oracle_actions
+  // The jammer policy loaded from a blob: the bytes (8-byte aligned) and the model that points into them.
+  std::vector<uint64_t> jblob;
+  std::unique_ptr<uavjam_model_t> jblob_model;
 };
 
 namespace {
@@ -124,6 +129,24 @@ uj_scenario_t flatten(const uj::Scenario& s) {
   o.alpha7_jammer = f.num("reward.alpha7_jammer");
   o.jammer_buffer_m = f.num("reward.jammer_buffer_m");
   o.goal_on_time_only = s.goal_reward_on_time_only ? 1 : 0;
+  o.uj_radius_m = f.num("uav_jammer.radius_m");
+  o.uj_sensing_radius_m = f.num("uav_jammer.sensing_radius_m");
+  o.uj_max_turn_deg = f.num("uav_jammer.max_turn_deg");
+  o.uj_n_speeds = s.uj.n_speeds;
+  o.uj_n_headings = s.uj.n_headings;
+  f.rect("uav_jammer.start_area_m", &o.uj_start_area_m);
+  f.rect("uav_jammer.goal_area_m", &o.uj_goal_area_m);
+  o.uj_arrival_radius_m = f.num("uav_jammer.arrival_radius_m");
+  o.uj_deadline_s = f.num("uav_jammer.deadline_s");
+  o.uj_tau = s.uj.tau;
+  o.uj_sinr_floor = f.num("uav_jammer.sinr_floor");
+  o.uj_alpha1_sinr = f.num("uav_jammer.reward.alpha1_sinr");
+  o.uj_alpha_closing_per_m = f.num("uav_jammer.reward.alpha_closing_per_m");
+  o.uj_alpha2_collision = f.num("uav_jammer.reward.alpha2_collision");
+  o.uj_collision_buffer_m = f.num("uav_jammer.reward.collision_buffer_m");
+  o.uj_alpha3_nfz = f.num("uav_jammer.reward.alpha3_nfz");
+  o.uj_alpha4_time = f.num("uav_jammer.reward.alpha4_time");
+  o.uj_alpha5_goal = f.num("uav_jammer.reward.alpha5_goal");
   return o;
 }
 }  // namespace
@@ -156,6 +179,8 @@ int uj_config_default(const char* scenario_path, uj_config_t* cfg) {
     cfg->vj_power_w = s.vj_power_w;
     cfg->deadline_s = s.deadline_s;
     cfg->layout = UAVJAM_LAYOUT_BASE;
+    cfg->jammer_agent = 0;
+    cfg->jammer_deadline_s = s.uj.deadline_s;
   });
 }
 
@@ -164,7 +189,7 @@ uj_world_t* uj_world_create(const char* scenario_path, const uj_config_t* cfg, u
   guard([&] {
     if (!scenario_path || !cfg) throw std::invalid_argument("NULL argument");
     auto w = std::make_unique<uj::World>(uj::load_scenario(scenario_path), *cfg, n_envs);
-    out = new uj_world{std::move(w), nullptr};
+    out = new uj_world{std::move(w), nullptr, {}, nullptr};
   });
   return out;
 }
@@ -204,6 +229,142 @@ int uj_world_step(uj_world_t* w, const int32_t* actions, const float* jammer_vel
     for (uint32_t i = 0; i < n; ++i) {
       w->w->step(i, actions[i], jammer_vel, obs + static_cast<size_t>(i) * d, reward, terminated, truncated, info);
     }
+  });
+}
+
+uint32_t uj_world_jammer_obs_size(const uj_world_t* w) { return w ? w->w->jobs_size() : 0u; }
+uint32_t uj_world_jammer_n_actions(const uj_world_t* w) { return w ? w->w->jn_actions() : 0u; }
+
+int uj_world_jammer_obs(const uj_world_t* w, float* jammer_obs) {
+  return guard([&] {
+    if (!w || !jammer_obs) throw std::invalid_argument("NULL argument");
+    if (!w->w->jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+    const uint32_t d = w->w->jobs_size();
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      std::memcpy(jammer_obs + static_cast<size_t>(i) * d, w->w->slot(i).jobs.data(), sizeof(float) * d);
+    }
+  });
+}
+
+int uj_world_step_jammer(uj_world_t* w, const int32_t* actions, const int32_t* jammer_actions, float* obs,
+                         float* reward, uint8_t* terminated, uint8_t* truncated, uj_info_t* info, float* jammer_obs,
+                         float* jammer_reward, uint8_t* jammer_terminated, uint8_t* jammer_truncated,
+                         uj_jammer_info_t* jammer_info) {
+  return guard([&] {
+    if (!w || !obs || !reward || !terminated || !truncated || !info || !jammer_obs ||
+        !jammer_reward || !jammer_terminated || !jammer_truncated || !jammer_info) {
+      throw std::invalid_argument("NULL argument");
+    }
+    uj::World& wd = *w->w;
+    if (!wd.jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+    const uint32_t n = wd.n_envs(), d = wd.obs_size();
+    std::vector<int32_t> a(n), ja(n);
+    for (uint32_t i = 0; i < n; ++i) {  // all or nothing: check every slot before stepping any
+      const uj::Slot& s = wd.slot(i);
+      if (jammer_actions) {
+        ja[i] = jammer_actions[i];
+      } else {
+        if (s.jonboard_action < 0) {
+          throw std::runtime_error("jammer_actions NULL needs a jammer policy (uj_world_set_jammer_policy, then reset)");
+        }
+        ja[i] = s.jonboard_action;
+      }
+      if (!s.live) throw std::runtime_error("slot " + std::to_string(i) + ": episode ended, reset it first");
+      if (actions) {
+        a[i] = actions[i];
+      } else {
+        if (s.onboard_action < 0) throw std::runtime_error("actions NULL needs an onboard policy (uj_world_set_policy, then reset)");
+        a[i] = s.onboard_action;
+      }
+      if (a[i] < 0 || static_cast<uint32_t>(a[i]) >= wd.n_actions()) {
+        throw std::out_of_range("slot " + std::to_string(i) + ": action " + std::to_string(a[i]) + " out of range");
+      }
+      if (ja[i] < 0 || static_cast<uint32_t>(ja[i]) >= wd.jn_actions()) {
+        throw std::out_of_range("slot " + std::to_string(i) + ": jammer action " + std::to_string(ja[i]) +
+                                " out of range");
+      }
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+      wd.step_jammer(i, a[i], ja[i], obs + static_cast<size_t>(i) * d, reward, terminated, truncated, info,
+                     jammer_obs, jammer_reward, jammer_terminated, jammer_truncated, jammer_info);
+    }
+  });
+}
+
+namespace {
+void check_jammer_model(const uj::World& wd, const uavjam_model_t* m, const std::string& what) {
+  if (!wd.jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+  const int err = uavjam_model_check(m, uavjam_features_hash(UAVJAM_LAYOUT_JAMMER), UAVJAM_FEAT_N_JAMMER, wd.jn_actions());
+  if (err != UAVJAM_OK) {
+    throw std::invalid_argument(what + " does not fit this world's jammer (layout 'jammer', " +
+                                std::to_string(UAVJAM_FEAT_N_JAMMER) + " inputs, " + std::to_string(wd.jn_actions()) +
+                                " actions): " + uavjam_strerror(err));
+  }
+}
+}  // namespace
+
+int uj_world_set_jammer_policy(uj_world_t* w, const char* name) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    if (!name || !*name) {
+      w->w->set_jammer_model(nullptr);
+      return;
+    }
+    const uavjam_model_t* m = uavjam_policy_find(name);
+    if (!m) throw std::invalid_argument(std::string("no policy named '") + name + "' in the registry");
+    check_jammer_model(*w->w, m, std::string("policy '") + name + "'");
+    w->w->set_jammer_model(m);
+  });
+}
+
+int uj_world_set_jammer_policy_blob(uj_world_t* w, const void* blob, uint64_t len_bytes) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    if (!blob || len_bytes == 0) {
+      w->w->set_jammer_model(nullptr);
+      return;
+    }
+    if (len_bytes > (uint64_t{1} << 31)) throw std::invalid_argument("policy blob larger than 2 GiB");
+    std::vector<uint64_t> buf((static_cast<size_t>(len_bytes) + 7) / 8);
+    std::memcpy(buf.data(), blob, static_cast<size_t>(len_bytes));
+    auto m = std::make_unique<uavjam_model_t>();
+    const int err = uavjam_blob_load(m.get(), buf.data(), static_cast<size_t>(len_bytes));
+    if (err != UAVJAM_OK) throw std::invalid_argument(std::string("policy blob refused: ") + uavjam_strerror(err));
+    check_jammer_model(*w->w, m.get(), "the policy blob");
+    w->w->set_jammer_model(m.get());  // the old blob (if any) is released only after the switch
+    w->jblob.swap(buf);
+    w->jblob_model.swap(m);
+  });
+}
+
+int uj_world_jammer_onboard_actions(const uj_world_t* w, int32_t* actions) {
+  return guard([&] {
+    if (!w || !actions) throw std::invalid_argument("NULL argument");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      const uj::Slot& s = w->w->slot(i);
+      if (s.jonboard_action < 0) throw std::runtime_error("no jammer onboard decision: set a jammer policy, then reset");
+      actions[i] = s.jonboard_action;
+    }
+  });
+}
+
+int uj_world_jammer_onboard_q(const uj_world_t* w, float* q, float* value) {
+  return guard([&] {
+    if (!w) throw std::invalid_argument("NULL argument");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) {
+      const uj::Slot& s = w->w->slot(i);
+      if (s.jonboard_action < 0) throw std::runtime_error("no jammer onboard decision: set a jammer policy, then reset");
+      if (q) q[i] = s.jonboard_q;
+      if (value) value[i] = s.jonboard_value;
+    }
+  });
+}
+
+int uj_world_jammer_pursuer_actions(const uj_world_t* w, int32_t* actions) {
+  return guard([&] {
+    if (!w || !actions) throw std::invalid_argument("NULL argument");
+    if (!w->w->jammer_agent()) throw std::runtime_error("no jammer agent in this world (uj_config_t.jammer_agent)");
+    for (uint32_t i = 0; i < w->w->n_envs(); ++i) actions[i] = w->w->jammer_pursuer_action(i);
   });
 }
 

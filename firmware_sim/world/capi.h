@@ -38,6 +38,16 @@ typedef struct {
   float deadline_s;           /**< mission deadline; horizon = horizon_factor x deadline */
   uint32_t layout;            /**< UAVJAM_LAYOUT_BASE or UAVJAM_LAYOUT_IJDEF */
   int32_t jammer_reward;      /**< 1: add the jammer-distance reward term (ijdef defence) */
+  /** 1: the UAV jammer is an agent (needs UJ_JAMMER_UAV): it starts and lands in the scenario's
+   *  uav_jammer areas, flies the actions given to uj_world_step_jammer (its own velocity set,
+   *  decoded by libuavjam) and gets its observation (layout UAVJAM_LAYOUT_JAMMER) and reward
+   *  (paper Section IV-C). uj_world_step is refused while it is on. */
+  int32_t jammer_agent;
+  float jammer_deadline_s;    /**< the jammer agent's deadline (uj_config_default: uav_jammer.deadline_s) */
+  /** 1: the typical UAV senses a UAV jammer wherever it is (the paper's assumption-1, Section V-A);
+   *  0 (default): only inside its sensing radius, libuavjam's velocity filter estimates it outside
+   *  (assumption-2, Section VI-C-3). */
+  int32_t jammer_always_sensed;
 } uj_config_t;
 
 /** Per-episode outcome, valid in the step where the episode ends (and kept until reset). */
@@ -55,6 +65,19 @@ typedef struct {
   int32_t steps;
   int32_t done;           /**< 1 when the episode ended in this step */
 } uj_info_t;
+
+/** The jammer agent's episode so far (uj_world_step_jammer), valid like uj_info_t. */
+typedef struct {
+  float ret;              /**< undiscounted jammer return so far */
+  float sinr_return;      /**< of which the SINR term (alpha1 / S^V above the floor) */
+  float closing_return;   /**< of which the closing term */
+  float min_dist_m;       /**< smallest horizontal distance to the typical UAV at a step's end */
+  int32_t landed;         /**< reached its destination (it lands: no motion, no jamming after) */
+  int32_t on_time;        /**< landed by its deadline */
+  int32_t n_collisions;   /**< steps with a collision (UAVs at its height only) */
+  int32_t n_nfz;          /**< steps whose path crossed a no-fly zone or tried to leave the area */
+  int32_t steps;
+} uj_jammer_info_t;
 
 typedef struct uj_world uj_world_t;
 
@@ -144,6 +167,25 @@ typedef struct {
   double alpha7_jammer;
   double jammer_buffer_m;
   int32_t goal_on_time_only;          /**< reward.goal_on_time_only (0/1) */
+  /* uav_jammer.* (the intelligent UAV jammer; altitude, powers, top speed: jam_uav_* above) */
+  double uj_radius_m;
+  double uj_sensing_radius_m;
+  double uj_max_turn_deg;
+  int32_t uj_n_speeds;
+  int32_t uj_n_headings;
+  uj_rect_t uj_start_area_m;
+  uj_rect_t uj_goal_area_m;
+  double uj_arrival_radius_m;
+  double uj_deadline_s;                /**< the jammer's deadline (uj_config_t.jammer_deadline_s defaults to it) */
+  int32_t uj_tau;                      /**< history length, = UAVJAM_TAU */
+  double uj_sinr_floor;                /**< S_b: the SINR term pays only above it */
+  double uj_alpha1_sinr;               /**< uav_jammer.reward.alpha1_sinr (x 1/S^V) */
+  double uj_alpha_closing_per_m;       /**< uav_jammer.reward.alpha_closing_per_m (x (d_JV(t) - d_JV(t+1))) */
+  double uj_alpha2_collision;
+  double uj_collision_buffer_m;
+  double uj_alpha3_nfz;
+  double uj_alpha4_time;
+  double uj_alpha5_goal;
 } uj_scenario_t;
 
 /**
@@ -181,6 +223,61 @@ int uj_world_reset(uj_world_t *w, const uint64_t *seeds, const uint64_t *episode
  */
 int uj_world_step(uj_world_t *w, const int32_t *actions, const float *jammer_vel, float *obs,
                   float *reward, uint8_t *terminated, uint8_t *truncated, uj_info_t *info);
+
+/**
+ * Size of the jammer agent's observation (UAVJAM_FEAT_N_JAMMER) and its number of actions
+ * (1 + uav_jammer.n_speeds x n_headings); 0 for a world without a jammer agent.
+ */
+uint32_t uj_world_jammer_obs_size(const uj_world_t *w);
+uint32_t uj_world_jammer_n_actions(const uj_world_t *w);
+
+/**
+ * The jammer agent's current observation per slot (n_envs x uj_world_jammer_obs_size): after
+ * uj_world_reset this is its first observation. Fails without a jammer agent.
+ */
+int uj_world_jammer_obs(const uj_world_t *w, float *jammer_obs);
+
+/**
+ * Step every slot with the typical UAV's action and the jammer agent's action (the world must
+ * have jammer_agent set). actions NULL: the typical UAV flies its onboard decision
+ * (uj_world_set_policy; refused without one). Writes what uj_world_step writes, and per slot the
+ * jammer's next observation, reward, terminated (the episode ended by the typical UAV's arrival or
+ * after the jammer landed), truncated (the horizon, the jammer still flying) and its info. The
+ * jammer's episode is the slot's: after it lands its reward is 0 until the slot ends. Its action
+ * set is libuavjam's (uavjam_actions_*) with the jammer's limits; the area is a wall for it (a
+ * step that would leave it stops at the border and is penalised like a no-fly-zone entry).
+ * All or nothing like uj_world_step (slots live, both actions in range).
+ */
+/* jammer_actions NULL: the jammer flies its onboard policy (uj_world_set_jammer_policy(_blob)). */
+int uj_world_step_jammer(uj_world_t *w, const int32_t *actions, const int32_t *jammer_actions, float *obs,
+                         float *reward, uint8_t *terminated, uint8_t *truncated, uj_info_t *info,
+                         float *jammer_obs, float *jammer_reward, uint8_t *jammer_terminated,
+                         uint8_t *jammer_truncated, uj_jammer_info_t *jammer_info);
+
+/**
+ * The jammer agent's own policy (a second model slot, beside uj_world_set_policy's): from the next
+ * reset on, every jammer observation runs through libuavjam's forward pass (uavjam_policy_forward,
+ * fixed point or float as the model says) and a NULL jammer_actions in uj_world_step_jammer flies
+ * its decisions. uj_world_set_jammer_policy takes a committed header by name (the registry);
+ * uj_world_set_jammer_policy_blob a policy blob (blob.h, e.g. a .ujpb file's bytes), which the world
+ * copies and validates (uavjam_blob_load). Either fails, changing nothing, for an unknown name, a
+ * malformed blob, or a model whose layout is not UAVJAM_LAYOUT_JAMMER or whose sizes do not match
+ * the world (uavjam_model_check); NULL or "" (blob: NULL or len 0) goes back to outside decisions.
+ */
+int uj_world_set_jammer_policy(uj_world_t *w, const char *name);
+int uj_world_set_jammer_policy_blob(uj_world_t *w, const void *blob, uint64_t len_bytes);
+
+/** The jammer's onboard decision per slot from its last observation (hover after landing); fails
+ *  without a jammer policy or before the reset that follows setting it. */
+int uj_world_jammer_onboard_actions(const uj_world_t *w, int32_t *actions);
+
+/** Q (of the chosen action) and V of the jammer's onboard decision per slot; either may be NULL. */
+int uj_world_jammer_onboard_q(const uj_world_t *w, float *q, float *value);
+
+/** A scripted jammer per slot (a pursuer: the action ending nearest to where the typical UAV will be,
+ *  never across a no-fly zone; towards its destination once time runs short; hover after landing).
+ *  For baselines and the defences' tests against jammers they were not trained on. */
+int uj_world_jammer_pursuer_actions(const uj_world_t *w, int32_t *actions);
 
 /** The scripted pilot's action per slot (nearest active node, collect, then the goal). */
 int uj_world_pilot_actions(uj_world_t *w, int32_t *actions);

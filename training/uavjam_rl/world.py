@@ -61,10 +61,11 @@ class Layout(str, enum.Enum):
 
     BASE = "base"
     IJDEF = "ijdef"
+    JAMMER = "jammer"  # the UAV jammer agent's own layout (never the typical UAV's: the world refuses it)
 
 
 _JAMMER_CODE = {JammerKind.NONE: 0, JammerKind.CONTINUOUS: 1, JammerKind.PERIODIC: 2, JammerKind.UAV: 3}
-_LAYOUT_CODE = {Layout.BASE: 0, Layout.IJDEF: 1}
+_LAYOUT_CODE = {Layout.BASE: 0, Layout.IJDEF: 1, Layout.JAMMER: 2}
 
 
 class UjConfig(ctypes.Structure):
@@ -84,6 +85,9 @@ class UjConfig(ctypes.Structure):
         ("deadline_s", ctypes.c_float),
         ("layout", ctypes.c_uint32),
         ("jammer_reward", ctypes.c_int32),
+        ("jammer_agent", ctypes.c_int32),
+        ("jammer_deadline_s", ctypes.c_float),
+        ("jammer_always_sensed", ctypes.c_int32),
     ]
 
 
@@ -108,6 +112,26 @@ class UjInfo(ctypes.Structure):
 
 INFO_DTYPE: np.dtype[Any] = np.dtype(UjInfo)
 assert INFO_DTYPE.itemsize == ctypes.sizeof(UjInfo)
+
+
+class UjJammerInfo(ctypes.Structure):
+    """uj_jammer_info_t, field for field (the jammer agent's episode so far)."""
+
+    _fields_ = [
+        ("ret", ctypes.c_float),
+        ("sinr_return", ctypes.c_float),
+        ("closing_return", ctypes.c_float),
+        ("min_dist_m", ctypes.c_float),
+        ("landed", ctypes.c_int32),
+        ("on_time", ctypes.c_int32),
+        ("n_collisions", ctypes.c_int32),
+        ("n_nfz", ctypes.c_int32),
+        ("steps", ctypes.c_int32),
+    ]
+
+
+JAMMER_INFO_DTYPE: np.dtype[Any] = np.dtype(UjJammerInfo)
+assert JAMMER_INFO_DTYPE.itemsize == ctypes.sizeof(UjJammerInfo)
 
 SCENARIO_NAME_LEN, SCENARIO_MAX_NFZ, SCENARIO_MAX_LIST = 64, 4, 8  # UJ_SCENARIO_*
 
@@ -157,6 +181,11 @@ class UjScenario(ctypes.Structure):
         _f("jam_uav_max_speed_mps"),
         _f("alpha1_data"), _f("alpha2_collision"), _f("collision_buffer_m"), _f("alpha3_nfz"), _f("alpha4_time"),
         _f("alpha5_goal"), _f("alpha6_step"), _f("alpha7_jammer"), _f("jammer_buffer_m"), _i("goal_on_time_only"),
+        _f("uj_radius_m"), _f("uj_sensing_radius_m"), _f("uj_max_turn_deg"), _i("uj_n_speeds"), _i("uj_n_headings"),
+        ("uj_start_area_m", UjRect), ("uj_goal_area_m", UjRect), _f("uj_arrival_radius_m"), _f("uj_deadline_s"),
+        _i("uj_tau"), _f("uj_sinr_floor"), _f("uj_alpha1_sinr"), _f("uj_alpha_closing_per_m"),
+        _f("uj_alpha2_collision"), _f("uj_collision_buffer_m"), _f("uj_alpha3_nfz"), _f("uj_alpha4_time"),
+        _f("uj_alpha5_goal"),
     ]
 
 
@@ -182,6 +211,9 @@ class WorldConfig:
     deadline_s: float
     layout: Layout
     jammer_reward: bool
+    jammer_agent: bool = False         # the UAV jammer is an agent (uavjam_rl.jammer_env; needs jammer="uav")
+    jammer_deadline_s: float = 0.0     # its deadline (from_scenario: uav_jammer.deadline_s)
+    jammer_always_sensed: bool = False  # the typical UAV senses the UAV jammer everywhere (assumption-1)
 
     def __post_init__(self) -> None:
         # Accept plain strings and sequences; store the canonical types.
@@ -215,6 +247,8 @@ class WorldConfig:
             vj_enabled=bool(c.vj_enabled), vj_random_pos=bool(c.vj_random_pos),
             vj_pos=(c.vj_pos_m[0], c.vj_pos_m[1]), vj_power_w=c.vj_power_w,
             deadline_s=c.deadline_s, layout=layout, jammer_reward=bool(c.jammer_reward),
+            jammer_agent=bool(c.jammer_agent), jammer_deadline_s=c.jammer_deadline_s,
+            jammer_always_sensed=bool(c.jammer_always_sensed),
         )
 
     def to_c(self) -> UjConfig:
@@ -232,6 +266,9 @@ class WorldConfig:
         c.deadline_s = self.deadline_s
         c.layout = _LAYOUT_CODE[self.layout]
         c.jammer_reward = int(self.jammer_reward)
+        c.jammer_agent = int(self.jammer_agent)
+        c.jammer_deadline_s = self.jammer_deadline_s
+        c.jammer_always_sensed = int(self.jammer_always_sensed)
         return c
 
 
@@ -257,6 +294,25 @@ def _bind_scenario(dll: ctypes.CDLL) -> None:
         raise WorldError(f"{dll._name}: uj_scenario_t is {dll.uj_scenario_size()} bytes, the binding's "
                          f"{ctypes.sizeof(UjScenario)}: rebuild the library or update UjScenario")
     dll._uj_scenario_bound = True  # type: ignore[attr-defined]
+
+
+def _bind_jammer(dll: ctypes.CDLL) -> None:
+    """Prototypes of the jammer-agent calls, on first use (a library built before them still steps worlds)."""
+    if getattr(dll, "_uj_jammer_bound", False):
+        return
+    if not hasattr(dll, "uj_world_step_jammer"):
+        raise WorldError(f"{dll._name} has no uj_world_step_jammer: it predates the jammer agent; rebuild it with "
+                         f"`make world-release` in {REPO_ROOT}")
+    for name in ("uj_world_jammer_obs_size", "uj_world_jammer_n_actions"):
+        _prototype(dll, name, ctypes.c_uint32, _VP)
+    _prototype(dll, "uj_world_jammer_obs", ctypes.c_int, _VP, _VP)
+    _prototype(dll, "uj_world_step_jammer", ctypes.c_int, *([_VP] * 13))
+    _prototype(dll, "uj_world_set_jammer_policy", ctypes.c_int, _VP, ctypes.c_char_p)
+    _prototype(dll, "uj_world_set_jammer_policy_blob", ctypes.c_int, _VP, ctypes.c_char_p, ctypes.c_uint64)
+    _prototype(dll, "uj_world_jammer_onboard_actions", ctypes.c_int, _VP, _VP)
+    _prototype(dll, "uj_world_jammer_onboard_q", ctypes.c_int, _VP, _VP, _VP)
+    _prototype(dll, "uj_world_jammer_pursuer_actions", ctypes.c_int, _VP, _VP)
+    dll._uj_jammer_bound = True  # type: ignore[attr-defined]
 
 
 def policy_names(lib: str | Path | None = None) -> list[str]:
@@ -413,6 +469,21 @@ class World:
         self._node_rem = np.zeros(MAX_NODES_BUFFER, np.float32)
         self._goal = np.zeros(2, np.float32)
         self._live = np.zeros(n, np.bool_)
+        # The UAV jammer agent (config.jammer_agent): its observation, actions, reward and episode.
+        self.jammer_obs_size = self.jammer_n_actions = 0
+        if self.config.jammer_agent:
+            _bind_jammer(self._dll)
+            self.jammer_obs_size = int(self._dll.uj_world_jammer_obs_size(handle))
+            self.jammer_n_actions = int(self._dll.uj_world_jammer_n_actions(handle))
+        self._jobs = np.zeros((n, max(self.jammer_obs_size, 1)), np.float32)
+        self._jactions = np.zeros(n, np.int32)
+        self._jreward = np.zeros(n, np.float32)
+        self._jterm = np.zeros(n, np.uint8)
+        self._jtrunc = np.zeros(n, np.uint8)
+        self._jinfo = np.zeros(n, JAMMER_INFO_DTYPE)
+        self._jonboard = np.zeros(n, np.int32)
+        self._jonboard_q = np.zeros(n, np.float32)
+        self._jonboard_v = np.zeros(n, np.float32)
         self._p = {k: v.ctypes.data for k, v in vars(self).items() if isinstance(v, np.ndarray)}
         if self.n_other == 0:  # a zero-size buffer may have a dangling address
             self._p["_other_xy"] = None
@@ -501,6 +572,86 @@ class World:
             raise WorldError(_last_error(self._dll))
         self._live &= self._info["done"] == 0
         return self._obs, self._reward, self._term.view(np.bool_), self._trunc.view(np.bool_), self._info
+
+    # -- the UAV jammer agent (config.jammer_agent)
+    def _need_jammer(self) -> None:
+        if not self.config.jammer_agent:
+            raise WorldError("this world has no jammer agent: WorldConfig(jammer='uav', jammer_agent=True)")
+
+    def jammer_obs(self) -> F32:
+        """The jammer agent's current observation per slot, (n_envs, jammer_obs_size), a view."""
+        self._need_jammer()
+        _check(self._dll, self._dll.uj_world_jammer_obs(self._h(), self._p["_jobs"]))
+        return self._jobs
+
+    def set_jammer_policy(self, name: str | None) -> None:
+        """The jammer's own policy from the next reset on: a committed header by name (None: outside decisions)."""
+        self._need_jammer()
+        _check(self._dll, self._dll.uj_world_set_jammer_policy(self._h(), (name or "").encode()))
+
+    def set_jammer_policy_blob(self, blob: bytes | Path | None) -> None:
+        """The jammer's own policy from a policy blob (its bytes, or a .ujpb path; None: outside decisions)."""
+        self._need_jammer()
+        data = Path(blob).read_bytes() if isinstance(blob, (str, Path)) else (blob or b"")
+        _check(self._dll, self._dll.uj_world_set_jammer_policy_blob(self._h(), data or None, len(data)))
+
+    def jammer_onboard_actions(self) -> I32:
+        """The jammer's onboard decision per slot (libuavjam's forward pass on its observation). A view."""
+        _check(self._dll, self._dll.uj_world_jammer_onboard_actions(self._h(), self._p["_jonboard"]))
+        return self._jonboard
+
+    def jammer_pursuer_actions(self) -> I32:
+        """The scripted pursuer's jammer action per slot (a baseline jammer; fresh array)."""
+        self._need_jammer()
+        out = np.zeros(self.n_envs, np.int32)
+        _check(self._dll, self._dll.uj_world_jammer_pursuer_actions(self._h(), out.ctypes.data))
+        return out
+
+    def jammer_onboard_q(self) -> tuple[F32, F32]:
+        """Q of the jammer's onboard action and V per slot (views)."""
+        _check(self._dll, self._dll.uj_world_jammer_onboard_q(self._h(), self._p["_jonboard_q"], self._p["_jonboard_v"]))
+        return self._jonboard_q, self._jonboard_v
+
+    def step_jammer(self, actions: npt.ArrayLike | None, jammer_actions: npt.ArrayLike | None
+                    ) -> tuple[F32, F32, Bool, Bool, npt.NDArray[Any], F32, F32, Bool, Bool, npt.NDArray[Any]]:
+        """Step every slot with the typical UAV's actions (None: its onboard policy) and the jammer's
+        (None: the jammer's own policy, set_jammer_policy / set_jammer_policy_blob).
+
+        Returns (obs, reward, terminated, truncated, info, jammer_obs, jammer_reward,
+        jammer_terminated, jammer_truncated, jammer_info), views; jammer_info is a structured
+        array of uj_jammer_info_t (JAMMER_INFO_DTYPE). The jammer's episode ends with the slot's.
+        """
+        self._need_jammer()
+        h = self._h()
+        if not self._live.all():
+            dead = np.flatnonzero(~self._live)
+            raise WorldError(f"step on slots whose episode ended or never started: {dead[:8].tolist()}; reset them first")
+        p = self._p
+        p_a = None
+        if actions is not None:
+            a = np.asarray(actions)
+            if a.shape != (self.n_envs,) or (a.size and (a.min() < 0 or a.max() >= self.n_actions)):
+                raise ValueError(f"actions must have shape ({self.n_envs},) and lie in [0, {self.n_actions})")
+            self._actions[:] = a
+            p_a = p["_actions"]
+        elif self.onboard is None:
+            raise WorldError("actions=None needs an onboard policy (World(onboard=name))")
+        p_ja = None
+        if jammer_actions is not None:
+            ja = np.asarray(jammer_actions)
+            if ja.shape != (self.n_envs,) or (ja.size and (ja.min() < 0 or ja.max() >= self.jammer_n_actions)):
+                raise ValueError(f"jammer_actions must have shape ({self.n_envs},) and lie in [0, {self.jammer_n_actions})")
+            self._jactions[:] = ja
+            p_ja = p["_jactions"]
+        rc = self._dll.uj_world_step_jammer(h, p_a, p_ja, p["_obs"], p["_reward"], p["_term"], p["_trunc"],
+                                            p["_info"], p["_jobs"], p["_jreward"], p["_jterm"], p["_jtrunc"],
+                                            p["_jinfo"])
+        if rc < 0:
+            self._live[:] = False
+            raise WorldError(_last_error(self._dll))
+        self._live &= self._info["done"] == 0
+        return (self._obs, self._reward, self._term.view(np.bool_), self._trunc.view(np.bool_), self._info,
+                self._jobs, self._jreward, self._jterm.view(np.bool_), self._jtrunc.view(np.bool_), self._jinfo)
 
     # -- helpers for baselines and plots
     def pilot_actions(self) -> I32:
