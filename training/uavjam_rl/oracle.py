@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -112,6 +113,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--lib", type=Path, default=None, help="libujworld.so")
     p.add_argument("--no-progress", action="store_true")
     args = p.parse_args(argv)
+    # Every World of the run reads one snapshot of the scenario file, so an edit of the file while the
+    # run goes on (minutes) cannot mix two scenarios; the record names the file and the snapshot's hashes.
+    scenario_path = Path(args.scenario)
+    snap_dir = tempfile.TemporaryDirectory(prefix="oracle_bound_")
+    snap = Path(snap_dir.name) / scenario_path.name
+    snap.write_bytes(scenario_path.read_bytes())
+    scenario_rec = {**prov.scenario_record(snap), "path": str(scenario_path)}
+    args.scenario = snap
     sets = settings(args.scenario, args.lib)
     jobs = [(d, s, e, lab) for d in args.deadlines for s in sets for e, lab in ENGINES]
     rows: list[dict[str, Any]] = []
@@ -130,10 +139,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     runtime = time.perf_counter() - t0
     rec = {"what": "oracle bound (issue 14, section 1)", "command": prov.command("uavjam_rl.oracle", argv),
            "episodes": args.episodes, "seed": args.seed, "deadlines": args.deadlines, "runtime_s": runtime,
-           "scenario": prov.scenario_record(args.scenario), "git": prov.git_record(), "rows": rows}
+           "scenario": scenario_rec, "git": prov.git_record(), "rows": rows}
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".json").write_text(json.dumps(prov.portable(rec), indent=2) + "\n")
     args.out.with_suffix(".md").write_text(markdown(prov.portable(rec)))
+    snap_dir.cleanup()
     print(f"wrote {args.out.with_suffix('.md')} and .json ({len(rows)} rows, {runtime:.0f} s)")
     return 0
 
