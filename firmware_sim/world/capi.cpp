@@ -129,6 +129,8 @@ uj_scenario_t flatten(const uj::Scenario& s) {
   o.alpha7_jammer = f.num("reward.alpha7_jammer");
   o.jammer_buffer_m = f.num("reward.jammer_buffer_m");
   o.goal_on_time_only = s.goal_reward_on_time_only ? 1 : 0;
+  o.has_uav_jammer = s.has_uj ? 1 : 0;
+  if (!s.has_uj) return o;  // the uav_jammer block is the last of the struct
   o.uj_radius_m = f.num("uav_jammer.radius_m");
   o.uj_sensing_radius_m = f.num("uav_jammer.sensing_radius_m");
   o.uj_max_turn_deg = f.num("uav_jammer.max_turn_deg");

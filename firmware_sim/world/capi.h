@@ -167,7 +167,10 @@ typedef struct {
   double alpha7_jammer;
   double jammer_buffer_m;
   int32_t goal_on_time_only;          /**< reward.goal_on_time_only (0/1) */
-  /* uav_jammer.* (the intelligent UAV jammer; altitude, powers, top speed: jam_uav_* above) */
+  /* uav_jammer.* (the intelligent UAV jammer; altitude, powers, top speed: jam_uav_* above). The block is
+   * optional: has_uav_jammer 0 (a version 1 file) leaves the uj_* fields 0, and a world with
+   * uj_config_t.jammer_agent is refused for such a scenario. */
+  int32_t has_uav_jammer;
   double uj_radius_m;
   double uj_sensing_radius_m;
   double uj_max_turn_deg;

@@ -194,7 +194,8 @@ Scenario load_scenario(const std::string& path) {
   for (size_t i = 0; i < uav_powers.size(); ++i) {
     s.jam_uav_powers_w.push_back(r.num(uav_powers[i], "jammers.uav_jammer_powers_w[" + std::to_string(i) + "]", 0.0f, 100.0f));
   }
-  {
+  s.has_uj = r.root.is_object() && r.root.contains("uav_jammer");
+  if (s.has_uj) {  // optional: a scenario without it (version 1) cannot run the jammer agent
     Scenario::UavJammer& j = s.uj;
     j.radius_m = r.num("uav_jammer.radius_m", 0.0f, 100.0f);
     j.sensing_radius_m = r.num("uav_jammer.sensing_radius_m", 1e-3f, 1e5f);

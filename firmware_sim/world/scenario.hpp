@@ -67,6 +67,7 @@ struct Scenario {
     // no-fly zone or area, time, goal
     float a1_sinr, a_closing_per_m, a2_collision, collision_buffer_m, a3_nfz, a4_time, a5_goal;
   } uj;
+  bool has_uj = false;  // the file has a uav_jammer block (version 1 files do not: no jammer agent then)
   // reward
   float a1_data, a2_collision, collision_buffer_m, a3_nfz, a4_time, a5_goal, a6_step, a7_jammer,
       jammer_buffer_m;

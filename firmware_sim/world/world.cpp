@@ -82,6 +82,7 @@ World::World(const Scenario& s, const uj_config_t& cfg, uint32_t n_envs)
   n_actions_ = uavjam_actions_count(&set);
   horizon_s_ = cfg.deadline_s * s.horizon_factor;
   if (cfg.jammer_agent) {
+    if (!s.has_uj) throw std::runtime_error("config: jammer_agent needs a scenario with a uav_jammer block");
     if (cfg.jammer_kind != UJ_JAMMER_UAV) throw std::runtime_error("config: jammer_agent needs jammer_kind UJ_JAMMER_UAV");
     if (!(cfg.jammer_deadline_s > 0.0f)) throw std::runtime_error("config: jammer_deadline_s must be > 0");
     if (!(s.jam_uav_vmax_mps > 0.0f)) throw std::runtime_error("scenario: the jammer agent needs uav_jammer_max_speed_mps > 0");

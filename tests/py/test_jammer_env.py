@@ -37,7 +37,7 @@ def test_parallel_env_spaces_and_a_whole_episode() -> None:
     assert term[UAV] or trunc[UAV]
     assert term[JAMMER] or trunc[JAMMER]
     assert "jammer_return" in infos[JAMMER] and "success" in infos[UAV]
-    assert steps <= 150
+    assert steps <= int(load_scenario().time.horizon_s)  # 1.5 x the scenario's deadline
     with pytest.raises(RuntimeError):
         env.step({UAV: 0, JAMMER: 0})
     env.reset()
@@ -157,7 +157,7 @@ def test_pursuer_baseline_hurts_the_undefended_policy() -> None:
     """The scripted pursuer (World.jammer_pursuer_actions) against the committed no-defence policy flown in C:
     a sanity check of the jammer's world and reward, 16 episodes of seed 1000."""
     n = 16
-    w = World(n, jammer_config(), onboard="none_d100")
+    w = World(n, jammer_config(deadline_s=100.0), onboard="none_d100")  # none_d100 is the 100 s policy (pi^V_1)
     w.reset(1000, np.arange(n))
     ret = np.zeros(n, np.float32)
     done_once = np.zeros(n, bool)

@@ -54,6 +54,8 @@ def jammer_config(scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | Non
     power `power_w` (default the scenario's first UAV jammer power, 1e-3/3 W); other WorldConfig
     fields as `overrides` (e.g. deadline_s=200, jammer_deadline_s=300 for the jammers of pi^V_2)."""
     scn = load_scenario(scenario, lib)
+    if scn.uav_jammer is None:
+        raise ValueError(f"scenario {scenario} has no uav_jammer block (a version 1 file): no jammer agent in it")
     base = WorldConfig.from_scenario(scenario, lib)
     fields: dict[str, Any] = {
         "jammer": JammerKind.UAV, "jammer_agent": True,

@@ -197,7 +197,7 @@ class Scenario:
     typical_uav: TypicalUav
     other_uavs: OtherUavs
     jammers: Jammers
-    uav_jammer: UavJammer
+    uav_jammer: UavJammer | None  # None: the file has no uav_jammer block (version 1: no jammer agent)
     reward: Reward
 
     @classmethod
@@ -232,7 +232,7 @@ class Scenario:
                 uav_jammer_altitude_m=_f(c.jam_uav_altitude_m),
                 uav_jammer_powers_w=tuple(_f(c.jam_uav_powers_w[i]) for i in range(c.n_jam_uav_powers)),
                 uav_jammer_max_speed_mps=_f(c.jam_uav_max_speed_mps)),
-            uav_jammer=UavJammer(
+            uav_jammer=None if not c.has_uav_jammer else UavJammer(
                 _f(c.uj_radius_m), _f(c.uj_sensing_radius_m), _f(c.uj_max_turn_deg), int(c.uj_n_speeds),
                 int(c.uj_n_headings), rect(c.uj_start_area_m), rect(c.uj_goal_area_m), _f(c.uj_arrival_radius_m),
                 _f(c.uj_deadline_s), int(c.uj_tau), _f(c.uj_sinr_floor),

@@ -181,7 +181,7 @@ class UjScenario(ctypes.Structure):
         _f("jam_uav_max_speed_mps"),
         _f("alpha1_data"), _f("alpha2_collision"), _f("collision_buffer_m"), _f("alpha3_nfz"), _f("alpha4_time"),
         _f("alpha5_goal"), _f("alpha6_step"), _f("alpha7_jammer"), _f("jammer_buffer_m"), _i("goal_on_time_only"),
-        _f("uj_radius_m"), _f("uj_sensing_radius_m"), _f("uj_max_turn_deg"), _i("uj_n_speeds"), _i("uj_n_headings"),
+        _i("has_uav_jammer"), _f("uj_radius_m"), _f("uj_sensing_radius_m"), _f("uj_max_turn_deg"), _i("uj_n_speeds"), _i("uj_n_headings"),
         ("uj_start_area_m", UjRect), ("uj_goal_area_m", UjRect), _f("uj_arrival_radius_m"), _f("uj_deadline_s"),
         _i("uj_tau"), _f("uj_sinr_floor"), _f("uj_alpha1_sinr"), _f("uj_alpha_closing_per_m"),
         _f("uj_alpha2_collision"), _f("uj_collision_buffer_m"), _f("uj_alpha3_nfz"), _f("uj_alpha4_time"),
