@@ -214,19 +214,22 @@ policy-record: deps all world-release ## Per-episode records of each committed p
 	done
 	$(PY) -m uavjam_rl.rollout --episodes 5000 --seed 1000 --no-progress --record tests/data/pilot_seed1000_5000.json
 
-# Training recipes of the trainer (python -m uavjam_rl.train --help lists their values): ground-d100 made
-# none/vj/hst_d100, power-d100 the Table V policies, fig9 the Fig. 9 logs. TRAIN_WALL_S=s overrides the
+# Training recipes of the trainer (python -m uavjam_rl.train --help lists their values): ground makes
+# none/vj/hst_d200 (scenario v2), ground-d100 made the v1 none/vj/hst_d100, power-d100 the Table V policies, fig9 the Fig. 9 logs. TRAIN_WALL_S=s overrides the
 # recipe's wall-time limit, FIG9_STEPS=n the Fig. 9 env-step budget.
 SEED ?= 1
 TRAIN_OPTS = --seed $(SEED) $(if $(TRAIN_WALL_S),--max-wall-s $(TRAIN_WALL_S))
-train-none: deps world-release ## Train the no-defence D3QN policy (recipe ground-d100: 30 min, one core) into training/runs/none_d100_s$(SEED)
-	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence none $(TRAIN_OPTS) --out training/runs/none_d100_s$(SEED)
+train-none: deps world-release ## Train the no-defence D3QN policy (recipe ground: oracle demonstrations, then D3QN; 800k env steps, about 15-20 min on one core) into training/runs/none_d200_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe ground --defence none $(TRAIN_OPTS) --out training/runs/none_d200_s$(SEED)
 
-train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W jammer at (0,0) in training; recipe ground-d100) into training/runs/vj_d100_s$(SEED)
-	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence vj $(TRAIN_OPTS) --out training/runs/vj_d100_s$(SEED)
+train-vj: deps world-release ## Train the VJ-defence policy (virtual 1e-3/3 W jammer at (0,0) in training; recipe ground) into training/runs/vj_d200_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe ground --defence vj $(TRAIN_OPTS) --out training/runs/vj_d200_s$(SEED)
 
-train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; recipe ground-d100) into training/runs/hst_d100_s$(SEED)
-	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence hst $(TRAIN_OPTS) --out training/runs/hst_d100_s$(SEED)
+train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.9 in training; recipe ground) into training/runs/hst_d200_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe ground --defence hst $(TRAIN_OPTS) --out training/runs/hst_d200_s$(SEED)
+
+train-v1: deps world-release ## Re-make a v1 policy (DEF=none|vj|hst; recipe ground-d100: scenario v1, 100 s, 30 min) into training/runs/$(DEF)_d100_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence $(DEF) $(TRAIN_OPTS) --out training/runs/$(DEF)_d100_s$(SEED)
 
 # Paper Table V: node power 10^-1.8 / 10^-1.6 W, no defence and HST, 20 min each.
 train-power: deps world-release ## Table V policies: no defence and HST for node power 10^-1.8 and 10^-1.6 W (P=p18|p16, DEF=none|hst; recipe power-d100, 20 min)

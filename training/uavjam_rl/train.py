@@ -144,7 +144,22 @@ class Recipe:
 # scenario version 1 (scenario_v1_d100.json: deadline 100 s, goal reward on time only).
 _COMMITTED = {"total_steps": 3_000_000, "max_wall_s": 1800.0, "eps_decay_steps": 400_000, "eval_every": 100_000,
               "reward_scale": 0.1, "n_step": 3, "target_sync": 2000, "replay_ratio": 0.0625}
+# The v2 policies (none/vj/hst_d200): oracle demonstrations first, then D3QN alone. The world's full-knowledge
+# planner (uj_world_oracle_actions, collect-all) flies the first 50k env steps (10% uniform actions) and labels
+# every state of the first 250k (DAgger: the agent's own states too) for DQfD's large-margin loss, whose weight
+# falls linearly from 1 to 0 by 250k env steps; the remaining 550k are the plain D3QN TD loss. gamma 0.995 (a
+# 300-step horizon: at 0.99 a node 30 s away was worth less than the delay it adds to the goal reward, and pure
+# D3QN runs dropped data, DR 73-80% at 600k env steps); exploration 0.1 -> 0.02 over 300k (the demonstrations
+# explore). Probed on this machine (2 cores, shared): DR >= 99% from 150k env steps on; collisions fall once
+# the margin loss is gone (CR 10% -> 4% between 400k and 450k env steps).
+_GROUND = {"total_steps": 800_000, "max_wall_s": 0.0, "demo": "oracle", "demo_act_steps": 50_000,
+           "demo_anneal_steps": 250_000, "demo_weight": 1.0, "margin": 0.8, "gamma": 0.995,
+           "eps_start": 0.1, "eps_end": 0.02, "eps_decay_steps": 300_000, "reward_scale": 0.1, "n_step": 3,
+           "target_sync": 2000, "replay_ratio": 0.0625, "eval_every": 50_000, "eval_episodes": 1000}
 RECIPES: dict[str, Recipe] = {
+    "ground": Recipe("the v2 no-defence / VJ / HST policies (none_d200, vj_d200, hst_d200; pick with --defence): "
+                     "oracle demonstrations and the margin loss annealed to plain D3QN, 800k env steps, the "
+                     "scenario's deadline (200 s)", dict(_GROUND)),
     "ground-d100": Recipe("the v1 no-defence / VJ / HST policies (none_d100, vj_d100, hst_d100): 30 min on one "
                           "core, in scenario v1 (deadline 100 s)", {**_COMMITTED, "scenario": str(V1_SCENARIO)}),
     "power-d100": Recipe("the committed Table V policies (none/hst x p18/p16): as ground-d100 in 20 min, with "
