@@ -23,13 +23,17 @@ def _power(defence: str, p: str) -> tuple[str, ...]:
             "--scenario", f"firmware_sim/world/scenario_node_power_{p}.json")
 
 
-# name -> (flags, expected wall time on one core in s: the recipe's --max-wall-s (those runs stop on it:
+# name -> (flags, expected wall time on one core in s: for ground the 800k env steps at ~860 env steps/s
+# (recipe ground's runs stop on total_steps); else the recipe's --max-wall-s (those runs stop on it:
 # ~865 env steps/s here, so 1.56M of the 3M steps in 30 min), or for fig9 the mean of the nine committed
 # Fig. 9 logs (500k env steps in 191-368 s, mean 299 s); None for the smoke runs)
 RECIPES: dict[str, tuple[tuple[str, ...], float | None]] = {
-    "none": (("--recipe", "ground-d100", "--defence", "none"), 1800.0),
-    "vj": (("--recipe", "ground-d100", "--defence", "vj"), 1800.0),
-    "hst": (("--recipe", "ground-d100", "--defence", "hst"), 1800.0),
+    "none": (("--recipe", "ground", "--defence", "none"), 1000.0),
+    "vj": (("--recipe", "ground", "--defence", "vj"), 1000.0),
+    "hst": (("--recipe", "ground", "--defence", "hst"), 1000.0),
+    "none_v1": (("--recipe", "ground-d100", "--defence", "none"), 1800.0),
+    "vj_v1": (("--recipe", "ground-d100", "--defence", "vj"), 1800.0),
+    "hst_v1": (("--recipe", "ground-d100", "--defence", "hst"), 1800.0),
     "none_p18": (_power("none", "p18"), 1200.0),
     "none_p16": (_power("none", "p16"), 1200.0),
     "hst_p18": (_power("hst", "p18"), 1200.0),
