@@ -204,15 +204,30 @@ paper: paper-ground paper-power ## Every paper table and figure from the committ
 paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000 OUT=results)
 	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES)) $(if $(OUT),--out $(OUT))
 
-policy-record: deps all world-release ## Per-episode records of each committed policy (none, vj, hst) on 200 episodes and the scripted pilot's figure on 5000 (tests/data), checked by make test
-	@set -e; for p in none vj hst; do \
+RECORD_POLICIES ?= none_d100 vj_d100 hst_d100 none_d200 vj_d200 hst_d200
+policy-record: deps all world-release ## Per-episode records of each committed policy (RECORD_POLICIES) on 200 episodes, in its own scenario and deadline, and the scripted pilot's figure on 5000 (tests/data), checked by make test
+	@set -e; for p in $(RECORD_POLICIES); do \
 	  echo "policy-record: $$p"; \
-	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
-	    --per-episode tests/data/policy_$${p}_d100_seed1000_200.csv; \
-	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$${p}_d100/policy.pt --episodes 200 --seed 1000 --no-progress \
-	    --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_$${p}_d100_jam00_seed1000_200.csv; \
+	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$$p/policy.pt --episodes 200 --seed 1000 --no-progress \
+	    --per-episode tests/data/policy_$${p}_seed1000_200.csv; \
+	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$$p/policy.pt --episodes 200 --seed 1000 --no-progress \
+	    --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_$${p}_jam00_seed1000_200.csv; \
 	done
 	$(PY) -m uavjam_rl.rollout --episodes 5000 --seed 1000 --no-progress --record tests/data/pilot_seed1000_5000.json
+
+# The committed ground-jamming policies (Tables II-IV, VI) come out of the experiment matrix (make matrix): seed 1
+# of each configuration's matrix training becomes training/policies/<def>_d200 (teacher.pt = its policy_best.pt).
+PROMOTE_SEED ?= 1
+promote-ground: deps ## Copy the matrix's seed-$(PROMOTE_SEED) none/vj/hst_d200 trainings to training/policies/<def>_d200 (then make qat NAME=...)
+	@set -e; for d in none vj hst; do \
+	  run=$$(ls -dt $(MATRIX_STORE)/train/$${d}_d200_s$(PROMOTE_SEED)-* 2>/dev/null | head -1); \
+	  test -n "$$run" || { echo "promote-ground: no matrix training $${d}_d200_s$(PROMOTE_SEED) in $(MATRIX_STORE)/train (make matrix ONLY=$${d}_d200)"; exit 2; }; \
+	  case $$d in none) w="the no-defence D3QN policy";; vj) w="the VJ-defence D3QN policy (virtual 1e-3/3 W jammer at (0,0) in training only)";; \
+	    hst) w="the HST-defence D3QN policy (SINR threshold 3.9 in training, tested at 3.5)";; esac; \
+	  $(PY) -m tools.promote --run $$run --name $${d}_d200 --force --what "$$w; scenario v2, deadline 200 s" \
+	    --made-by "make matrix (tools/matrix/matrix.toml: $${d}_d200, recipe $$d = trainer recipe ground, seed $(PROMOTE_SEED))" \
+	    --note "The matrix trained seeds 1-3 of this configuration; seed $(PROMOTE_SEED) is committed (chosen before any test, by number), the others give the spread over seeds in the tables (make matrix-stats)."; \
+	done
 
 # Training recipes of the trainer (python -m uavjam_rl.train --help lists their values): ground makes
 # none/vj/hst_d200 (scenario v2), ground-d100 made the v1 none/vj/hst_d100, power-d100 the Table V policies, fig9 the Fig. 9 logs. TRAIN_WALL_S=s overrides the
@@ -243,7 +258,7 @@ train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3 
 
 # Quantisation-aware distillation (training/uavjam_rl/qat.py): training/policies/<name>/teacher.pt (the trained float
 # policy, kept) -> policy.pt (the committed policy: int8-grid weights) + the "qat" section of provenance.json.
-QAT_POLICIES ?= none_d100 vj_d100 hst_d100 none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
+QAT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
 qat: deps world-release ## int8-grid student policy.pt of committed policy NAME from its teacher.pt (about 3 min)
 	@test -f "training/policies/$(NAME)/teacher.pt" || \
 	  { echo "make qat: no training/policies/$(NAME)/teacher.pt (NAME=<one of $(QAT_POLICIES)>)"; exit 2; }
@@ -257,7 +272,7 @@ qat-all: deps world-release ## make qat for every committed policy, two at a tim
 # Committed policy headers (Q16: int8 weights, int16 activations; nearest rounding on the stored grid of an
 # int8-grid student, GPTQ otherwise) and the Q8 test fixture. The other committed policies (Table V) are
 # exported to $(BUILD)/export for their agreement figures only.
-EXPORT_POLICIES ?= none_d100 vj_d100 hst_d100
+EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100
 AGREEMENT_POLICIES ?= none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
 export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)
 	@for n in $(EXPORT_POLICIES); do \

@@ -1,4 +1,4 @@
-# The oracle's bound (issue 14, section 1): the full-knowledge planner (firmware_sim/world/oracle.*,
+# The oracle's bound: the full-knowledge planner (firmware_sim/world/oracle.*,
 # uj_world_oracle_actions) in both modes beside the scripted pilot, per jammer setting, at 100, 150
 # and 200 s. Included at the end of the top-level Makefile: uses its PY and BUILD.
 #

@@ -1,6 +1,7 @@
 """`make demo`: the mission flown through libuavjam's C path with the committed policies.
 
-For each committed policy header that exists (none_d100: no defence; hst_d100: the HST defence),
+For each committed policy header that exists (none_d200: no defence; hst_d200: the HST defence,
+both trained in the default scenario, v2: deadline 200 s),
 on no jammer and on a continuous 1e-3/3 W ground jammer at (0, 0): episodes 0..N-1 of world
 seed 1000 (default N = 1000; never training seeds), every decision made by `uavjam_step` in
 fixed point (Q16: int8 weights, int16 activations) inside the world's onboard contexts. No
@@ -24,7 +25,7 @@ from uavjam_rl.libuavjam import load
 from uavjam_rl.metrics import summarize
 from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, WorldConfig, policy_info, policy_names
 
-POLICIES = [("none_d100", "no defence"), ("hst_d100", "HST defence")]
+POLICIES = [("none_d200", "no defence"), ("hst_d200", "HST defence")]
 CASES = [("no jammer", JammerKind.NONE, (0.0, 0.0)), ("jammer (0, 0)", JammerKind.CONTINUOUS, (0.0, 0.0))]
 
 
@@ -43,12 +44,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not todo:
         p.error(f"no committed policy header among {[n for n, _ in POLICIES]} (have {sorted(have)})")
     args.out.mkdir(parents=True, exist_ok=True)
-    base = WorldConfig.from_scenario(DEFAULT_SCENARIO, args.lib)  # the scenario's deadline (100 s)
+    base = WorldConfig.from_scenario(DEFAULT_SCENARIO, args.lib)  # the scenario's deadline (200 s in v2)
     scn = load_scenario(DEFAULT_SCENARIO, args.lib)
     ch = load(args.channel_lib)
     rows: list[dict[str, Any]] = []
     print(f"== the mission through libuavjam (uavjam_step, fixed point): {args.episodes} episodes of seed "
-          f"{args.seed} per case, deadline 100 s, test threshold {base.sinr_threshold:g}")
+          f"{args.seed} per case, deadline {base.deadline_s:g} s, test threshold {base.sinr_threshold:g}")
     for name, what in todo:
         kind, src = policy_info(name, args.lib)
         for case, jk, pos in CASES:

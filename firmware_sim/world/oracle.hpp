@@ -1,4 +1,4 @@
-// The full-knowledge oracle planner (issue 14, section 1): an honest upper bound on what the
+// The full-knowledge oracle planner: an honest upper bound on what the
 // world allows. It reads everything the world knows (nodes, the world's ledger, the jammer and
 // its periodic phase, the VJ, the threshold in force) and flies through the real action decoder.
 //

@@ -1,4 +1,4 @@
-"""Each committed policy (none, vj, hst), re-evaluated on 200 fixed episodes (episodes 0..199 of seed 1000)
+"""Each committed ground policy (none, vj, hst of v1 at 100 s and of v2 at 200 s), re-evaluated on 200 fixed episodes (episodes 0..199 of seed 1000)
 with no jammer and with a continuous 1e-3/3 W jammer at (0, 0), reproduces its committed per-episode record
 exactly (evaluation is deterministic). Regenerate the records with `make policy-record`.
 
@@ -19,17 +19,17 @@ from uavjam_rl.scenario import policy_scenario
 from uavjam_rl.world import JammerKind, WorldConfig
 
 ROOT = Path(__file__).resolve().parents[2]
-POLICIES = ("none", "vj", "hst")
+POLICIES = ("none_d100", "vj_d100", "hst_d100", "none_d200", "vj_d200", "hst_d200")
 CASES = {"none": "seed1000_200", "jammer_0_0": "jam00_seed1000_200"}
 EPISODES, SEED = 200, 1000
 
 
 def policy_path(name: str) -> Path:
-    return ROOT / f"training/policies/{name}_d100/policy.pt"
+    return ROOT / f"training/policies/{name}/policy.pt"
 
 
 def record_path(name: str, case: str) -> Path:
-    return ROOT / f"tests/data/policy_{name}_d100_{CASES[case]}.csv"
+    return ROOT / f"tests/data/policy_{name}_{CASES[case]}.csv"
 
 
 def _read(path: Path) -> list[dict[str, str]]:
@@ -49,7 +49,7 @@ def _world(name: str) -> tuple[Path, float]:
     return policy_scenario(meta), float(meta["world_config"]["deadline_s"])
 
 
-def _config(case: str, name: str = "none") -> WorldConfig:
+def _config(case: str, name: str = "none_d200") -> WorldConfig:
     scn, deadline = _world(name)
     if case == "jammer_0_0":
         return WorldConfig.from_scenario(scn, deadline_s=deadline, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0))
@@ -60,7 +60,7 @@ def _config(case: str, name: str = "none") -> WorldConfig:
 def test_committed_policy_has_provenance(name: str) -> None:
     _, meta = _policy(name)
     assert meta is not None and meta.get("env_steps", 0) > 0, "policy.pt must come with its provenance.json"
-    assert meta["args"]["defence"] == name
+    assert meta["args"]["defence"] == name.split("_")[0]
     assert meta["feature_layout"]["name"] == "base"
 
 
@@ -92,7 +92,7 @@ def test_paper_ground_smoke(tmp_path: Path) -> None:
 
     assert paper_ground.main(["--tables", "3,6", "--episodes", "12", "--no-figures", "--out", str(tmp_path)]) == 0
     rec = json.loads((tmp_path / "ground" / "table3.json").read_text())
-    assert rec["episodes"] == 12 and rec["sources"]["vj"]["policy"] == "training/policies/vj_d100/policy.pt"
+    assert rec["episodes"] == 12 and rec["sources"]["vj"]["policy"] == "training/policies/vj_d200/policy.pt"
     assert all(r["config"]["vj_enabled"] is False and r["config"]["sinr_threshold"] == pytest.approx(3.5)
                for r in rec["results"])
     md = (tmp_path / "ground_jamming.md").read_text()

@@ -39,9 +39,9 @@ tools/paper/report.py, shared with tools/paper/power.py.
 
 Extending: a table is a list of jammer rows x a list of sources (who plays: a policy through an
 engine, or the scripted pilot) x a list of metric columns (COLUMNS). An engine is one entry in
-ENGINES: "c" (libuavjam's uavjam_step with the committed header libuavjam/policies/<policy>_d100.h,
+ENGINES: "c" (libuavjam's uavjam_step with the committed header libuavjam/policies/<policy>.h,
 as uavjam_rl.evaluate --engine c) is there already, so a C line in a table is one more source, e.g.
-Source("none_c", "D3QN, no defence, C fixed point", "none", "c") in `tables()`. Headers exist
+Source("none_c", "D3QN, no defence, C fixed point", ground_policy("none"), "c") in `tables()`. Headers exist
 for the policies exported with `make export` (none, vj and hst). Engines "oracle" and
 "oracle-on-time" fly the world's full-knowledge oracle planner (uj_world_oracle_actions; DESIGN.md,
 Oracle planner): it is a row of Tables II, III, IV, VI and gen in both modes, the bound beside the
@@ -91,23 +91,33 @@ class Table:
     what: str                       # one sentence on what is evaluated
 
 
+# The committed policies of these tables: training/policies/<defence>_<GROUND_SUFFIX>/ and their headers
+# libuavjam/policies/<defence>_<GROUND_SUFFIX>.h (scenario v2: deadline 200 s, the goal paid on arrival).
+GROUND_SUFFIX = "d200"
+
+
+def ground_policy(defence: str) -> str:
+    """The committed policy name of a defence (none | vj | hst) in these tables, e.g. none_d200."""
+    return f"{defence}_{GROUND_SUFFIX}"
+
+
 SOURCES = {
-    "none": Source("none", "D3QN, no defence", "none"),
-    "vj": Source("vj", "D3QN, VJ defence", "vj"),
-    "hst": Source("hst", "D3QN, HST defence", "hst"),
+    "none": Source("none", "D3QN, no defence", ground_policy("none")),
+    "vj": Source("vj", "D3QN, VJ defence", ground_policy("vj")),
+    "hst": Source("hst", "D3QN, HST defence", ground_policy("hst")),
     "pilot": Source("pilot", "scripted pilot", None, "pilot"),
     "oracle": Source("oracle", "oracle planner, collect all", None, "oracle"),
     "oracle_ot": Source("oracle_ot", "oracle planner, on time", None, "oracle-on-time"),
     # the same policies flown by libuavjam itself (uavjam_step, committed Q16 header): the flight path
-    "none_c": Source("none_c", "no defence, C fixed point", "none", "c"),
-    "vj_c": Source("vj_c", "VJ defence, C fixed point", "vj", "c"),
-    "hst_c": Source("hst_c", "HST defence, C fixed point", "hst", "c"),
+    "none_c": Source("none_c", "no defence, C fixed point", ground_policy("none"), "c"),
+    "vj_c": Source("vj_c", "VJ defence, C fixed point", ground_policy("vj"), "c"),
+    "hst_c": Source("hst_c", "HST defence, C fixed point", ground_policy("hst"), "c"),
 }
 
 
 def base_config() -> WorldConfig:
-    """The test world: deadline 100 s, the scenario's threshold (3.5), no virtual jammer."""
-    cfg = WorldConfig.from_scenario(DEFAULT_SCENARIO, vj_enabled=False)  # the scenario's deadline (100 s)
+    """The test world: the scenario's deadline (200 s in v2) and threshold (3.5), no virtual jammer."""
+    cfg = WorldConfig.from_scenario(DEFAULT_SCENARIO, vj_enabled=False)  # the scenario's deadline
     if abs(cfg.sinr_threshold - rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold) > 1e-6:
         raise RuntimeError(f"test threshold {cfg.sinr_threshold} is not the scenario's")
     return cfg
@@ -191,10 +201,10 @@ def _oracle_engine(source: Source, config: WorldConfig, episodes: int, seed: int
 
 
 def _c_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
-    """Decisions by libuavjam (uavjam_step) with the committed policy header <policy>_d100 (uavjam_rl.evaluate --engine c)."""
+    """Decisions by libuavjam (uavjam_step) with the committed policy header <policy>.h (uavjam_rl.evaluate --engine c)."""
     from uavjam_rl.evaluate import run_episodes
     assert source.policy is not None
-    return run_episodes("onboard", episodes, seed, config, onboard=f"{source.policy}_d100")
+    return run_episodes("onboard", episodes, seed, config, onboard=source.policy)
 
 
 Engine = Callable[[Source, WorldConfig, int, int], npt.NDArray[Any]]
@@ -590,7 +600,7 @@ def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) ->
     base = base_config()
     paths, recs = [], []
     for name in policies:
-        net, _ = load_policy(policy_path(name))
+        net, _ = load_policy(policy_path(ground_policy(name)))
         for fname, jam in FIG3[name]:
             cfg = replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0)) if jam else base
             traj = run_episode(seed, episode, cfg, policy=network_policy(net))
@@ -640,6 +650,52 @@ def training_lines(recs: Mapping[str, Record]) -> str:
     return "\n".join(out) + "\n"
 
 
+# ---------------------------------------------------------------- statistics over training seeds (the matrix)
+# Which matrix policies and rows a table's seed statistics cover (tools/matrix/matrix.toml).
+SEED_TABLES: dict[str, tuple[list[str], list[str]]] = {
+    "2": (["none"], ["nojam", "c_0_0", "c_20_20", "c_m20_30", "c_m20_m10", "c_10_m10"]),
+    "3": (["vj"], ["nojam", "c_0_0", "c_20_20", "c_m20_30", "c_m20_m10", "c_10_m10"]),
+    "4": (["hst"], ["nojam", "c_0_0", "c_20_20", "c_m20_30", "c_m20_m10", "c_10_m10"]),
+    "6": (["none", "vj", "hst"], ["p_2_40", "p_25_50"]),
+}
+MATRIX_STORE = REPO / "results" / "matrix"
+
+
+def seed_statistics(key: str, store: Path = MATRIX_STORE) -> tuple[str, list[dict[str, Any]]]:
+    """Markdown and cells of the statistics over training seeds of table `key` from the matrix store
+    (tools.matrix.stats: per seed the 5000-episode SR and DR of that seed's policy_best.pt; mean ± std
+    [min, max]; IQM with its stratified bootstrap 95% interval). Empty when the table has none."""
+    if key not in SEED_TABLES:
+        return "", []
+    if not (store / "eval").is_dir():
+        return ("Statistics over training seeds: none yet (no matrix store at `results/matrix`; `make matrix` "
+                "trains and evaluates the seeds).\n"), []
+    from tools.matrix import spec as mspec
+    from tools.matrix import stats as mstats
+    m = mspec.load(mstats.DEFAULT_MATRIX)
+    defs, rows = SEED_TABLES[key]
+    cells = []
+    for d in defs:
+        for r in rows:
+            try:
+                c = mstats.policy_row_statistics(ground_policy(d), r, store=store, m=m)
+            except KeyError:
+                continue
+            if c["seeds"]:
+                cells.append(c)
+    if not cells:
+        return "Statistics over training seeds: the matrix store holds no evaluation of these rows yet.\n", []
+    stale = sorted({s for c in cells for s, v in c["per_seed"].items() if not v["current"]})
+    md = ("Over training seeds (`make matrix`, tools/matrix/matrix.toml; `python -m tools.matrix.stats`): each seed's "
+          "float policy (its training's `policy_best.pt`) on the same 5000 episodes; mean ± sample std [min, max] and "
+          "the interquartile mean with its stratified bootstrap 95% interval (rliable). The committed policy above is "
+          "seed 1's int8-grid student.\n\n" + mstats.markdown_table(cells))
+    if stale:
+        md += ("\nSeeds " + ", ".join(map(str, stale)) + " were evaluated by an earlier code version of the matrix "
+               "(their records name it); a rerun of `make matrix` would retrain them.\n")
+    return md, cells
+
+
 def write_report(out: Path) -> Path:
     recs = {k: json.loads((out / "ground" / f"table{k}.json").read_text())
             for k in ALL_TABLES if (out / "ground" / f"table{k}.json").is_file()}
@@ -651,7 +707,7 @@ def write_report(out: Path) -> Path:
         {"checks": [dataclasses.asdict(c) for c in checks], "notes": qnotes,
          "from": {k: {"episodes": r["episodes"], "seed": r["seed"], "git": r["git"].get("commit")}
                   for k, r in recs.items() if k in ("2", "3", "4", "6")}}, indent=2))
-    parts = ["# Ground jamming and its defences: paper Tables II, III, IV and VI (deadline 100 s)\n",
+    parts = [f"# Ground jamming and its defences: paper Tables II, III, IV and VI (deadline {base_config().deadline_s:g} s)\n",
              "Generated by `make paper-ground` (tools/paper/ground.py) from the committed policies in "
              "`training/policies/`. Every figure below is in `results/ground/*.json` with its provenance. Test "
              "threshold 3.5 for every policy (the HST policy was trained at 3.9); the virtual jammer of the VJ "
@@ -670,6 +726,11 @@ def write_report(out: Path) -> Path:
             parts.append(c_vs_torch(rec) + "\n")
         elif k != "gen":
             parts.append(agreement_sentence(rec) + "\n")
+            seeds_md, cells = seed_statistics(k)
+            if seeds_md:
+                parts.append(seeds_md)
+            if cells:
+                (out / "ground" / f"seeds{k}.json").write_text(json.dumps(cells, indent=1, sort_keys=True, default=str))
         else:
             parts.append(gen_summary(rec, recs) + "\n")
         if k in notes:
@@ -743,7 +804,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
     ap.add_argument("--no-reuse", action="store_true",
                     help="evaluate again even what results/ground/*.json already records for the same policy file")
-    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds <name>_d100/policy.pt (none, vj, hst)")
+    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds <defence>_d200/policy.pt (none, vj, hst)")
     ap.add_argument("--world-lib-note", default="", help="recorded beside the world library's path and sha256 "
                     "(e.g. how a UJWORLD_LIB build was made)")
     a = ap.parse_args(argv)
@@ -784,7 +845,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         (out / "ground" / "channel.json").write_text(json.dumps(channel_facts(), indent=2))
         print(f"evaluations: {time.perf_counter() - t0:.0f} s")
         if not a.no_figures:
-            pols = [p for p in ("none", "vj", "hst") if any(src.policy == p for k in keys for src in specs[k].sources)]
+            pols = [p for p in ("none", "vj", "hst") if any(src.policy == ground_policy(p) for k in keys for src in specs[k].sources)]
             for p in draw_figures(out, a.seed, a.fig_episode, pols):
                 print(f"wrote {p}")
     md = write_report(out)

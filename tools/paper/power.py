@@ -100,8 +100,8 @@ def jam_label(p_w: float) -> str:
 
 def sources(p: PowerSetting) -> dict[str, Source]:
     """The policies of one node power (training/policies/<def>_<p>_d100), the pilot and the oracle planner."""
-    return {"none": Source("none", f"D3QN, no defence, trained at {p.label}", f"none_{p.key}"),
-            "hst": Source("hst", f"D3QN, HST defence, trained at {p.label}", f"hst_{p.key}"),
+    return {"none": Source("none", f"D3QN, no defence, trained at {p.label}", f"none_{p.key}_d100"),
+            "hst": Source("hst", f"D3QN, HST defence, trained at {p.label}", f"hst_{p.key}_d100"),
             "pilot": Source("pilot", "scripted pilot", None, "pilot"),
             "oracle": Source("oracle", "oracle planner, collect all", None, "oracle"),
             "oracle_ot": Source("oracle_ot", "oracle planner, on time", None, "oracle-on-time")}

@@ -45,7 +45,7 @@ class Source:
 
     key: str
     label: str
-    policy: str | None = None       # e.g. none | vj | hst (<POLICY_DIR>/<name>_d100/policy.pt)
+    policy: str | None = None       # a committed policy name, e.g. none_d200 (<POLICY_DIR>/<name>/policy.pt)
     engine: str = "torch"
 
 
@@ -74,7 +74,7 @@ def set_policy_dir(path: str | Path) -> None:
 
 
 def policy_path(name: str) -> Path:
-    return POLICY_DIR / f"{name}_d100" / "policy.pt"
+    return POLICY_DIR / name / "policy.pt"
 
 
 # ---------------------------------------------------------------- scenario facts
@@ -132,7 +132,7 @@ def source_record(source: Source) -> dict[str, Any]:
             rec["qat"] = {k: q.get(k) for k in ("teacher", "teacher_sha256", "command", "student_vs_teacher",
                                                 "int_vs_student", "check")}
         if source.engine == "c":
-            h = REPO / "libuavjam" / "policies" / f"{source.policy}_d100.h"
+            h = REPO / "libuavjam" / "policies" / f"{source.policy}.h"
             rec.update({"header": str(h.relative_to(REPO)), "header_sha256": prov.sha256_file(h)})
     return rec
 

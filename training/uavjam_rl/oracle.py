@@ -1,4 +1,4 @@
-"""The oracle's bound (issue 14, section 1): what a full-knowledge planner achieves in this world.
+"""The oracle's bound: what a full-knowledge planner achieves in this world.
 
     python -m uavjam_rl.oracle [--episodes 1000] [--seed 900000] [--deadlines 100 150 200]
                                [--out results/oracle_bound] [--lib libujworld.so]
@@ -137,7 +137,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         bar.update(args.episodes)
     bar.close()
     runtime = time.perf_counter() - t0
-    rec = {"what": "oracle bound (issue 14, section 1)", "command": prov.command("uavjam_rl.oracle", argv),
+    rec = {"what": "oracle bound", "command": prov.command("uavjam_rl.oracle", argv),
            "episodes": args.episodes, "seed": args.seed, "deadlines": args.deadlines, "runtime_s": runtime,
            "scenario": scenario_rec, "git": prov.git_record(), "rows": rows}
     args.out.parent.mkdir(parents=True, exist_ok=True)
