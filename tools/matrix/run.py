@@ -135,13 +135,36 @@ def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mappin
         if rc != 0:
             return res
         if task["kind"] == "train":
-            res["files"] = {p.name: p.read_bytes() for p in sorted(out.iterdir())
-                            if p.is_file() and p.name not in KEEP_OUT}
+            res["files"] = {p.name: (_portable_json(p.read_bytes(), work) if p.suffix == ".json" else p.read_bytes())
+                            for p in sorted(out.iterdir()) if p.is_file() and p.name not in KEEP_OUT}
             res["ok"] = any(n in res["files"] for n in spec.POLICY_FILES)
         else:
-            res["record"] = json.loads(out.read_text())
+            res["record"] = _portable(json.loads(out.read_text()), work)
             res["ok"] = True
         return res
+
+
+def _portable(obj: Any, work: Path) -> Any:
+    """A record without the task's temporary folder or this machine's repository path in it: '<work>/x' -> 'x',
+    repository paths repo-relative (uavjam_rl.provenance.portable), so stored records are portable."""
+    root = str(work) + "/"
+    if isinstance(obj, dict):
+        return {k: _portable(v, work) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_portable(v, work) for v in obj]
+    if isinstance(obj, str):
+        obj = obj.replace(root, "")
+        from uavjam_rl import provenance as prov  # no Ray there; imported late so the driver starts fast
+        return prov.portable(obj)
+    return obj
+
+
+def _portable_json(data: bytes, work: Path) -> bytes:
+    try:
+        obj = json.loads(data)
+    except ValueError:
+        return data
+    return (json.dumps(_portable(obj, work), indent=2) + "\n").encode()
 
 
 # ---------------------------------------------------------------- progress
