@@ -2,10 +2,12 @@
 
 Usage:
   python -m uavjam_rl.export --policy training/runs/x/policy_best.pt --name NAME \
-      [--calib-states 4000] [--in-bits 8|16] [--golden tests/data/golden_NAME.h] [--agreement N]
+      [--calib-states 4000] [--in-bits 8|16] [--golden tests/data/golden_NAME.h] [--agreement N] \
+      [--out NAME.h] [--blob NAME.ujpb]
 
 Writes libuavjam/policies/<NAME>.h (and, with --golden, the golden vectors of the integer
-arithmetic). The arithmetic, identical in this file (`int_forward`, integer numpy) and in
+arithmetic; with --blob, the policy blob of that header, written by tools/build/write_blob.c as
+`make blobs` does). The arithmetic, identical in this file (`int_forward`, integer numpy) and in
 libuavjam/src/policy.c:
 
   * Batch-norm folded into its linear layer with the eval statistics:
@@ -56,14 +58,23 @@ Calibration states: observations recorded from greedy rollouts of the float poli
 (uavjam_rl.evaluate.run_episodes), world seed CALIB_SEED (outside the training, validation and
 evaluation seeds of uavjam_rl.provenance), half of the episodes without a jammer and half with a
 continuous ground jammer at (0, 0); a random subset of --calib-states of them.
+
+The intelligent jammer's policy (uavjam_rl.train_jammer; its provenance's feature_layout is `jammer`,
+164 inputs) is exported the same way; its calibration and agreement states are jammer observations
+from greedy rollouts of the float jammer policy in uavjam_rl.jammer_env.UavJammerVectorEnv, against the
+frozen typical UAV and in the world configuration (power, deadlines) its provenance records (one case,
+--calib-episodes episodes), and its envelope carries the jammer's deadline, speed, turn and power.
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
+import os
 import shlex
 import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -76,6 +87,7 @@ import torch
 from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork
 from uavjam_rl.evaluate import load_policy, run_episodes
+from uavjam_rl.jammer_env import UavJammerVectorEnv
 from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, REPO_ROOT, JammerKind, Layout, WorldConfig
 
@@ -330,9 +342,37 @@ def int_forward(qm: dict[str, Any], x: npt.NDArray[Any]) -> dict[str, Any]:
 
 
 # ----------------------------------------------------------------------------- states
-def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfig,
+@dataclasses.dataclass(frozen=True)
+class JammerRollout:
+    """A jammer-agent world (config.jammer_agent) and the frozen typical UAV in it (a header name or 'pilot')."""
+
+    config: WorldConfig
+    uav_policy: str
+
+
+def jammer_rollout_states(net: QNetwork, n_episodes: int, seed: int, case: JammerRollout,
+                          scenario: str | Path = DEFAULT_SCENARIO) -> npt.NDArray[np.float32]:
+    """Jammer observations seen by the greedy float jammer policy over episodes 0..n_episodes-1 of world seed
+    `seed` (one UavJammerVectorEnv slot per episode; a slot's states after its first episode are not kept)."""
+    env = UavJammerVectorEnv(n_episodes, case.uav_policy, case.config, scenario)
+    obs, _ = env.reset(seed=seed)
+    live = np.ones(n_episodes, bool)
+    rec: list[npt.NDArray[np.float32]] = []
+    with torch.no_grad():
+        while live.any():
+            rec.append(np.array(obs[live], dtype=np.float32, copy=True))
+            obs, _, term, trunc, _ = env.step(net(torch.as_tensor(obs, dtype=torch.float32)).argmax(dim=1).numpy())
+            live &= ~(term | trunc)
+    env.close()
+    return np.concatenate(rec, axis=0)
+
+
+def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfig | JammerRollout,
                    scenario: str | Path = DEFAULT_SCENARIO) -> npt.NDArray[np.float32]:
-    """Observations seen by the greedy float policy over n_episodes of world seed `seed`."""
+    """Observations seen by the greedy float policy over n_episodes of world seed `seed` (a JammerRollout:
+    the jammer's, jammer_rollout_states)."""
+    if isinstance(config, JammerRollout):
+        return jammer_rollout_states(net, n_episodes, seed, config, scenario)
     rec: list[npt.NDArray[np.float32]] = []
 
     @torch.no_grad()
@@ -344,7 +384,11 @@ def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfi
     return np.concatenate(rec, axis=0)
 
 
-def world_configs(meta: dict[str, Any], scenario: Path) -> tuple[WorldConfig, WorldConfig]:
+def world_configs(meta: dict[str, Any], scenario: Path) -> tuple[WorldConfig, WorldConfig] | tuple[JammerRollout]:
+    """The worlds of the calibration and agreement states: without and with a continuous jammer at (0, 0) for the
+    typical UAV; for a jammer policy (meta["jammer"]), its training world against its frozen typical UAV."""
+    if "jammer" in meta:
+        return (JammerRollout(WorldConfig(**meta["jammer"]["world_config"]), meta["jammer"]["uav_policy"]),)
     deadline = float(meta["deadline"]) if "deadline" in meta else load_scenario(scenario).time.deadline_s
     over = {"deadline_s": deadline, "layout": Layout(meta.get("layout", "base"))}
     base = WorldConfig.from_scenario(scenario, **over)
@@ -352,7 +396,7 @@ def world_configs(meta: dict[str, Any], scenario: Path) -> tuple[WorldConfig, Wo
     return base, jam
 
 
-def sample_states(net: QNetwork, n: int, seed: int, cfgs: Sequence[WorldConfig], scenario: Path,
+def sample_states(net: QNetwork, n: int, seed: int, cfgs: Sequence[WorldConfig | JammerRollout], scenario: Path,
                   episodes: int) -> npt.NDArray[np.float32]:
     parts = [rollout_states(net, episodes, seed, c, scenario) for c in cfgs]
     allx = np.concatenate(parts, axis=0)
@@ -420,6 +464,14 @@ def envelope_record(scenario: Path, meta: dict[str, Any]) -> dict[str, Any]:
     sc = load_scenario(scenario)  # the world's validated values (uavjam_rl.scenario)
     uav, ch, nodes = sc.typical_uav, sc.channel, sc.nodes
     thr = meta.get("sinr_threshold")
+    if "jammer" in meta:  # the intelligent jammer's own envelope: its deadline, speed, turn, altitude and power
+        wc, uj = meta["jammer"]["world_config"], sc.uav_jammer
+        if uj is None:
+            raise ValueError(f"{scenario} has no uav_jammer block: not the scenario of a jammer policy")
+        return {**envelope_record(scenario, {k: v for k, v in meta.items() if k != "jammer"}),
+                "deadline_s": float(wc["jammer_deadline_s"]), "vmax_mps": sc.jammers.uav_jammer_max_speed_mps,
+                "max_turn_rad": math.radians(uj.max_turn_deg), "altitude_m": float(wc["jammer_altitude_m"]),
+                "jammer_power_w": float(wc["jammer_power_w"])}
     return {
         "area_min_m": list(sc.area_m.lo), "area_max_m": list(sc.area_m.hi),
         "node_area_min_m": list(nodes.area_m.lo), "node_area_max_m": list(nodes.area_m.hi),
@@ -592,8 +644,13 @@ def load_meta(policy: Path) -> dict[str, Any]:
         has_dl = isinstance(wc, dict) and "deadline_s" in wc
         dl = float(wc["deadline_s"]) if has_dl else load_scenario(scen).time.deadline_s
         thr = wc.get("sinr_threshold") if isinstance(wc, dict) else None
-        return {"layout": meta["feature_layout"]["name"], "deadline": dl, "scenario": scen,
-                "sinr_threshold": None if thr is None else float(thr)}
+        out = {"layout": meta["feature_layout"]["name"], "deadline": dl, "scenario": scen,
+               "sinr_threshold": None if thr is None else float(thr)}
+        if out["layout"] == Layout.JAMMER.value:  # uavjam_rl.train_jammer: its world and frozen typical UAV
+            if not isinstance(wc, dict) or not isinstance(meta.get("frozen_uav"), dict):
+                raise SystemExit(f"{policy}: a jammer policy's provenance needs world_config and frozen_uav")
+            out["jammer"] = {"world_config": wc, "uav_policy": str(meta["frozen_uav"]["name"])}
+        return out
     ck = policy.parent / "checkpoint.pt"
     if ck.is_file():
         a = torch.load(ck, map_location="cpu", weights_only=False).get("args", {})
@@ -636,6 +693,34 @@ def qat_grid(policy: Path, sha: str) -> npt.NDArray[np.float32] | None:
     return np.asarray(q["in_scale_inv"], dtype=np.float32)
 
 
+def write_blob(header: Path, blob: Path, libuavjam_a: Path | None = None) -> int:
+    """The policy blob of a generated header (<name>.h defines uavjam_policy_<name>), written as `make blobs`
+    writes the committed ones: tools/build/write_blob.c linked with a one-policy registry
+    (tools/build/gen_registry.sh) and libuavjam.a (default: $UAVJAM_LIB's folder, else build/release), compiled
+    with $CC (default gcc or cc). Returns the blob's size in bytes; SystemExit with the tool's message on failure."""
+    cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
+    lib_dir = Path(os.environ["UAVJAM_LIB"]).parent if os.environ.get("UAVJAM_LIB") else REPO_ROOT / "build" / "release"
+    lib = libuavjam_a or lib_dir / "libuavjam.a"
+    if cc is None or not lib.is_file():
+        raise SystemExit(f"--blob needs a C compiler and {lib} (make all)")
+    header, name = header.resolve(), header.stem
+    with tempfile.TemporaryDirectory() as td:
+        reg = Path(td) / "registry.c"
+        reg.write_text(subprocess.run(["bash", str(REPO_ROOT / "tools" / "build" / "gen_registry.sh"), str(header)],
+                                      check=True, capture_output=True, text=True).stdout)
+        exe = Path(td) / "write_blob"
+        cmd = [cc, "-std=c99", "-O1", f"-I{header.parent}", f"-I{REPO_ROOT / 'libuavjam' / 'include'}",
+               f"-I{REPO_ROOT / 'libuavjam' / 'policies'}", str(REPO_ROOT / "tools" / "build" / "write_blob.c"),
+               str(reg), str(lib), "-o", str(exe)]
+        for step in (cmd, [str(exe), name, str(blob)]):
+            if step[0] == str(exe):
+                blob.parent.mkdir(parents=True, exist_ok=True)
+            r = subprocess.run(step, capture_output=True, text=True, timeout=300)
+            if r.returncode != 0:
+                raise SystemExit(f"writing the blob of {header} failed: {' '.join(step)}\n{r.stdout}{r.stderr}")
+    return blob.stat().st_size
+
+
 def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--policy", required=True, type=Path)
@@ -648,6 +733,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                     help="weight rounding: GPTQ error feedback on the calibration states, or nearest; auto: "
                          "nearest on the stored grid for a training/uavjam_rl/qat.py student exported as Q16, else gptq")
     ap.add_argument("--out", type=Path, default=None, help="default libuavjam/policies/<name>.h")
+    ap.add_argument("--blob", type=Path, default=None,
+                    help="also write the policy blob (.ujpb, blob.h) of the generated header here, as make blobs does "
+                         "(tools/build/write_blob.c, compiled with $CC against build/release/libuavjam.a)")
     ap.add_argument("--golden", type=Path, default=None, help="write golden vectors here (C header)")
     ap.add_argument("--golden-n", type=int, default=40)
     ap.add_argument("--float-header", type=Path, default=None,
@@ -685,10 +773,17 @@ def header_info(args: argparse.Namespace, argv: Sequence[str] | None, sha: str, 
     except ValueError:
         shown = str(args.policy)
     cmd = "python -m uavjam_rl.export " + " ".join(shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
+    calib_text = (f"{calib.shape[0]} states of greedy rollouts, world seed {CALIB_SEED}, "
+                  f"{args.calib_episodes} episodes without jammer + {args.calib_episodes} with a continuous jammer at "
+                  f"(0,0), deadline {meta['deadline']} s")
+    if "jammer" in meta:
+        jw = meta["jammer"]["world_config"]
+        calib_text = (f"{calib.shape[0]} jammer states of greedy jammer rollouts, world seed {CALIB_SEED}, "
+                      f"{args.calib_episodes} episodes against {meta['jammer']['uav_policy']} (deadline "
+                      f"{meta['deadline']} s), jammer {float(jw['jammer_power_w']):.6g} W, deadline "
+                      f"{float(jw['jammer_deadline_s']):g} s")
     return {"policy": shown, "sha256": sha, "scenario": prov.scenario_record(scenario), "layout": layout,
-            "command": cmd, "calib": f"{calib.shape[0]} states of greedy rollouts, world seed {CALIB_SEED}, "
-            f"{args.calib_episodes} episodes without jammer + {args.calib_episodes} with a continuous jammer at (0,0), "
-            f"deadline {meta['deadline']} s",
+            "command": cmd, "calib": calib_text,
             "rounding": ("nearest, on the int8 grid of the training/uavjam_rl/qat.py student (stored input scale; max "
                          f"|w/step - w_int| {round_error(qm):.2g} LSB)") if grid is not None else
                         f"{args.rounding}{'' if args.no_bias_correction else ', bias correction'}",
@@ -729,7 +824,14 @@ def agreement_section(args: argparse.Namespace, net: QNetwork, qm: dict[str, Any
     xs = sample_states(net, args.agreement, prov.EVAL_SEED_DEFAULT, cfgs, scenario, n_ep)
     qf, io = torch_q(net, xs), int_forward(qm, xs)
     ag = agreement_of(qf, io)
-    report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
+    what = (f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes without jammer + "
+            f"{n_ep} with a continuous jammer at (0,0), {xs.shape[0]} sampled")
+    if isinstance(cfgs[0], JammerRollout):
+        what = (f"greedy float jammer rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes against "
+                f"{cfgs[0].uav_policy}, {xs.shape[0]} jammer states sampled")
+        report(f"jammer rollout states (seed {prov.EVAL_SEED_DEFAULT}, against {cfgs[0].uav_policy})", ag)
+    else:
+        report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
     if grid is not None:
         ag["teacher"] = teacher_comparison(args.policy, qf, io["action"], xs)
         t = ag["teacher"]
@@ -741,8 +843,7 @@ def agreement_section(args: argparse.Namespace, net: QNetwork, qm: dict[str, Any
         rec = {"policy": info["policy"], "sha256": info["sha256"],
                "header": str(out.relative_to(REPO_ROOT)) if out.is_relative_to(REPO_ROOT) else str(out),
                "kind": kind_name(qm), "rounding": args.rounding, "calib_states": int(calib.shape[0]),
-               "state_source": f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes "
-                               f"without jammer + {n_ep} with a continuous jammer at (0,0), {xs.shape[0]} sampled",
+               "state_source": what,
                "command": info["command"], **ag}
         args.agreement_json.parent.mkdir(parents=True, exist_ok=True)
         args.agreement_json.write_text(json.dumps(rec, indent=2) + "\n")
@@ -770,6 +871,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = args.out or (REPO_ROOT / "libuavjam" / "policies" / f"{args.name}.h")
     write_header(out, qm, args.name, info)
     print(f"wrote {out}")
+    if args.blob:
+        print(f"wrote {args.blob} ({write_blob(out, args.blob)} bytes)")
     if args.float_header:
         write_header_f32(args.float_header, fm, f"{args.name}_f32", info)
         print(f"wrote {args.float_header}")
