@@ -33,6 +33,19 @@ eval mode, and torch runs on a fixed number of threads (`--threads`, default 1) 
 batch of fixed size (finished slots are refilled, slots past the end play uncounted
 fillers), so the same command gives the same per-episode outcomes.
 
+Against the intelligent UAV jammer (paper Section VI-C, Tables VIII-IX): `--uav-jammer BLOB.ujpb|NAME`
+flies a trained jammer (a blob from `python -m uavjam_rl.export --blob`, or a jammer policy header compiled
+into the world) frozen inside the world by libuavjam's forward pass (uavjam_rl.defence.evaluate_vs_jammer),
+at its training power (`--jammer-power` overrides it) and its own deadline (`--jammer-deadline`), both from
+the jammer's provenance.json beside the blob. The typical UAV keeps its own deadline and layout (the policy's
+provenance: an undefended base policy at its 100 s or 200 s, a pi^Vd at its loosened deadline on ijdef), and
+its sensing assumption and jammer reward term default to its training world's
+(`--jammer-always-sensed` / `--no-jammer-always-sensed`, `--jammer-reward` / `--no-jammer-reward`). A policy
+trained in scenario v1 (no uav_jammer block) is flown in scenario_default.json, as uavjam_rl.train_jammer
+does. The jammer's mean minimum distance, landing rate and return are printed and written to `--json`.
+  python -m uavjam_rl.evaluate --policy training/policies/none_d100/policy.pt --uav-jammer training/runs/j1_s1/j1.ujpb
+  python -m uavjam_rl.evaluate --policy training/runs/vd1_s1/policy_best.pt --uav-jammer training/runs/j1_s1/j1.ujpb
+
 Prints SR, DR, TR, CR, NR and mean reward with 95% intervals (uavjam_rl.metrics) and writes
 them with provenance (policy file sha256, its training provenance if beside it, scenario
 hash, seeds, git commit) to `--json`; `--per-episode` writes one CSV row per episode.
@@ -54,12 +67,13 @@ import torch
 
 from uavjam_rl.rollout import (add_world_args, config_from_args, evaluate as play, onboard_policy, oracle_collect_all,
                                oracle_on_time, scripted_pilot)
+from uavjam_rl import defence as dfn
 from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork, greedy_actions
 from uavjam_rl.env import outcome_arrays
 from uavjam_rl.metrics import Metrics, summarize
 from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, World, WorldConfig, policy_info
-from uavjam_rl.scenario import policy_scenario
+from uavjam_rl.scenario import ScenarioError, load_scenario, policy_scenario
 
 PER_EPISODE_FIELDS = ("episode_index", "seed", "success", "on_time", "arrived", "collided",
                       "n_collisions", "nfz", "n_nfz", "collected", "total", "return", "t_s", "steps")
@@ -91,11 +105,24 @@ def network_policy(net: QNetwork):
 
 def run_episodes(policy: Any, n_episodes: int, seed: int, config: WorldConfig, batch: int | None = None,
                  scenario: str | Path = DEFAULT_SCENARIO, lib: str | Path | None = None,
-                 progress: bool = False, onboard: str | None = None) -> npt.NDArray[Any]:
+                 progress: bool = False, onboard: str | None = None,
+                 jammer: dfn.FrozenJammer | None = None) -> npt.NDArray[Any]:
     """Episodes 0..n-1 of `seed` under `policy` (a QNetwork, 'pilot', 'oracle', 'oracle-on-time', 'onboard', or
     f(obs, world)); uj_info_t rows.
 
-    policy 'onboard' with onboard=NAME: decisions by libuavjam with the committed header NAME."""
+    policy 'onboard' with onboard=NAME: decisions by libuavjam with the committed header NAME.
+    jammer: a frozen UAV jammer flying in the world (config a jammer-agent world, uavjam_rl.defence.defence_config);
+    None: the ground world of `config`, as before."""
+    fn = policy_function(policy, onboard)
+    batch = min(n_episodes, 5000) if batch is None else batch
+    if jammer is not None:
+        return dfn.evaluate_vs_jammer(n_episodes, seed, config, jammer, fn, batch, scenario, lib, progress,
+                                      onboard)[0]
+    return play(n_episodes, seed, config, batch, scenario, lib, policy=fn, progress=progress, onboard=onboard)
+
+
+def policy_function(policy: Any, onboard: str | None = None) -> Any:
+    """The rollout loop's f(obs, world) -> actions for a run_episodes policy (see there)."""
     if isinstance(policy, str) and policy == "onboard":
         if not onboard:
             raise ValueError("policy 'onboard' needs onboard=<policy header name>")
@@ -110,8 +137,7 @@ def run_episodes(policy: Any, n_episodes: int, seed: int, config: WorldConfig, b
         fn = oracle_on_time
     else:
         fn = policy
-    batch = min(n_episodes, 5000) if batch is None else batch
-    return play(n_episodes, seed, config, batch, scenario, lib, policy=fn, progress=progress, onboard=onboard)
+    return fn
 
 
 def _integer_actions(a: Any, n: int, who: str) -> npt.NDArray[np.int64]:
@@ -219,7 +245,10 @@ def callable_record(spec: str) -> dict[str, Any]:
 
 def describe(config: WorldConfig) -> str:
     jam = config.jammer.value
-    if config.jammer is not JammerKind.NONE:
+    if config.jammer_agent:
+        jam = (f"uav (frozen agent), {config.jammer_power_w:.4g} W, its deadline {config.jammer_deadline_s:g} s, "
+               f"assumption-{1 if config.jammer_always_sensed else 2}, R^V_J {'on' if config.jammer_reward else 'off'}")
+    elif config.jammer is not JammerKind.NONE:
         jam += f" at ({config.jammer_pos[0]:g}, {config.jammer_pos[1]:g}), {config.jammer_power_w:.4g} W"
         if config.jammer is JammerKind.PERIODIC:
             jam += f", on {config.jammer_on_s:g} s/min"
@@ -251,6 +280,40 @@ def _policy_world_defaults(args: argparse.Namespace) -> None:
             args.deadline = float(d)
 
 
+def _uav_jammer_world(p: argparse.ArgumentParser, args: argparse.Namespace, ground: WorldConfig,
+                      scenario_given: bool) -> tuple[dfn.FrozenJammer, WorldConfig]:
+    """--uav-jammer: the frozen jammer and the jammer-agent world it flies in (uavjam_rl.defence.defence_config).
+
+    The typical UAV's deadline and threshold stay those of `ground` (the policy's own, else the scenario's);
+    the jammer's power and deadline come from --jammer-power / --jammer-deadline, else its training provenance;
+    assumption and R^V_J from the flags, else the policy's training world. A scenario without a uav_jammer block
+    (version 1) that was not asked for is replaced by scenario_default.json. Bad input ends with p.error."""
+    if args.jammer != "none":
+        p.error("--uav-jammer flies a UAV jammer: leave --jammer at none")
+    meta: dict[str, Any] = {}
+    if args.policy is not None and Path(args.policy).with_name("provenance.json").is_file():
+        meta = json.loads(Path(args.policy).with_name("provenance.json").read_text())
+    wc = meta.get("world_config") or {}
+    try:
+        if not scenario_given and load_scenario(args.scenario, args.lib).uav_jammer is None:
+            print(f"note: {Path(args.scenario).name} has no uav_jammer block; the jammer flies in "
+                  f"{DEFAULT_SCENARIO.name} (which differs from scenario v1 in the deadline, the goal rule and that "
+                  f"block)", file=sys.stderr)
+            args.scenario = DEFAULT_SCENARIO
+        jam = dfn.resolve_jammer(args.uav_jammer, args.lib)
+        s = dfn.resolve_settings(jam, args.scenario, args.lib, power_w=args.jammer_power,
+                                 deadline_s=ground.deadline_s, jammer_deadline_s=args.jammer_deadline)
+        always = (args.jammer_always_sensed if args.jammer_always_sensed is not None
+                  else bool(wc.get("jammer_always_sensed", False)))
+        reward = args.jammer_reward if args.jammer_reward is not None else bool(wc.get("jammer_reward", False))
+        config = dfn.defence_config(s, args.scenario, args.lib, layout=ground.layout, jammer_reward=reward,
+                                    always_sensed=always, sinr_threshold=ground.sinr_threshold)
+        dfn.check_jammer_flies(jam, config, args.scenario, args.lib)
+    except (ValueError, ScenarioError) as e:
+        p.error(str(e))
+    return jam, config
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m uavjam_rl.evaluate", description=__doc__.splitlines()[0])
     src = p.add_mutually_exclusive_group(required=True)
@@ -273,15 +336,34 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--allow-train-seeds", action="store_true",
                    help=f"permit --seed >= {prov.TRAIN_SEED_BASE} (those are training/validation seeds)")
     add_world_args(p)
+    p.add_argument("--uav-jammer", default=None, metavar="BLOB_OR_NAME",
+                   help="fly this trained intelligent UAV jammer, frozen, in the world: a .ujpb blob (python -m "
+                        "uavjam_rl.export --blob) or a jammer policy header compiled into the world; --jammer-power "
+                        "then is its power (default: its training power, from the provenance.json beside the blob)")
+    p.add_argument("--jammer-deadline", type=float, default=None,
+                   help="--uav-jammer: the jammer's own deadline in s (default: its training deadline)")
+    p.add_argument("--jammer-always-sensed", action=argparse.BooleanOptionalAction, default=None,
+                   help="--uav-jammer: the typical UAV senses the jammer everywhere (assumption-1) or only within "
+                        "its sensing radius, the velocity filter estimating it outside (assumption-2); default: "
+                        "the policy's training world's, else assumption-2")
+    p.add_argument("--jammer-reward", action=argparse.BooleanOptionalAction, default=None,
+                   help="--uav-jammer: count the typical UAV's jammer term R^V_J in the reward (default: as the "
+                        "policy was trained; SR, DR, TR, CR do not depend on it)")
     # --scenario and --deadline default to the policy's own (its provenance), else the scenario file's
     p.set_defaults(scenario=None)
     args = p.parse_args(argv)
     if args.seed >= prov.TRAIN_SEED_BASE and not args.allow_train_seeds:
         p.error(f"--seed {args.seed} is in the training/validation range (>= {prov.TRAIN_SEED_BASE})")
     torch.set_num_threads(args.threads)
+    scenario_given = args.scenario is not None
     _policy_world_defaults(args)
 
     config = config_from_args(args)
+    jam: dfn.FrozenJammer | None = None  # the frozen UAV jammer, with --uav-jammer
+    if args.uav_jammer is not None:
+        jam, config = _uav_jammer_world(p, args, config, scenario_given)
+    elif any(v is not None for v in (args.jammer_deadline, args.jammer_always_sensed, args.jammer_reward)):
+        p.error("--jammer-deadline, --jammer-always-sensed and --jammer-reward need --uav-jammer")
     meta = None
     onboard: str | None = None  # the committed header that flies, with --engine c
     if args.engine == "c" and (args.onnx is not None or args.callable_ is not None):
@@ -325,14 +407,25 @@ def main(argv: Sequence[str] | None = None) -> int:
             policy = "onboard"
 
     t0 = time.perf_counter()
-    rows = run_episodes(policy, args.episodes, args.seed, config, args.batch, args.scenario, args.lib,
-                        progress=not args.no_progress,
-                        onboard=onboard)
+    jsum: dict[str, float] | None = None
+    if jam is None:
+        rows = run_episodes(policy, args.episodes, args.seed, config, args.batch, args.scenario, args.lib,
+                            progress=not args.no_progress,
+                            onboard=onboard)
+    else:
+        batch = min(args.episodes, 5000) if args.batch is None else args.batch
+        rows, jrows = dfn.evaluate_vs_jammer(args.episodes, args.seed, config, jam, policy_function(policy, onboard),
+                                             batch, args.scenario, args.lib, not args.no_progress, onboard)
+        jsum = dfn.jammer_summary(jrows)
     wall = time.perf_counter() - t0
     m: Metrics = summarize(rows)
     print(f"{who}: {args.episodes} episodes 0..{args.episodes - 1} of seed {args.seed}, {describe(config)}")
     for line in m.lines():
         print("  " + line)
+    if jam is not None and jsum is not None:
+        print(f"  frozen jammer {args.uav_jammer} ({jam.kind}): min distance to the UAV {jsum['min_dist_m']:.1f} m "
+              f"(mean), landed {100 * jsum['landed']:.1f}%, return {jsum['jammer_return']:.1f} (SINR "
+              f"{jsum['sinr_return']:.1f}, closing {jsum['closing_return']:.1f})")
     print(f"  wall {wall:.2f} s")
 
     if args.json is not None:
@@ -350,6 +443,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "git": prov.git_record(), "software": prov.software_record(), "wall_s": wall,
             },
         }
+        if jam is not None:
+            rec["uav_jammer"] = {"frozen_jammer": jam.record(), "power_w": config.jammer_power_w,
+                                 "jammer_deadline_s": config.jammer_deadline_s,
+                                 "always_sensed": config.jammer_always_sensed,
+                                 "assumption": 1 if config.jammer_always_sensed else 2, "metrics": jsum}
         if what == "onnx":
             rec["provenance"]["policy"] = {"onnx": str(args.onnx), "sha256": prov.sha256_file(args.onnx),
                                            "metadata": onnx_metadata(args.onnx)}

@@ -3,6 +3,8 @@
   python -m uavjam_rl.train --recipe ground-d100 --defence none|vj|hst --seed 1 --out training/runs/<name>
   python -m uavjam_rl.train --defence hst --total-steps N [--algo d3qn|ddqn|dqn] [--vj-pos X Y] \
       [--vj-power W] [--hst-threshold 3.9] [--gamma ...] [--target-sync ...] [--replay-ratio ...] ...
+  python -m uavjam_rl.train --recipe ijdef --uav-jammer training/runs/j1_s1/j1.ujpb [--jammer-always-sensed] \
+      --seed 1 --out training/runs/vd1_s1          # pi^Vd: the defence against a frozen intelligent jammer
 
 CleanRL-style single file: one dataclass of arguments (every field is a flag with its help
 text), named recipes (RECIPES: the defaults that made the committed policies; `--help` lists
@@ -19,6 +21,19 @@ gradient updates (fraction carried over) once `learning_starts` env steps are in
 buffer. done = terminated (arrival) or truncated (horizon): the observation holds the time
 left (negative after the deadline, and the horizon is a fixed 1.5 x deadline), so the
 horizon is part of the state and the episode's end is a true terminal.
+
+Defence against the intelligent UAV jammer (paper Sections V, VI-C; `--defence ijdef`, recipe ijdef):
+`--uav-jammer` names a trained jammer (a .ujpb blob from `python -m uavjam_rl.export --blob`, or a jammer
+policy header compiled into the world), which flies FROZEN inside the world by libuavjam's forward pass in
+training and in validation (uavjam_rl.defence: DefenceVectorEnv, evaluate_vs_jammer), at its training power
+(`--uav-jammer-power`) and deadline (`--jammer-deadline`), both read from the jammer's provenance.json beside
+the blob. `--defence ijdef` trains on the `ijdef` layout (base + the jammer's last 5 positions: sensed inside
+the sensing radius, estimated by libuavjam's velocity filter outside = assumption-2;
+`--jammer-always-sensed` = assumption-1) with the world's R^V_J (`--jammer-reward`, on by default with a
+jammer: -alpha7 x (1 - d / d_b2) within d_b2 = reward.jammer_buffer_m of the jammer) and a loosened deadline
+(`--deadline`, default the jammer's own, see its help). validation.csv gains the jammer's mean minimum
+distance to the UAV, landing rate and SINR return; provenance.json a frozen_jammer section.
+Without --uav-jammer nothing of this is used and a run is what it was.
 
 Seeds: training episodes come from world seed 1_000_000 + seed, validation from
 2_000_000 + seed; evaluation uses seeds below 1_000_000 (default 1000). See
@@ -49,10 +64,11 @@ import numpy.typing as npt
 import torch
 from tqdm import tqdm
 
+from uavjam_rl import defence as dfn
 from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import ALGOS, LOSSES, Agent, AgentConfig, NStepCollector, ReplayBuffer
 from uavjam_rl.env import UavJamVectorEnv
-from uavjam_rl.evaluate import run_episodes
+from uavjam_rl.evaluate import network_policy, run_episodes
 from uavjam_rl.metrics import data_ratio, summarize
 from uavjam_rl.scenario import V1_SCENARIO, load_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, Layout, World, WorldConfig
@@ -80,15 +96,39 @@ class Args:
     # world
     scenario: str = _opt(str(DEFAULT_SCENARIO), "scenario JSON of the world")
     lib: str = _opt("", "libujworld.so (empty: uavjam_rl.world's default)")
-    defence: str = _opt("none", "none | vj (virtual jammer in training) | hst (higher SINR threshold in training)")
-    deadline: float = _opt(SCENARIO_VALUE, "mission deadline in s (default: the scenario's time.deadline_s)")
-    layout: str = _opt("base", "feature layout of the observation: base | ijdef")
+    defence: str = _opt("none", "none | vj (virtual jammer in training) | hst (higher SINR threshold in training) | "
+                                "ijdef (pi^Vd, against the frozen --uav-jammer: layout ijdef, R^V_J, the loosened "
+                                "deadline)")
+    deadline: float = _opt(SCENARIO_VALUE, "mission deadline in s (default: the scenario's time.deadline_s; with "
+                                           "--uav-jammer loosened, as the paper does without giving a value, to the "
+                                           "jammer's own deadline --jammer-deadline, i.e. the horizon (1.5 x) of the "
+                                           "policy it was trained against: 150 s for J1/J3, 300 s for J2/J4, so the "
+                                           "mission ends when the jammer's does and the jammer attacks it only "
+                                           "inside the time it was trained to fly)")
+    layout: str = _opt("base", "feature layout of the observation: base | ijdef (base + the UAV jammer's last 5 "
+                               "positions; needs --uav-jammer; --defence ijdef sets it)")
     vj_pos: tuple[float, float] = _opt((0.0, 0.0), "vj: the virtual jammer's position X Y in m")
     vj_power: float = _opt(SCENARIO_VALUE, "vj: the virtual jammer's power in W (default: the scenario's "
                                            "jammers.virtual_jammer.power_w)")
     vj_random: bool = _opt(False, "vj: the virtual jammer's position uniform in the area per episode")
     hst_threshold: float = _opt(SCENARIO_VALUE, "hst: the training SINR threshold (default: the scenario's "
                                                 "channel.sinr_threshold_train_hst)")
+    uav_jammer: str = _opt("", "the frozen intelligent UAV jammer, flown inside the world by libuavjam's forward "
+                               "pass in training and validation: a policy blob (.ujpb, python -m uavjam_rl.export "
+                               "--blob; its training provenance.json beside it is read) or the name of a jammer "
+                               "policy header compiled into the world ('': no UAV jammer)")
+    uav_jammer_power: float = _opt(SCENARIO_VALUE, "--uav-jammer: its transmit power in W (default: its training "
+                                                   "power from its provenance, else the scenario's first "
+                                                   "jammers.uav_jammer_powers_w)")
+    jammer_deadline: float = _opt(SCENARIO_VALUE, "--uav-jammer: the jammer's own deadline in s, part of its "
+                                                  "observation (default: its training deadline from its provenance, "
+                                                  "else the scenario's uav_jammer.deadline_s)")
+    jammer_reward: bool | None = _opt(None, "--uav-jammer: the typical UAV's jammer term R^V_J, -reward.alpha7_jammer "
+                                            "x (1 - d / d_b2) a step within d_b2 = reward.jammer_buffer_m (15 m) of "
+                                            "the jammer (default: on with --uav-jammer)")
+    jammer_always_sensed: bool = _opt(False, "--uav-jammer: the typical UAV senses the jammer everywhere (the "
+                                             "paper's assumption-1); default assumption-2: sensed within its sensing "
+                                             "radius, estimated outside by libuavjam's velocity filter")
     n_envs: int = _opt(64, "episodes run side by side in the vector env")
     # agent (paper values where given)
     algo: str = _opt("d3qn", "d3qn | ddqn | dqn")
@@ -165,6 +205,9 @@ RECIPES: dict[str, Recipe] = {
     "power-d100": Recipe("the committed Table V policies (none/hst x p18/p16): as ground-d100 in 20 min, with "
                          "--scenario firmware_sim/world/scenario_node_power_<p>.json",
                          {**_COMMITTED, "max_wall_s": 1200.0}),
+    "ijdef": Recipe("the defence against an intelligent UAV jammer (pi^Vd_1..4, make train-defence; pass --uav-jammer): "
+                    "ground's schedule (not tuned against a jammer) with --defence ijdef: the ijdef layout, R^V_J "
+                    "and the loosened deadline", {**_GROUND, "defence": "ijdef"}),
     "fig9": Recipe("one Fig. 9 run (DQN / DDQN / D3QN, pick with --algo): the HST setting, 500k env steps, "
                    "scenario v1", {**_COMMITTED, "defence": "hst", "total_steps": 500_000, "max_wall_s": 0.0,
                                    "eval_every": 50_000, "scenario": str(V1_SCENARIO)}),
@@ -195,6 +238,8 @@ def _parser(defaults: dict[str, Any]) -> argparse.ArgumentParser:
             p.add_argument(flag, type=typ, nargs="+", default=list(default), help=help_)
         elif f.name == "recipe":
             p.add_argument(flag, choices=[""] + list(RECIPES), default=default, help=help_)
+        elif f.name == "jammer_reward":  # three states: on, off, or left to --uav-jammer
+            p.add_argument(flag, action=argparse.BooleanOptionalAction, default=default, help=f.metadata["help"])
         else:
             p.add_argument(flag, type=type(f.default), default=default, help=help_)
     return p
@@ -217,8 +262,8 @@ def parse_args(argv: Sequence[str] | None = None) -> Args:
         p = _parser({**base, **RECIPES[known.recipe].values})
     ns = p.parse_args(argv)
     a = Args(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in vars(ns).items()})
-    if a.defence not in ("none", "vj", "hst"):
-        p.error(f"--defence must be none, vj or hst, got {a.defence!r}")
+    if a.defence not in DEFENCES:
+        p.error(f"--defence must be none, vj, hst or ijdef, got {a.defence!r}")
     if a.algo not in ALGOS:
         p.error(f"--algo must be one of {ALGOS}")
     if a.loss not in LOSSES:
@@ -231,13 +276,88 @@ def parse_args(argv: Sequence[str] | None = None) -> Args:
         p.error("--demo needs --demo-anneal-steps > 0 (the run must end on the plain D3QN loss)")
     if a.demo and (a.demo_act_steps > a.demo_anneal_steps):
         p.error("--demo-act-steps must not exceed --demo-anneal-steps")
+    a = _resolve_uav_jammer(p, a, _explicit_layout(argv))
     if math.isnan(a.deadline):
         a = dataclasses.replace(a, deadline=load_scenario(a.scenario, a.lib or None).time.deadline_s)
     return a
 
 
+DEFENCES = ("none", "vj", "hst", "ijdef")
+
+
+def _explicit_layout(argv: Sequence[str] | None) -> str | None:
+    """The --layout given on the command line (None: left to its default or to --defence)."""
+    pre = argparse.ArgumentParser(add_help=False, allow_abbrev=False)
+    pre.add_argument("--layout", default=None)
+    known, _ = pre.parse_known_args(argv)
+    return known.layout
+
+
+def _resolve_uav_jammer(p: argparse.ArgumentParser, a: Args, explicit_layout: str | None) -> Args:
+    """The UAV jammer's flags. Without --uav-jammer: refuse every flag that needs it, jammer_reward off, the rest
+    untouched. With it: the defence is none or ijdef (ijdef sets the layout), power and deadlines are filled
+    (uavjam_rl.defence.resolve_settings: the jammer's training values, the UAV's deadline loosened to the
+    jammer's), R^V_J defaults on, and the jammer is loaded once into a world of the run's config, so a blob or
+    header the world refuses ends here with the world's reason. Bad input ends with p.error naming it."""
+    if a.layout not in (Layout.BASE.value, Layout.IJDEF.value):
+        p.error(f"--layout must be base or ijdef, got {a.layout!r}")
+    lib = a.lib or None
+    if not a.uav_jammer:
+        if a.defence == "ijdef":
+            p.error("--defence ijdef (pi^Vd) trains against a frozen intelligent jammer: pass --uav-jammer "
+                    "BLOB.ujpb (python -m uavjam_rl.export --blob) or a jammer policy header name")
+        if a.layout == Layout.IJDEF.value:
+            p.error("--layout ijdef carries the UAV jammer's last positions: it needs --uav-jammer")
+        needs = [flag for flag, used in (("--jammer-reward", a.jammer_reward is True),
+                                         ("--jammer-always-sensed", a.jammer_always_sensed),
+                                         ("--uav-jammer-power", not math.isnan(a.uav_jammer_power)),
+                                         ("--jammer-deadline", not math.isnan(a.jammer_deadline))) if used]
+        if needs:
+            p.error(f"{', '.join(needs)} need{'s' if len(needs) == 1 else ''} --uav-jammer (a frozen UAV jammer)")
+        return dataclasses.replace(a, jammer_reward=False)
+    if a.defence in ("vj", "hst"):
+        p.error(f"--defence {a.defence} trains without a real jammer; against --uav-jammer use --defence ijdef "
+                f"(pi^Vd) or none")
+    layout = a.layout
+    if a.defence == "ijdef":
+        if explicit_layout not in (None, Layout.IJDEF.value):
+            p.error(f"--defence ijdef uses the ijdef layout, got --layout {explicit_layout}")
+        layout = Layout.IJDEF.value
+    for flag, v in (("--uav-jammer-power", a.uav_jammer_power), ("--jammer-deadline", a.jammer_deadline),
+                    ("--deadline", a.deadline)):
+        if not math.isnan(v) and not (math.isfinite(v) and v > 0):
+            p.error(f"{flag} must be a positive finite number, got {v!r}")
+    try:
+        jam = dfn.resolve_jammer(a.uav_jammer, lib)
+        s = dfn.resolve_settings(jam, a.scenario, lib, power_w=a.uav_jammer_power, deadline_s=a.deadline,
+                                 jammer_deadline_s=a.jammer_deadline)
+    except ValueError as e:
+        p.error(str(e))
+    if jam.scenario_sha256 is not None and jam.scenario_sha256 != prov.sha256_file(a.scenario):
+        print(f"note: the jammer {a.uav_jammer} was trained in another scenario (sha256 {jam.scenario_sha256[:12]}) "
+              f"than {a.scenario}", file=sys.stderr)
+    a = dataclasses.replace(a, layout=layout, uav_jammer_power=s.power_w, deadline=s.deadline_s,
+                            jammer_deadline=s.jammer_deadline_s,
+                            jammer_reward=True if a.jammer_reward is None else a.jammer_reward)
+    try:
+        dfn.check_jammer_flies(jam, world_config(a), a.scenario, lib)
+    except ValueError as e:
+        p.error(str(e))
+    return a
+
+
+def defence_settings(a: Args) -> dfn.DefenceSettings:
+    """The resolved jammer settings of a run with --uav-jammer (parse_args filled them)."""
+    return dfn.DefenceSettings(a.uav_jammer_power, a.deadline, a.jammer_deadline)
+
+
 def world_config(a: Args) -> WorldConfig:
-    """The training world: no jammer; VJ adds a virtual continuous jammer; HST raises the threshold."""
+    """The training world: no jammer; VJ adds a virtual continuous jammer; HST raises the threshold; with
+    --uav-jammer a UAV jammer agent (uavjam_rl.defence.defence_config) at the resolved power and deadlines,
+    the run's layout, R^V_J and sensing assumption (the jammer's policy is installed per world)."""
+    if a.uav_jammer:
+        return dfn.defence_config(defence_settings(a), a.scenario, a.lib or None, layout=Layout(a.layout),
+                                  jammer_reward=bool(a.jammer_reward), always_sensed=a.jammer_always_sensed)
     scn = load_scenario(a.scenario, a.lib or None)
     over: dict[str, Any] = {"deadline_s": a.deadline, "layout": Layout(a.layout)}
     if a.defence == "vj":
@@ -346,6 +466,7 @@ class Setup:
     valid_seed: int
     obs_size: int
     n_actions: int
+    jammer: dfn.FrozenJammer | None = None  # the frozen UAV jammer (--uav-jammer), flown in training and validation
 
 
 def seed_everything(a: Args) -> np.random.Generator:
@@ -360,14 +481,21 @@ def seed_everything(a: Args) -> np.random.Generator:
 def build(a: Args, rng: np.random.Generator) -> Setup:
     """The training world (UavJamVectorEnv), the agent, the replay buffer and the n-step collector."""
     wcfg = world_config(a)
-    env = UavJamVectorEnv(a.n_envs, wcfg, a.scenario, a.lib or None)
+    jammer = dfn.resolve_jammer(a.uav_jammer, a.lib or None) if a.uav_jammer else None
+    env = (UavJamVectorEnv(a.n_envs, wcfg, a.scenario, a.lib or None) if jammer is None
+           else dfn.DefenceVectorEnv(a.n_envs, wcfg, jammer, a.scenario, a.lib or None))
     obs_size, n_actions = env.single_observation_space.shape[0], int(env.single_action_space.n)
     acfg = agent_config(a)
     agent = Agent(obs_size, n_actions, acfg)
     rb = ReplayBuffer(acfg.buffer_capacity, obs_size, seed=a.seed)
     nstep = NStepCollector(a.n_step, env.num_envs, obs_size, a.gamma)
     su = Setup(wcfg, env, acfg, agent, rb, nstep, rng, prov.TRAIN_SEED_BASE + a.seed, prov.VALID_SEED_BASE + a.seed,
-               obs_size, n_actions)
+               obs_size, n_actions, jammer)
+    if jammer is not None:
+        print(f"train: against the frozen UAV jammer {a.uav_jammer} ({jammer.kind}) at {a.uav_jammer_power:.4g} W, "
+              f"jammer deadline {a.jammer_deadline:g} s, UAV deadline {a.deadline:g} s, R^V_J "
+              f"{'on' if a.jammer_reward else 'off'}, assumption-{1 if a.jammer_always_sensed else 2}",
+              file=sys.stderr)
     print(f"train: {a.algo} defence {a.defence}{f' (recipe {a.recipe})' if a.recipe else ''}, {obs_size} features "
           f"({a.layout}), {n_actions} actions, {a.n_envs} envs, world seed {su.train_seed}, {a.total_steps} env "
           f"steps, replay ratio {a.replay_ratio}, gamma {a.gamma}, target sync {a.target_sync}, threads {a.threads}",
@@ -379,18 +507,20 @@ def build(a: Args, rng: np.random.Generator) -> Setup:
 PROGRESS_FIELDS = ["env_steps", "updates", "episodes", "mean_return", "sr", "dr", "tr", "cr", "nr",
                    "loss", "q_mean", "epsilon", "margin_weight", "wall_s", "env_steps_per_s", "updates_per_s"]
 VALIDATION_FIELDS = ["env_steps", "updates", "wall_s", "episodes", "sr", "dr", "tr", "cr", "nr", "return", "score"]
+# with --uav-jammer: the frozen jammer's mean minimum distance to the UAV (m), landing rate and SINR return
+VALIDATION_JAMMER_FIELDS = ["jammer_min_dist_m", "jammer_landed", "jammer_sinr_return"]
 
 
 class Logs:
     """progress.csv and validation.csv (flushed per row), the rows kept for the curves, the best validation."""
 
-    def __init__(self, out: Path, t_start: float) -> None:
+    def __init__(self, out: Path, t_start: float, validation_fields: Sequence[str] = tuple(VALIDATION_FIELDS)) -> None:
         self.out, self.t_start = out, t_start
         self._prog_f = open(out / "progress.csv", "w", newline="")
         self._prog_w = csv.DictWriter(self._prog_f, fieldnames=PROGRESS_FIELDS)
         self._prog_w.writeheader()
         self._val_f = open(out / "validation.csv", "w", newline="")
-        self._val_w = csv.DictWriter(self._val_f, fieldnames=VALIDATION_FIELDS)
+        self._val_w = csv.DictWriter(self._val_f, fieldnames=list(validation_fields))
         self._val_w.writeheader()
         self.progress_rows: list[dict[str, Any]] = []
         self.valid_rows: list[dict[str, Any]] = []
@@ -412,15 +542,24 @@ class Logs:
 
 
 def validate(a: Args, su: Setup, logs: Logs, step: int) -> dict[str, Any]:
-    """Greedy episodes of the validation seed; a better SR x DR score saves policy_best.pt."""
-    rows = run_episodes(su.agent.q, a.eval_episodes, su.valid_seed, su.wcfg, a.eval_episodes,
-                        a.scenario, a.lib or None)
+    """Greedy episodes of the validation seed; a better SR x DR score saves policy_best.pt. With --uav-jammer the
+    same frozen jammer flies the validation episodes, and its outcome joins the row."""
+    jrow: dict[str, Any] = {}
+    if su.jammer is not None:
+        rows, jrows = dfn.evaluate_vs_jammer(a.eval_episodes, su.valid_seed, su.wcfg, su.jammer,
+                                             network_policy(su.agent.q), a.eval_episodes, a.scenario, a.lib or None)
+        js = dfn.jammer_summary(jrows)
+        jrow = {"jammer_min_dist_m": round(js["min_dist_m"], 4), "jammer_landed": round(js["landed"], 4),
+                "jammer_sinr_return": round(js["sinr_return"], 4)}
+    else:
+        rows = run_episodes(su.agent.q, a.eval_episodes, su.valid_seed, su.wcfg, a.eval_episodes,
+                            a.scenario, a.lib or None)
     m = summarize(rows)
     ok = (rows["on_time"] != 0) & (rows["n_collisions"] == 0)
     score = float((ok * data_ratio(rows["collected"], rows["total"])).mean())  # SR x DR, jointly
     r = {"env_steps": step, "updates": su.agent.updates, "wall_s": round(time.time() - logs.t_start, 2),
          "episodes": a.eval_episodes, "sr": m.sr.value, "dr": m.dr.value, "tr": m.tr.value,
-         "cr": m.cr.value, "nr": m.nr.value, "return": m.reward.value, "score": score}
+         "cr": m.cr.value, "nr": m.nr.value, "return": m.reward.value, "score": score, **jrow}
     logs.validation(r)
     if score > logs.best["score"]:
         logs.best.update(score=score, env_steps=step, updates=su.agent.updates)
@@ -588,7 +727,22 @@ def provenance_record(a: Args, su: Setup, logs: Logs, argv: Sequence[str] | None
                         "what": f"best validation score (mean of success x data ratio over "
                                 f"{a.eval_episodes} episodes of seed {su.valid_seed})", **logs.best},
         "final_validation": final,
+        **({"frozen_jammer": frozen_jammer_record(a, su)} if su.jammer is not None else {}),
     }
+
+
+def frozen_jammer_record(a: Args, su: Setup) -> dict[str, Any]:
+    """The frozen UAV jammer of a --uav-jammer run: which one (blob path and sha256, or header), its training
+    provenance, and the settings it flew with (power, deadlines, layout, sensing assumption, R^V_J and its
+    constants from the scenario)."""
+    assert su.jammer is not None
+    rw = load_scenario(a.scenario, a.lib or None).reward
+    return {**su.jammer.record(), "power_w": a.uav_jammer_power, "jammer_deadline_s": a.jammer_deadline,
+            "uav_deadline_s": a.deadline, "layout": a.layout, "always_sensed": a.jammer_always_sensed,
+            "assumption": 1 if a.jammer_always_sensed else 2,
+            "jammer_reward": {"on": bool(a.jammer_reward), "alpha7_jammer": rw.alpha7_jammer,
+                              "jammer_buffer_m": rw.jammer_buffer_m},
+            "validation": "the same frozen jammer flies every validation episode"}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -604,7 +758,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "git": prov.git_record(),
         "software": prov.software_record(),
     }
-    logs = Logs(out, t_start)
+    logs = Logs(out, t_start) if su.jammer is None else Logs(out, t_start, VALIDATION_FIELDS + VALIDATION_JAMMER_FIELDS)
     step, episodes, stop_reason = train_loop(a, su, logs, out)
 
     final = validate(a, su, logs, step)
