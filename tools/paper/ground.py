@@ -44,8 +44,8 @@ as uavjam_rl.evaluate --engine c) is there already, so a C line in a table is on
 Source("none_c", "D3QN, no defence, C fixed point", ground_policy("none"), "c") in `tables()`. Headers exist
 for the policies exported with `make export` (none, vj and hst). Engines "oracle" and
 "oracle-on-time" fly the world's full-knowledge oracle planner (uj_world_oracle_actions; DESIGN.md,
-Oracle planner): it is a row of Tables II, III, IV, VI and gen in both modes, the bound beside the
-policies. Every table has DR over the successful episodes (the paper's) and over all episodes.
+Oracle planner): it is a row of Tables II, VI and gen in both modes, the bound beside the policies;
+Tables III and IV show Table II's oracle rows (same rows, episodes and test world: borrow_oracle_rows). Every table has DR over the successful episodes (the paper's) and over all episodes.
 """
 from __future__ import annotations
 
@@ -160,7 +160,9 @@ def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
                    episodes, "the no-defence policy, the scripted pilot and the oracle planner"),
         "3": Table("3", "Table III: defence with a virtual jammer (VJ)", paper_rows, [s["vj"], *oracles], episodes,
                    "the VJ policy and the oracle planner (virtual 1e-3/3 W jammer at (0,0) in training only; none in the test)"),
-        "4": Table("4", "Table IV: defence with a higher SINR threshold (HST)", paper_rows, [s["hst"], *oracles], episodes,
+        # The oracle rows of Table IV are Table II's (same rows, episodes and test world; borrow_oracle_rows):
+        # at about 40 episodes/s they would cost 5 minutes a row again.
+        "4": Table("4", "Table IV: defence with a higher SINR threshold (HST)", paper_rows, [s["hst"]], episodes,
                    "the HST policy and the oracle planner (threshold 3.9 in training, tested at 3.5)"),
         "6": Table("6", "Table VI: periodic jammer at (0, 0)", periodic_rows(base),
                    [s["none"], s["vj"], s["hst"], s["pilot"], *oracles], episodes,
@@ -235,11 +237,23 @@ def earlier_results(out: Path, seed: int, todo: Sequence[Table]) -> dict[rp.Cach
     return rp.earlier_results((out / "ground").glob("table*.json"), seed, [src for t in todo for src in t.sources])
 
 
+# The oracle planner flies about 40 episodes/s here (its per-step lookahead and replanning), a policy about 300:
+# its rows take the first ORACLE_EPISODES of the table's episodes (the same list, cut), which the report says.
+ORACLE_EPISODES = 1000
+
+
+def source_episodes(src: Source, episodes: int) -> int:
+    return min(episodes, ORACLE_EPISODES) if src.engine in ("oracle", "oracle-on-time") else episodes
+
+
 def evaluate_table(tab: Table, seed: int, cache: dict[rp.CacheKey, Record], bar: Any) -> Record:
     t0 = time.perf_counter()
-    results = rp.evaluate_rows(tab.sources, tab.rows, tab.episodes,
-                               lambda src, row, n: ENGINES[src.engine](src, row.config, n, seed), cache,
-                               BarProgress(bar, tab.key, tab.episodes))
+    results: list[Record] = []
+    for src in tab.sources:
+        n = source_episodes(src, tab.episodes)
+        results += rp.evaluate_rows([src], tab.rows, n,
+                                    lambda src, row, n: ENGINES[src.engine](src, row.config, n, seed), cache,
+                                    BarProgress(bar, tab.key, n))
     return {
         "table": tab.key, "title": tab.title, "what": tab.what, "episodes": tab.episodes, "seed": seed,
         "episode_indices": [0, tab.episodes - 1],
@@ -404,8 +418,8 @@ def markdown_table(rec: Record) -> str:
 
 
 def c_vs_torch(rec: Record) -> str:
-    """SR and DR through the C path within 1 point of PyTorch on the same episodes."""
-    lines = ["| policy | jammer | SR torch / C | DR torch / C | within 1 point |", "| --- | --- | --- | --- | --- |"]
+    """SR and DR through the C path within 0.5 points of PyTorch on the same episodes."""
+    lines = ["| policy | jammer | SR torch / C | DR torch / C | within 0.5 points |", "| --- | --- | --- | --- | --- |"]
     ok_all = True
     for key in rec["sources"]:
         if not key.endswith("_c"):
@@ -414,13 +428,13 @@ def c_vs_torch(rec: Record) -> str:
         for row in rec["rows"]:
             mt, mc = pick(rec, row, base)["metrics"], pick(rec, row, key)["metrics"]
             d = [abs(_v(mc, k) - _v(mt, k)) for k in ("sr", "dr")]
-            ok = all(x <= 1.0 for x in d)
+            ok = all(x <= 0.5 for x in d)
             ok_all &= ok
             lines.append(f"| {rec['sources'][base]['label']} | {row} | {_v(mt, 'sr'):.2f} / {_v(mc, 'sr'):.2f} | "
                          f"{_v(mt, 'dr'):.2f} / {_v(mc, 'dr'):.2f} | {'yes' if ok else '**no**'} "
                          f"(SR {d[0]:.2f}, DR {d[1]:.2f}) |")
-    head = ("C path against PyTorch (required: SR and DR within 1 point on the same episodes): "
-            + ("every row within 1 point." if ok_all else "**not every row within 1 point**.") + "\n\n")
+    head = ("C path against PyTorch (required: SR and DR within 0.5 points on the same episodes): "
+            + ("every row within 0.5 points." if ok_all else "**not every row within 0.5 points**.") + "\n\n")
     return head + "\n".join(lines) + "\n"
 
 
@@ -650,6 +664,21 @@ def training_lines(recs: Mapping[str, Record]) -> str:
     return "\n".join(out) + "\n"
 
 
+def borrow_oracle_rows(rec: Record, donor: Record) -> Record:
+    """`rec` with the oracle planner's rows of `donor` (Table II) added where `rec` has none of its own and the two
+    tables share rows, episodes, seed and scenario: the oracle does not depend on the policy, so its rows are the
+    same evaluation. The borrowed rows name the table they come from."""
+    keys = [k for k in ("oracle", "oracle_ot") if k not in rec["sources"] and k in donor["sources"]]
+    same = (donor["episodes"] == rec["episodes"] and donor["seed"] == rec["seed"] and donor["rows"] == rec["rows"]
+            and donor["scenario"]["sha256"] == rec["scenario"]["sha256"])
+    if not keys or not same:
+        return rec
+    out = dict(rec)
+    out["sources"] = {**rec["sources"], **{k: {**donor["sources"][k], "from_table": donor["table"]} for k in keys}}
+    out["results"] = [*rec["results"], *(r for r in donor["results"] if r["source"] in keys)]
+    return out
+
+
 # ---------------------------------------------------------------- statistics over training seeds (the matrix)
 # Which matrix policies and rows a table's seed statistics cover (tools/matrix/matrix.toml).
 SEED_TABLES: dict[str, tuple[list[str], list[str]]] = {
@@ -717,8 +746,12 @@ def write_report(out: Path) -> Path:
     for k in ALL_TABLES:
         if k not in recs or k == "nodes":
             continue
-        rec = recs[k]
+        rec = borrow_oracle_rows(recs[k], recs["2"]) if k in ("3", "4") and "2" in recs else recs[k]
+        n_or = sorted({r.get("episodes", rec["episodes"]) for r in rec["results"]
+                       if r["source"] in ("oracle", "oracle_ot")} - {rec["episodes"]})
         parts.append(f"## {rec['title']}\n\n{rec['episodes']} episodes per row; {rec['what']}.\n"
+                     + (f"The oracle planner's rows fly the first {n_or[0]} of these episodes (it is about 8x slower "
+                        "than a policy); their intervals are wider accordingly.\n" if n_or else "")
                      + (f"Positions: {', '.join(f'({x:g}, {y:g})' for x, y in rec['positions'])}; drawn once by "
                         f"`{rec['positions_rule']}`, not chosen.\n" if k == "gen" else "")
                      + "\n" + markdown_table(rec) + "\n" + provenance_lines(rec) + "\n")
@@ -829,13 +862,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         torch.set_num_threads(a.threads)
         specs = tables(a.episodes, a.gen_episodes)
         todo = [specs[k] for k in keys]
-        total = sum(t.episodes * len(t.rows) * len(t.sources) for t in todo)
+        total = sum(source_episodes(src, t.episodes) * len(t.rows) for t in todo for src in t.sources)
         cache: dict[rp.CacheKey, Record] = {} if a.no_reuse else earlier_results(out, a.seed, todo)
         if cache:
             print(f"reusing {len(cache)} evaluations recorded in results/ground/*.json (same seed, episodes, config "
                   "and policy sha256; --no-reuse to evaluate again)", file=sys.stderr)
-        total -= sum(t.episodes for t in todo if t.key != "nodes" for src in t.sources for row in t.rows
-                     if rp.cache_key(src, row.config, t.episodes) in cache)
+        total -= sum(source_episodes(src, t.episodes) for t in todo if t.key != "nodes" for src in t.sources
+                     for row in t.rows if rp.cache_key(src, row.config, source_episodes(src, t.episodes)) in cache)
         t0 = time.perf_counter()
         with tqdm(total=total, unit="ep", file=sys.stderr, smoothing=0.1) as bar:
             for tab in todo:

@@ -204,7 +204,7 @@ def earlier_results(files: Iterable[Path], seed: int, sources: Iterable[Source])
                 continue
             if any(srec.get(h) != now[k].get(h) for h in ("policy_sha256", "header_sha256")):
                 continue
-            ck = cache_key(want[k], r["config"], rec["episodes"])
+            ck = cache_key(want[k], r["config"], r.get("episodes", rec["episodes"]))
             cache.setdefault(ck, {"metrics": r["metrics"], "causes": r.get("causes"), "wall_s": r.get("wall_s"),
                                   "reused_from": {"file": _rel(f), "git": rec.get("git", {}).get("commit"),
                                                   "world_lib": rec.get("world_lib")}})
@@ -238,7 +238,8 @@ def evaluate_rows(sources: Sequence[Source], rows: Sequence[Row], episodes: int,
                 cache[ck] = {"metrics": row_metrics(eps), "causes": failure_causes(eps),
                              "wall_s": round(time.perf_counter() - t1, 2)}
             prog.done(src, row, cache[ck], fresh)
-            results.append({"row": row.label, "source": src.key, "config": config_record(row.config), **cache[ck]})
+            results.append({"row": row.label, "source": src.key, "config": config_record(row.config),
+                            "episodes": episodes, **cache[ck]})
     return results
 
 
