@@ -8,7 +8,8 @@ results/matrix/train/<key>-<address>/). Copied: the run's `policy_best.pt` as `t
 sha256 its provenance.json records), provenance.json, progress.csv, validation.csv, curves.png; written: a
 README.md from the provenance (command, stop reason, env steps, updates, wall time, the best and the last
 validation). `make qat NAME=<name>` then makes `policy.pt`, the committed int8-grid student, and adds its figures
-to provenance.json. Nothing is overwritten unless --force.
+to provenance.json. A folder whose teacher.pt is already this run's policy_best.pt is left as it is (its student
+and QAT figures stay); another policy there is replaced only with --force.
 """
 from __future__ import annotations
 
@@ -75,8 +76,11 @@ def promote(run: Path, name: str, what: str, made_by: str, dest: Path, notes: Se
     if not (run / "policy_best.pt").is_file() or prov.sha256_file(run / "policy_best.pt") != best.get("sha256"):
         raise RuntimeError(f"{run}/policy_best.pt is missing or does not match the sha256 of its provenance.json")
     out = dest / name
-    if (out / "teacher.pt").exists() and not force:
-        raise FileExistsError(f"{out}/teacher.pt exists (--force to replace it)")
+    if (out / "teacher.pt").exists():
+        if prov.sha256_file(out / "teacher.pt") == best["sha256"]:
+            return out  # already promoted: keep its student (policy.pt) and the qat section of its provenance
+        if not force:
+            raise FileExistsError(f"{out}/teacher.pt exists and is another policy (--force to replace it)")
     out.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(run / "policy_best.pt", out / "teacher.pt")
     for n in COPIED:

@@ -13,7 +13,7 @@ from uavjam_rl import provenance as prov
 
 def _run(tmp: Path, payload: bytes = b"weights") -> Path:
     run = tmp / "run"
-    run.mkdir()
+    run.mkdir(parents=True)
     (run / "policy_best.pt").write_bytes(payload)
     (run / "validation.csv").write_text("env_steps,score,sr,dr,tr,cr\n1000,0.5,0.5,0.9,0.6,0.1\n2000,0.9,0.95,0.99,1.0,0.05\n")
     (run / "progress.csv").write_text("env_steps\n2000\n")
@@ -38,8 +38,14 @@ def test_promote_copies_teacher_and_writes_readme(tmp_path: Path) -> None:
     assert json.loads((out / "provenance.json").read_text())["env_steps"] == 2000
     md = (out / "README.md").read_text()
     assert "SR 95.0%" in md and "2,000 env steps" in md and "seed 1 of 3" in md and "make qat NAME=x_d200" in md
-    # a second promote without --force leaves the folder as it is
-    assert promote.main(["--run", str(run), "--name", "x_d200", "--what", "t", "--dest", str(dest)]) == 2
+    # promoting the same run again keeps the folder (its student and QAT figures) as it is
+    (out / "policy.pt").write_bytes(b"student")
+    assert promote.main(["--run", str(run), "--name", "x_d200", "--what", "t", "--dest", str(dest), "--force"]) == 0
+    assert (out / "policy.pt").read_bytes() == b"student" and "seed 1 of 3" in (out / "README.md").read_text()
+    # another run's policy is not put over it without --force
+    other = _run(tmp_path / "b", b"other weights")
+    assert promote.main(["--run", str(other), "--name", "x_d200", "--what", "t", "--dest", str(dest)]) == 2
+    assert (out / "teacher.pt").read_bytes() == b"weights"
 
 
 def test_promote_refuses_a_mismatched_or_unfinished_run(tmp_path: Path) -> None:
