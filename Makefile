@@ -272,7 +272,11 @@ qat-all: deps world-release ## make qat for every committed policy, two at a tim
 # Committed policy headers (Q16: int8 weights, int16 activations; nearest rounding on the stored grid of an
 # int8-grid student, GPTQ otherwise) and the Q8 test fixture. The other committed policies (Table V) are
 # exported to $(BUILD)/export for their agreement figures only.
-EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100
+# The v1 headers (none/vj/hst_d100) and the Q8 fixture tests/data/test_q8.h (from none_d100) are kept byte for byte:
+# the committed LCM log, golden vectors and M4 checks rest on them. Exported again today their calibration differs
+# (the world's rollouts moved in rare steps since: a commanded speed no longer exceeds vmax by one float ulp), so
+# make export leaves them alone unless EXPORT_V1=1.
+EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 $(if $(EXPORT_V1),none_d100 vj_d100 hst_d100)
 AGREEMENT_POLICIES ?= none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
 export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)
 	@for n in $(EXPORT_POLICIES); do \
@@ -284,8 +288,8 @@ export: deps all world-release ## Regenerate every committed policy header, gold
 	  echo "== export $$n (agreement only)"; \
 	  $(PY) -m uavjam_rl.export --policy training/policies/$$n/policy.pt --name $$n --in-bits 16 \
 	    --out $(BUILD)/export/$$n.h --agreement 100000 --agreement-json results/export/$$n.json || exit 1; done
-	$(PY) -m uavjam_rl.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 \
-	  --out tests/data/test_q8.h --golden tests/data/golden_test_q8.h
+	$(if $(EXPORT_V1),$(PY) -m uavjam_rl.export --policy training/policies/none_d100/policy.pt --name test_q8 --in-bits 8 \
+	  --out tests/data/test_q8.h --golden tests/data/golden_test_q8.h)
 	@$(MAKE) --no-print-directory blobs
 
 POLICY ?= training/policies/none_d100/policy.pt

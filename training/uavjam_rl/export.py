@@ -88,7 +88,7 @@ from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork
 from uavjam_rl.evaluate import load_policy, run_episodes
 from uavjam_rl.jammer_env import UavJammerVectorEnv
-from uavjam_rl.scenario import load_scenario
+from uavjam_rl.scenario import load_scenario, policy_scenario
 from uavjam_rl.world import DEFAULT_SCENARIO, REPO_ROOT, JammerKind, Layout, WorldConfig
 
 GENERATOR = "training/uavjam_rl/export.py"
@@ -640,7 +640,10 @@ def load_meta(policy: Path) -> dict[str, Any]:
     _, meta = load_policy(policy)
     if meta and isinstance(meta.get("feature_layout"), dict):
         wc = meta.get("world_config")
-        scen = str(REPO_ROOT / meta["scenario"]["path"])
+        try:  # the committed file with the recorded sha256 (scenario_v1_d100.json for the v1 policies)
+            scen = str(policy_scenario(meta))
+        except LookupError:
+            scen = str(REPO_ROOT / meta["scenario"]["path"])
         has_dl = isinstance(wc, dict) and "deadline_s" in wc
         dl = float(wc["deadline_s"]) if has_dl else load_scenario(scen).time.deadline_s
         thr = wc.get("sinr_threshold") if isinstance(wc, dict) else None
