@@ -500,14 +500,32 @@ class Check:
     measured: str
     required: str
     ok: bool
+    bound: str = ""                 # the oracle planner's figure on the same row (what the world allows)
 
 
 def _v(m: Mapping[str, Any], k: str) -> float:
     return 100.0 * float(m[k]["value"])
 
 
+def _bound(rec: Record, row: str, k: str) -> str:
+    """The oracle's figure for metric k on `row`: on-time mode (SR, DR) as 'on time / collect all'."""
+    vals = []
+    for src in ("oracle_ot", "oracle"):
+        try:
+            vals.append(f"{_v(pick(rec, row, src)['metrics'], k):.1f}")
+        except (KeyError, StopIteration, ValueError):
+            continue
+    return " / ".join(vals)
+
+
+# The bar (5000 test episodes per row), in percent: (SR, DR) minima per policy and kind of row.
+BAR_NOJAM = {"none": (98.0, 99.0), "vj": (98.0, 98.0), "hst": (98.0, 98.0)}
+BAR_CONTINUOUS = {"none": (None, 95.0), "vj": (97.0, 97.0), "hst": (97.0, 97.0)}
+BAR_PERIODIC = {"vj": (96.0, 95.0), "hst": (96.0, 95.0)}
+
+
 def quality_bar(recs: Mapping[str, Record]) -> tuple[list[Check], list[str]]:
-    """The quality bar from tables 2, 3, 4 and 6 (all on the same episodes)."""
+    """The quality bar from tables 2, 3, 4 and 6 (all on the same episodes), each item with the oracle's bound."""
     notes: list[str] = []
     need = [k for k in ("2", "3", "4", "6") if k not in recs]
     if need:
@@ -515,35 +533,44 @@ def quality_bar(recs: Mapping[str, Record]) -> tuple[list[Check], list[str]]:
     keys = {(recs[k]["episodes"], recs[k]["seed"], recs[k]["scenario"]["sha256"]) for k in ("2", "3", "4", "6")}
     if len(keys) != 1:
         notes.append("WARNING: tables 2, 3, 4, 6 were not evaluated on the same episodes/scenario: " + repr(sorted(keys)))
-    ref = pick(recs["2"], "no jammer", "none")["metrics"]
-    sr0, tr0 = _v(ref, "sr"), _v(ref, "tr")
     checks: list[Check] = []
-    for key, tk in (("vj", "3"), ("hst", "4")):
-        lab = recs[tk]["sources"][key]["label"]
-        m = pick(recs[tk], "no jammer", key)["metrics"]
-        checks.append(Check(f"{lab}, no jammer: SR >= 97%", f"{_v(m, 'sr'):.1f}", ">= 97.0", _v(m, "sr") >= 97.0))
-        checks.append(Check(f"{lab}, no jammer: DR >= 97%", f"{_v(m, 'dr'):.1f}", ">= 97.0", _v(m, "dr") >= 97.0))
-        for row in recs[tk]["rows"]:
-            if row == "no jammer":
-                continue
-            m = pick(recs[tk], row, key)["metrics"]
-            checks.append(Check(f"{lab}, jammer {row}: SR within 2 points of no-defence no-jammer SR",
-                                f"{_v(m, 'sr'):.1f}", f">= {sr0 - 2:.1f} ({sr0:.1f} - 2)", _v(m, "sr") >= sr0 - 2))
-            checks.append(Check(f"{lab}, jammer {row}: TR within 2 points of no-defence no-jammer TR",
-                                f"{_v(m, 'tr'):.1f}", f">= {tr0 - 2:.1f} ({tr0:.1f} - 2)", _v(m, "tr") >= tr0 - 2))
-            checks.append(Check(f"{lab}, jammer {row}: DR >= 97%", f"{_v(m, 'dr'):.1f}", ">= 97.0", _v(m, "dr") >= 97.0))
+
+    def need_at_least(lab: str, rec: Record, row: str, key: str, k: str, lo: float | None, bound_rec: Record) -> None:
+        if lo is None:
+            return
+        m = pick(rec, row, key)["metrics"]
+        checks.append(Check(f"{lab}, {row}: {k.upper()} >= {lo:g}%", f"{_v(m, k):.1f}", f">= {lo:.1f}",
+                            _v(m, k) >= lo, _bound(bound_rec, row, k)))
+
+    for key, tk in (("none", "2"), ("vj", "3"), ("hst", "4")):
+        rec = recs[tk]
+        lab = rec["sources"][key]["label"]
+        for k, lo in zip(("sr", "dr"), BAR_NOJAM[key]):
+            need_at_least(lab, rec, "no jammer", key, k, lo, recs["2"])
+        for row in rec["rows"]:
+            if row != "no jammer":
+                for k, lo in zip(("sr", "dr"), BAR_CONTINUOUS[key]):
+                    need_at_least(lab, rec, row, key, k, lo, recs["2"])
+    per = recs["6"]
+    for key, (lo_sr, lo_dr) in BAR_PERIODIC.items():
+        lab = per["sources"][key]["label"]
+        for row in per["rows"]:
+            if row != "no jammer":
+                need_at_least(lab, per, row, key, "sr", lo_sr, per)
+                need_at_least(lab, per, row, key, "dr", lo_dr, per)
     cont = pick(recs["2"], "(0, 0)", "none")["metrics"]
-    for row in recs["6"]["rows"]:
+    for row in per["rows"]:
         if row == "no jammer":
             continue
-        m = pick(recs["6"], row, "none")["metrics"]
-        for k in ("sr", "tr"):
-            checks.append(Check(f"no defence, {row} hurts less than continuous at (0, 0): {k.upper()}",
-                                f"{_v(m, k):.1f}", f"> {_v(cont, k):.1f} (continuous (0, 0))", _v(m, k) > _v(cont, k)))
-    notes.append("'Within 2 points' is read as not more than 2 points below the reference (a defended policy "
-                 "doing better than the no-defence policy's no-jammer figure passes). The reference is the "
-                 f"no-defence policy with no jammer in Table II: SR {sr0:.1f}%, TR {tr0:.1f}%. Point estimates "
-                 "are compared; the 95% intervals are in the tables.")
+        m = pick(per, row, "none")["metrics"]
+        for k in ("sr", "dr"):
+            checks.append(Check(f"no defence, {row} costs less than continuous at (0, 0): {k.upper()}",
+                                f"{_v(m, k):.1f}", f"> {_v(cont, k):.1f} (continuous (0, 0))", _v(m, k) > _v(cont, k),
+                                _bound(per, row, k)))
+    notes.append("The bound column is the oracle planner on the same row (on time / collect all; its rows fly the "
+                 "first 1000 of the episodes): what a full-knowledge planner achieves in this world. Point estimates "
+                 "are compared; the 95% intervals are in the tables. The C path's bar (within 0.5 points of PyTorch) "
+                 "is checked in its own section.")
     return checks, notes
 
 
@@ -551,9 +578,10 @@ def quality_markdown(checks: Sequence[Check], notes: Sequence[str]) -> str:
     if not checks:
         return "\n".join(notes) + "\n"
     npass = sum(c.ok for c in checks)
-    out = (f"{npass} of {len(checks)} items pass.\n\n| item | measured % | required % | result |\n"
-           "| --- | --- | --- | --- |\n")
-    out += "\n".join(f"| {c.item} | {c.measured} | {c.required} | {'pass' if c.ok else '**FAIL**'} |" for c in checks)
+    out = (f"{npass} of {len(checks)} items pass.\n\n| item | measured % | required % | result | oracle bound % |\n"
+           "| --- | --- | --- | --- | --- |\n")
+    out += "\n".join(f"| {c.item} | {c.measured} | {c.required} | {'pass' if c.ok else '**FAIL**'} | {c.bound or '-'} |"
+                     for c in checks)
     return out + "\n\n" + "\n".join(f"- {n}" for n in notes) + "\n"
 
 
