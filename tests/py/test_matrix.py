@@ -62,13 +62,15 @@ def test_code_version_follows_the_sources(tmp_path: Path) -> None:
     v1 = spec.code_version(repo)
     (repo / "training/uavjam_rl/README.md").write_text("other doc\n")
     assert spec.code_version(repo) == v1                       # documentation is not code
+    (repo / "training/uavjam_rl/export.py").write_text("y = 1\n")
+    assert spec.code_version(repo) == v1                       # nor a module training and evaluation never run
     (repo / "training/uavjam_rl/a.py").write_text("x = 2\n")
     assert spec.code_version(repo) != v1                       # an uncommitted edit is
 
 
 def test_paper_matrix_has_every_table_and_seeds() -> None:
     m = spec.load(PAPER, code=CODE)
-    for name in ("none_d100", "vj_d100", "hst_d100"):
+    for name in ("none_d200", "vj_d200", "hst_d200"):
         assert m.policies[name].n_seeds >= 3
     assert {p.group for p in m.policies.values()} >= {"Table II", "Table III", "Table IV", "Table V", "Fig. 9"}
     assert {m.policies[f"fig9_{a}"].recipe for a in ("dqn", "ddqn", "d3qn")} == {"fig9_dqn", "fig9_ddqn", "fig9_d3qn"}

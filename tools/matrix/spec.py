@@ -11,8 +11,9 @@ Content address of a task = sha256 of the canonical JSON of everything its resul
 Code version = sha256 over (path, sha256 of the content) of every file, tracked or untracked but not
 ignored, under CODE_PATHS, as they are in the working tree (an uncommitted edit counts): the library,
 the world simulator and the Python package, i.e. everything a trained policy or a metric can depend on.
-Documentation (*.md), the committed policy headers (libuavjam/policies/*.h: data, not code) and tests are
-left out, so a re-export or a README edit does not retrain anything.
+Documentation (*.md), the committed policy headers (libuavjam/policies/*.h: data, not code), tests and
+the package's modules that training and evaluation never run (NOT_CODE: export, QAT, the oracle's report, the
+jammer's trainer, other front ends) are left out, so a re-export or a README edit does not retrain anything.
 """
 from __future__ import annotations
 
@@ -30,6 +31,11 @@ from tools.matrix import recipes
 REPO = Path(__file__).resolve().parents[2]
 CODE_PATHS: tuple[str, ...] = ("libuavjam/src", "libuavjam/include", "firmware_sim/world", "training/uavjam_rl",
                                "tools/matrix/recipes.py")
+# Modules of the Python package that neither `uavjam_rl.train` nor `uavjam_rl.evaluate` runs (export, distillation,
+# the oracle's bound report, the jammer's own trainer, other front ends): an edit of them retrains nothing.
+NOT_CODE: frozenset[str] = frozenset(f"training/uavjam_rl/{m}.py" for m in (
+    "export", "onnx_export", "qat", "oracle", "train_jammer", "pz_env", "sb3", "render",
+    "_gymnasium_hook"))
 POLICY_FILES = ("policy_best.pt", "policy.pt")
 ROW_KEYS = ("jammer", "pos", "power_w", "on_s", "deadline_s", "threshold", "scenario")
 ADDRESS_LEN = 16
@@ -57,7 +63,7 @@ def _code_files(repo: Path) -> list[str]:
                          cwd=repo, check=True, capture_output=True).stdout
     names = sorted({n for n in out.decode().split("\0") if n})
     return [n for n in names if not n.endswith(".md") and (repo / n).is_file()
-            and not n.startswith("libuavjam/policies/")]
+            and not n.startswith("libuavjam/policies/") and n not in NOT_CODE]
 
 
 def code_version(repo: Path = REPO) -> str:
