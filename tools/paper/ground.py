@@ -748,8 +748,9 @@ def seed_statistics(key: str, store: Path = MATRIX_STORE) -> tuple[str, list[dic
           "the interquartile mean with its stratified bootstrap 95% interval (rliable). The committed policy above is "
           "seed 1's int8-grid student.\n\n" + mstats.markdown_table(cells))
     if stale:
-        md += ("\nSeeds " + ", ".join(map(str, stale)) + " were evaluated by an earlier code version of the matrix "
-               "(their records name it); a rerun of `make matrix` would retrain them.\n")
+        which = ("Seed " + str(stale[0]) + " was") if len(stale) == 1 else ("Seeds " + ", ".join(map(str, stale)) + " were")
+        md += ("\n" + which + " trained and evaluated by an earlier code version of the matrix (the records name it); "
+               "a rerun of `make matrix` would retrain them.\n")
     return md, cells
 
 
