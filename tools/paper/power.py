@@ -176,7 +176,8 @@ def paper_row(power: str, row: str, source: str) -> Mapping[str, float] | None:
 
 
 def table5_markdown(recs: Sequence[Record]) -> str:
-    cols = rp.COLUMNS
+    # a column only where every row measured it (records written before DR over all episodes existed lack it)
+    cols = [c for c in rp.COLUMNS if all(c.key in r["metrics"] for rec in recs for r in rec["results"])]
     out = []
     for rec in recs:
         for key, src in rec["sources"].items():

@@ -309,7 +309,9 @@ def table_head(lead: Sequence[str], columns: Sequence[Column]) -> str:
 
 
 def metric_cells(m: Mapping[str, Any], columns: Sequence[Column]) -> list[str]:
-    return [fmt(m[c.key], c.percent) for c in columns]
+    """One cell per column; "n/a" where the record predates the metric (e.g. DR over all episodes in a
+    record written before it was measured)."""
+    return [fmt(m[c.key], c.percent) if c.key in m else "n/a" for c in columns]
 
 
 def paper_cells(values: Mapping[str, float], columns: Sequence[Column]) -> list[str]:
