@@ -48,7 +48,7 @@ static void test_default_fields() {
   CHECK(s.noise_w == 1e-6 && s.node_power_w == 0.01 && s.uav_altitude_m == 50.0, "channel: the file's doubles");
   CHECK(s.sinr_threshold == 3.5 && s.sinr_threshold_train_hst == 3.9, "thresholds");
   CHECK(s.nodes_count_min == 5 && s.nodes_count_max == 10 && rect_is(s.nodes_area_m, -30, -30, 30, 30), "nodes");
-  CHECK(s.dt_s == 1.0 && s.channel_substeps == 10 && s.deadline_s == 100.0 && s.horizon_factor == 1.5, "time");
+  CHECK(s.dt_s == 1.0 && s.channel_substeps == 10 && s.deadline_s == 200.0 && s.horizon_factor == 1.5, "time (v2: 200 s)");
   CHECK(s.uav_n_speeds == 4 && s.uav_n_headings == 9 && rect_is(s.uav_goal_area_m, 40, 40, 50, 50), "typical UAV");
   CHECK(s.other_count == 2 && s.other_orca_time_horizon_s == 5.0, "other UAVs");
   CHECK(s.n_jam_ground_positions_test == 5 && s.jam_ground_positions_test_m[3][0] == -20.0 &&
@@ -59,7 +59,7 @@ static void test_default_fields() {
         "periodic jammers");
   CHECK(s.vj_power_w == 0.00033333333 && s.jam_ground_continuous_power_w == 0.00033333333, "jammer powers");
   CHECK(s.n_jam_uav_powers == 2 && s.jam_uav_powers_w[1] == 0.0001 && s.jam_uav_altitude_m == 30.0, "UAV jammer");
-  CHECK(s.alpha2_collision == 30.0 && s.alpha3_nfz == 20.0 && s.goal_on_time_only == 1, "reward");
+  CHECK(s.alpha2_collision == 30.0 && s.alpha3_nfz == 20.0 && s.goal_on_time_only == 0, "reward (v2: goal paid on arrival)");
   CHECK(s.uj_radius_m == 1.5 && s.uj_sensing_radius_m == 25.0 && s.uj_max_turn_deg == 60.0 && s.uj_n_speeds == 4 &&
             s.uj_n_headings == 9 && s.uj_tau == 5,
         "UAV jammer agent");
@@ -70,6 +70,14 @@ static void test_default_fields() {
             s.uj_collision_buffer_m == 3.0 && s.uj_alpha3_nfz == 20.0 && s.uj_alpha4_time == 0.5 &&
             s.uj_alpha5_goal == 20.0,
         "UAV jammer reward");
+}
+
+// Version 1 stays loadable byte for byte: the 100 s policies were trained in it.
+static void test_v1_file() {
+  uj_scenario_t s;
+  CHECK(uj_scenario_load("firmware_sim/world/scenario_v1_d100.json", &s) == 0, "%s", uj_world_last_error());
+  CHECK(s.version == 1 && s.deadline_s == 100.0 && s.goal_on_time_only == 1, "version %d, deadline %g, goal rule %d",
+        s.version, s.deadline_s, s.goal_on_time_only);
 }
 
 static void test_agrees_with_the_world() {
@@ -128,6 +136,7 @@ static void test_refusals_name_the_field() {
 int main() {
   const struct CMUnitTest tests[] = {
       WT_TEST("uj_scenario_load: every field of the default scenario", test_default_fields),
+      WT_TEST("uj_scenario_load: version 1 (100 s, goal on time only) still loads", test_v1_file),
       WT_TEST("uj_scenario_load agrees with the world's loader and uj_config_default", test_agrees_with_the_world),
       WT_TEST("uj_scenario_load refuses a broken file naming the field, output untouched", test_refusals_name_the_field),
   };
