@@ -58,7 +58,8 @@ constexpr char kUsage[] =
     "  --scenario PATH          scenario JSON (firmware_sim/world/scenario_default.json)\n"
     "  --seed S --episodes N --first-episode K   episodes K..K+N-1 of world seed S (1000, 20, 0)\n"
     "  --jammer none|continuous|periodic|uav  [--jammer-pos X Y] [--jammer-power W] [--jammer-on S]\n"
-    "  --deadline S --threshold T   mission deadline and SINR threshold in force (scenario's)\n"
+    "  --deadline S --threshold T   mission deadline and SINR threshold in force (deadline: the named\n"
+    "                           policy's envelope, else the scenario's; threshold: the scenario's)\n"
     "  --speed X                1 = real time (default; --inproc: 0), 2 = twice as fast, 0 = as fast as possible\n"
     "  --policy NAME            policy the mission asks the node to fly (\"\": any, default)\n"
     "  --check NAME             also run NAME onboard in the world and count differing commands\n"
@@ -129,7 +130,21 @@ uj_config_t make_config(const Options& o) {
   c.jammer_pos_m[1] = o.jpos[1];
   if (o.jpower > 0.0f) c.jammer_power_w = o.jpower;
   if (o.jon >= 0.0f) c.jammer_on_s = o.jon;
-  if (o.deadline > 0.0f) c.deadline_s = o.deadline;
+  if (o.deadline > 0.0f) {
+    c.deadline_s = o.deadline;
+  } else {
+    // No --deadline: fly the policy's own deadline (its envelope; uavjam_init refuses any other).
+    const std::string& name = !o.inproc.empty() ? o.inproc : !o.policy.empty() ? o.policy : o.check;
+    const uavjam_model_t* m = name.empty() ? nullptr : uavjam_policy_find(name.c_str());
+    if (m && m->envelope && m->envelope->deadline_s > 0.0f && m->envelope->deadline_s != c.deadline_s) {
+      if (!o.quiet) {
+        std::fprintf(stderr, "uj_host: policy %s was trained for a %g s deadline: missions of %g s (the scenario's "
+                     "is %g s; --deadline overrides)\n", name.c_str(), static_cast<double>(m->envelope->deadline_s),
+                     static_cast<double>(m->envelope->deadline_s), static_cast<double>(c.deadline_s));
+      }
+      c.deadline_s = m->envelope->deadline_s;
+    }
+  }
   if (o.threshold > 0.0f) c.sinr_threshold = o.threshold;
   return c;
 }
