@@ -294,6 +294,7 @@ static void mission_run(const char *name, const uavjam_model_t *model) {
   uint32_t step, n, bad = 0, n_ok = 0;
   int rc;
   uavjam_mission_default(&g_mission);
+  if (model && model->envelope) g_mission.deadline_s = model->envelope->deadline_s; /* uavjam_init checks it */
   g_mission.n_nodes = M_NODES;
   for (n = 0; n < M_NODES; ++n) {
     g_mission.node_pos_m[n][0] = node_xy[n][0];

@@ -231,20 +231,33 @@ PILOT_RECORD = Path(__file__).resolve().parents[1] / "data" / "pilot_seed1000_50
 
 
 def test_scripted_pilot_reproduces_its_recorded_figure(config: WorldConfig) -> None:
-    """The pilot's committed figure (`make policy-record`): episodes 0..4999 of seed 1000, no jammer.
+    """The pilot's committed figure (`make policy-record`): episodes 0..4999 of seed 1000, no jammer,
+    the default scenario (v2, deadline 200 s).
 
-    It is expected on time in about 95% of episodes and to arrive in all of them; the record's
-    interval must hold that figure, and a re-run must reproduce the record exactly (the world is
-    deterministic), so any change of the pilot or the world shows here."""
+    With 200 s it is on time in (nearly) every episode and arrives in all of them; a re-run must
+    reproduce the record exactly (the world is deterministic), so any change of the pilot or the world
+    shows here."""
     rec = json.loads(PILOT_RECORD.read_text())
     assert rec["episodes"] == 5000 and rec["seed"] == 1000 and rec["config"]["jammer"] == "none"
+    assert rec["config"]["deadline_s"] == config.deadline_s == 200.0
     tr, arrived = rec["metrics"]["tr"], rec["arrived"]
-    assert tr["lo"] <= 0.95 <= tr["hi"] and tr["hi"] - tr["lo"] < 0.015
+    assert tr["lo"] > 0.99
     assert arrived["lo"] > 0.999 and rec["metrics"]["dr"]["value"] > 0.999
     rows = evaluate(5000, 1000, config, batch=500, progress=False)
     assert rows["episode"].tolist() == list(range(5000))
     assert outcome_counts(rows) == rec["counts"]
     assert json.loads(json.dumps(summarize(rows).as_dict())) == rec["metrics"]
+
+
+def test_scripted_pilot_is_on_time_in_about_95_percent_at_100_s() -> None:
+    """Scenario v1's calibration (the tight 100 s case the v1 policies were trained in): the scripted pilot
+    is on time in about 95% of no-jammer episodes."""
+    v1 = DEFAULT_SCENARIO.parent / "scenario_v1_d100.json"
+    cfg = WorldConfig.from_scenario(v1)
+    assert cfg.deadline_s == 100.0
+    rows = evaluate(1000, 1000, cfg, batch=500, scenario=v1, progress=False)
+    tr = summarize(rows).tr
+    assert 0.92 <= tr.value <= 0.975
 
 
 def test_pilot_eval_does_not_depend_on_the_batch() -> None:

@@ -65,7 +65,7 @@ def test_policy_of_another_scenario_is_refused() -> None:
     p = pp.POWERS[0]
     row = pp.rows_for(p)[0]
     with pytest.raises(RuntimeError, match="trained on scenario"):
-        pp.play(rp.Source("x", "x", "none"), row.config, p.scenario, 2, 1000)
+        pp.play(rp.Source("x", "x", "none_d200"), row.config, p.scenario, 2, 1000)
 
 
 def test_radii() -> None:

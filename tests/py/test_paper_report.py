@@ -205,7 +205,7 @@ def test_evaluate_rows_reuses_by_key() -> None:
 
 def test_earlier_results_need_the_same_policy_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(rp, "POLICY_DIR", tmp_path / "policies")
-    pol = tmp_path / "policies" / "x_d100" / "policy.pt"
+    pol = tmp_path / "policies" / "x" / "policy.pt"
     pol.parent.mkdir(parents=True)
     pol.write_bytes(b"weights 1")
     src = rp.Source("x", "policy X", "x")

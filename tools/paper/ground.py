@@ -792,7 +792,8 @@ def write_report(out: Path) -> Path:
             if seeds_md:
                 parts.append(seeds_md)
             if cells:
-                (out / "ground" / f"seeds{k}.json").write_text(json.dumps(cells, indent=1, sort_keys=True, default=str))
+                (out / "ground" / f"seeds{k}.json").write_text(
+                    json.dumps(prov.portable(json.loads(json.dumps(cells, default=str))), indent=1, sort_keys=True))
         else:
             parts.append(gen_summary(rec, recs) + "\n")
         if k in notes:
