@@ -199,7 +199,7 @@ $(BUILD)/bench/none_d100_f32.h: training/policies/none_d100/policy.pt training/u
 $(BUILD)/release/bench_step: tools/bench/step.c tools/bench/bench_inputs.h $(BUILD)/release/libuavjam.a $(BUILD)/bench/none_d100_f32.h $(POLICY_HDRS)
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(DETERMINISM) $(INC) -Ilibuavjam/policies -Itests/data -Itools/bench -I$(BUILD)/bench $< $(BUILD)/release/libuavjam.a -o $@
 
-paper: paper-ground paper-power ## Every paper table and figure from the committed policies and logs (5000 episodes per row)
+paper: paper-ground paper-power paper-intelligent ## Every paper table and figure from the committed policies and logs (5000 episodes per row)
 
 paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000 OUT=results)
 	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES)) $(if $(OUT),--out $(OUT))

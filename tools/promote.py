@@ -1,7 +1,7 @@
 """Make a finished training run a committed policy folder: training/policies/<name>/.
 
 Usage: python -m tools.promote --run DIR --name NAME --what TEXT [--made-by CMD] [--dest training/policies]
-       [--note TEXT]...
+       [--note TEXT]... [--jammer]
 
 DIR is a trainer output folder (`python -m uavjam_rl.train --out DIR`, or a matrix store entry
 results/matrix/train/<key>-<address>/). Copied: the run's `policy_best.pt` as `teacher.pt` (checked against the
@@ -10,6 +10,12 @@ README.md from the provenance (command, stop reason, env steps, updates, wall ti
 validation). `make qat NAME=<name>` then makes `policy.pt`, the committed int8-grid student, and adds its figures
 to provenance.json. A folder whose teacher.pt is already this run's policy_best.pt is left as it is (its student
 and QAT figures stay); another policy there is replaced only with --force.
+
+--jammer promotes an intelligent-jammer run (`python -m uavjam_rl.train_jammer`): its `policy_best.pt` becomes
+`policy.pt` (no distillation: the jammer's int path is exported from the float network), and the folder also gets
+the exported fixed-point header `<name>.h` and the blob `<name>.ujpb` that the world flies (`python -m
+uavjam_rl.export ... --blob`, calibrated in the jammer's training world), with the int-vs-float agreement on
+jammer states in results/export/<name>.json.
 """
 from __future__ import annotations
 
@@ -92,6 +98,71 @@ def promote(run: Path, name: str, what: str, made_by: str, dest: Path, notes: Se
     return out
 
 
+def jammer_readme(name: str, what: str, pv: Mapping[str, Any], agreement: Mapping[str, Any] | None) -> str:
+    best, fv, fu = pv["policy_best"], pv["final_validation"], pv.get("frozen_uav", {})
+    wc = pv.get("world_config", {})
+    agree = (f"- The int path (`{name}.h`, `{name}.ujpb`) takes the float network's action on "
+             f"{100 * agreement['agree']:.2f}% of {agreement['states']:,} jammer states of greedy rollouts "
+             f"(results/export/{name}.json)." if agreement else "")
+    lines = [
+        f"# {name}: {what}", "",
+        "Made by `make train-jammer` (training/uavjam_rl/train_jammer.py); promoted by `python -m tools.promote "
+        "--jammer`. The full command, config, scenario hash, git commit, env steps and updates are in provenance.json.",
+        "",
+        f"- Command: `{' '.join(['python', *pv['command'][1:]])}`",
+        f"- Frozen typical UAV: `{fu.get('name', '?')}` (its header flown by libuavjam's C path in the world); "
+        f"jammer power {wc.get('jammer_power_w', float('nan')):.6g} W at {wc.get('jammer_altitude_m', '?')} m; "
+        f"typical UAV deadline {wc.get('deadline_s', '?')} s, the jammer's {wc.get('jammer_deadline_s', '?')} s.",
+        f"- Stopped by `{pv['stop_reason']}` after {pv['wall_s']:,.0f} s: {pv['env_steps']:,} env steps, "
+        f"{pv['updates']:,} gradient updates, {pv['episodes']:,} training episodes.",
+        f"- `policy.pt` is the run's `policy_best.pt` (sha256 {best['sha256'][:16]}...), saved at "
+        f"{best['env_steps']:,} env steps: the highest validation jammer return ({best['jammer_return']:.1f}); the "
+        f"typical UAV's SR {100 * best['uav_sr']:.1f}% and DR {100 * best['uav_dr']:.1f}% in that validation.",
+        f"- Last validation ({fv['env_steps']:,} env steps): jammer return {fv['jammer_return']:.1f}, mean minimum "
+        f"distance to the typical UAV {fv['min_dist_m']:.2f} m, the typical UAV's SR {100 * fv['uav_sr']:.1f}%.",
+        f"- `{name}.ujpb` is the blob the world flies (`python -m uavjam_rl.evaluate --uav-jammer "
+        f"training/policies/{name}/{name}.ujpb`); its power and deadlines come from provenance.json beside it.",
+        *([agree] if agree else []),
+        "- Test episodes (world seed 1000) played no part in any choice.",
+        "- progress.csv, validation.csv and curves.png are the logs of that run.", ""]
+    return "\n".join(lines)
+
+
+def promote_jammer(run: Path, name: str, what: str, dest: Path, force: bool = False,
+                   agreement_states: int = 20000) -> Path:
+    """An intelligent-jammer run as training/policies/<name>/: policy.pt, the exported header and blob, logs."""
+    import subprocess
+
+    pv_path = run / "provenance.json"
+    if not pv_path.is_file():
+        raise FileNotFoundError(f"{run}: no provenance.json (the training did not finish)")
+    pv = json.loads(pv_path.read_text())
+    if "frozen_uav" not in pv:
+        raise RuntimeError(f"{run}: not a jammer run (its provenance has no frozen_uav); promote it without --jammer")
+    best = pv.get("policy_best") or {}
+    if not (run / "policy_best.pt").is_file() or prov.sha256_file(run / "policy_best.pt") != best.get("sha256"):
+        raise RuntimeError(f"{run}/policy_best.pt is missing or does not match the sha256 of its provenance.json")
+    out = dest / name
+    if (out / "policy.pt").exists() and prov.sha256_file(out / "policy.pt") != best["sha256"] and not force:
+        raise FileExistsError(f"{out}/policy.pt exists and is another policy (--force to replace it)")
+    out.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(run / "policy_best.pt", out / "policy.pt")
+    for n in COPIED:
+        if (run / n).is_file():
+            shutil.copyfile(run / n, out / n)
+    agreement_json = Path("results/export") / f"{name}.json"
+    cmd = [sys.executable, "-m", "uavjam_rl.export", "--policy", str(out / "policy.pt"), "--name", name,
+           "--out", str(out / f"{name}.h"), "--blob", str(out / f"{name}.ujpb")]
+    if agreement_states > 0:
+        cmd += ["--agreement", str(agreement_states), "--agreement-json", str(agreement_json)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"export failed: {' '.join(cmd)}\n{r.stdout}{r.stderr}")
+    agreement = json.loads(agreement_json.read_text()) if agreement_states > 0 and agreement_json.is_file() else None
+    (out / "README.md").write_text(jammer_readme(name, what, pv, agreement))
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tools.promote", description=__doc__.splitlines()[0])
     ap.add_argument("--run", type=Path, required=True, help="trainer output folder (has provenance.json)")
@@ -101,7 +172,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--note", action="append", default=[], help="one more README bullet (repeatable)")
     ap.add_argument("--dest", type=Path, default=Path("training/policies"))
     ap.add_argument("--force", action="store_true")
+    ap.add_argument("--jammer", action="store_true", help="an intelligent-jammer run (uavjam_rl.train_jammer): "
+                    "policy.pt, exported header and blob, agreement in results/export/<name>.json")
+    ap.add_argument("--agreement", type=int, default=20000, help="--jammer: int-vs-float agreement states (0: none)")
     a = ap.parse_args(argv)
+    if a.jammer:
+        try:
+            out = promote_jammer(a.run, a.name, a.what, a.dest, a.force, a.agreement)
+        except (OSError, RuntimeError, KeyError, ValueError) as e:
+            print(f"promote: {e}", file=sys.stderr)
+            return 2
+        print(f"wrote {out} (policy.pt, {a.name}.h, {a.name}.ujpb, README.md, logs)")
+        return 0
     try:
         made_by = a.made_by or "python -m uavjam_rl.train " + " ".join(
             json.loads((a.run / "provenance.json").read_text())["command"][3:])

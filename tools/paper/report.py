@@ -17,6 +17,7 @@ engine, or the scripted pilot) x metric columns. This module has what both scrip
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import math
 import re
@@ -197,6 +198,11 @@ def earlier_results(files: Iterable[Path], seed: int, sources: Iterable[Source])
             continue
         if (rec.get("world_lib") or {}).get("sha256") != lib_now:
             continue  # another world or libuavjam build: its episodes may differ, so evaluate again
+        scn = rec.get("scenario") or {}
+        if scn.get("path") and scn.get("sha256"):
+            p = Path(scn["path"]) if Path(scn["path"]).is_absolute() else REPO / scn["path"]
+            if not p.is_file() or hashlib.sha256(p.read_bytes()).hexdigest() != scn["sha256"]:
+                continue  # the world reads the scenario file at run time: an edited file is another world
         for r in rec["results"]:
             srec = rec["sources"].get(r["source"], {})
             k = (r["source"], srec.get("engine", "torch"))
