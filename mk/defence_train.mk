@@ -5,7 +5,9 @@
 #   make train-defence J=1 SEED=1                pi^Vd_J against the frozen jammer J (assumption-2: the jammer is
 #                                               sensed within 25 m, libuavjam's velocity filter estimates it outside)
 #   make train-defence J=1 SEED=1 ASSUMPTION=1   the same with the jammer sensed everywhere (assumption-1)
-# into training/runs/vd<J>_s<SEED> (ASSUMPTION=1: training/runs/vd<J>_a1_s<SEED>).
+#   make train-defence J=2 SEED=1 WARM=1         warm start from the attacked policy's teacher.pt (its base-layout
+#                                               weights, zero weights on the jammer block), no demonstrations
+# into training/runs/vd<J>_s<SEED> (ASSUMPTION=1: training/runs/vd<J>_a1_s<SEED>; WARM=1: vd<J>_w..._s<SEED>).
 #
 # The jammer is the trained run training/runs/j<J>_s<JSEED>/ (make train-jammer J=<J> SEED=<JSEED>; JSEED=1),
 # flown as a policy BLOB, not as a compiled header: a blob loads into the world at run time, so no committed
@@ -21,7 +23,8 @@ JSEED ?= 1
 ASSUMPTION ?= 2
 DEFENCE_JAMMER_RUN = training/runs/j$(J)_s$(JSEED)
 DEFENCE_BLOB = $(DEFENCE_JAMMER_RUN)/j$(J).ujpb
-DEFENCE_OUT = training/runs/vd$(J)$(if $(filter 1,$(ASSUMPTION)),_a1)_s$(SEED)
+DEFENCE_OUT = training/runs/vd$(J)$(if $(filter 1,$(WARM)),_w)$(if $(filter 1,$(ASSUMPTION)),_a1)_s$(SEED)
+DEFENCE_WARM = $(if $(filter 1,$(WARM)),--init-from training/policies/$(JAMMER_UAV_$(J))/teacher.pt --demo '')
 
 train-defence: deps all world-release ## Train the defence pi^Vd against the trained jammer J=1|2|3|4 (training/runs/j$(J)_s1, exported to a blob; recipe ijdef; ASSUMPTION=1|2) into training/runs/vd$(J)_s$(SEED)
 	@case "$(J)" in 1|2|3|4) ;; *) echo "train-defence: J must be 1, 2, 3 or 4 (got '$(J)'): the jammer J<J> of make train-jammer" >&2; exit 2;; esac
@@ -32,4 +35,4 @@ train-defence: deps all world-release ## Train the defence pi^Vd against the tra
 	  echo "$(PY) -m uavjam_rl.export --policy $(DEFENCE_JAMMER_RUN)/policy_best.pt --name j$(J) --out $(DEFENCE_JAMMER_RUN)/j$(J).h --blob $(DEFENCE_BLOB)"; \
 	  $(PY) -m uavjam_rl.export --policy $(DEFENCE_JAMMER_RUN)/policy_best.pt --name j$(J) --out $(DEFENCE_JAMMER_RUN)/j$(J).h --blob $(DEFENCE_BLOB) || exit 1; \
 	fi
-	$(PY) -m uavjam_rl.train --recipe ijdef --uav-jammer $(DEFENCE_BLOB) $(if $(filter 1,$(ASSUMPTION)),--jammer-always-sensed) $(TRAIN_OPTS) --out $(DEFENCE_OUT)
+	$(PY) -m uavjam_rl.train --recipe ijdef --uav-jammer $(DEFENCE_BLOB) $(if $(filter 1,$(ASSUMPTION)),--jammer-always-sensed) $(DEFENCE_WARM) $(TRAIN_OPTS) --out $(DEFENCE_OUT)

@@ -145,6 +145,9 @@ class Args:
     target_sync: int = _opt(1000, "gradient updates between hard target syncs")
     buffer_capacity: int = _opt(1_000_000, "replay buffer size (clipped to total_steps)")
     n_step: int = _opt(1, "n-step returns (paper: 1)")
+    init_from: str = _opt("", "warm start: a policy file (state dict of the same network) whose weights start both "
+                              "nets; a policy of fewer inputs is accepted when the run's layout extends its layout "
+                              "(base -> ijdef: the new inputs start with zero weights)")
     # demonstrations (optional; off by default): DQfD's large-margin loss on a demonstrator's actions
     demo: str = _opt("", "demonstrator: '' (none) | pilot (the world's scripted pilot) | oracle | oracle-on-time "
                          "(the world's full-knowledge planner, uj_world_oracle_actions)")
@@ -478,6 +481,31 @@ def seed_everything(a: Args) -> np.random.Generator:
     return np.random.default_rng(a.seed)
 
 
+def warm_start(agent: Agent, path: Path) -> None:
+    """Load `path` (a saved QNetwork state dict) into the online and target nets. Every tensor must match in
+    shape, except the first layer's weight, which may have fewer input columns than the run's: the layouts are
+    prefix-extended (ijdef = base + the jammer block), so the loaded columns map to the same features and the
+    extra inputs start at zero weight (the loaded policy's decisions are unchanged until training moves them)."""
+    if not path.is_file():
+        raise SystemExit(f"--init-from {path}: no such file")
+    sd = torch.load(path, map_location="cpu", weights_only=True)
+    own = agent.q.state_dict()
+    if set(sd) != set(own):
+        raise SystemExit(f"--init-from {path}: another network (tensors {sorted(set(sd) ^ set(own))[:4]} differ)")
+    first = next(k for k in own if k.endswith("weight"))
+    for k, t in sd.items():
+        if t.shape == own[k].shape:
+            continue
+        if k == first and t.shape[0] == own[k].shape[0] and t.shape[1] < own[k].shape[1]:
+            w = torch.zeros_like(own[k])
+            w[:, :t.shape[1]] = t
+            sd[k] = w
+            continue
+        raise SystemExit(f"--init-from {path}: {k} has shape {tuple(t.shape)}, this run needs {tuple(own[k].shape)}")
+    agent.q.load_state_dict(sd)
+    agent.target.load_state_dict(sd)
+
+
 def build(a: Args, rng: np.random.Generator) -> Setup:
     """The training world (UavJamVectorEnv), the agent, the replay buffer and the n-step collector."""
     wcfg = world_config(a)
@@ -487,6 +515,8 @@ def build(a: Args, rng: np.random.Generator) -> Setup:
     obs_size, n_actions = env.single_observation_space.shape[0], int(env.single_action_space.n)
     acfg = agent_config(a)
     agent = Agent(obs_size, n_actions, acfg)
+    if a.init_from:
+        warm_start(agent, Path(a.init_from))
     rb = ReplayBuffer(acfg.buffer_capacity, obs_size, seed=a.seed)
     nstep = NStepCollector(a.n_step, env.num_envs, obs_size, a.gamma)
     su = Setup(wcfg, env, acfg, agent, rb, nstep, rng, prov.TRAIN_SEED_BASE + a.seed, prov.VALID_SEED_BASE + a.seed,
