@@ -220,3 +220,32 @@ def test_defence_training_is_reproducible_for_a_seed(blob: Path, tmp_path: Path)
     assert (runs[0] / "policy.pt").read_bytes() == (runs[1] / "policy.pt").read_bytes()
     rec = json.loads((runs[0] / "provenance.json").read_text())
     assert rec["frozen_jammer"]["assumption"] == 1 and rec["world_config"]["jammer_always_sensed"]
+
+
+def test_warm_start_extends_the_first_layer_with_zero_weights(tmp_path: Path) -> None:
+    """--init-from: a base-layout policy (149 inputs) starts an ijdef run (174): the jammer block's inputs get zero
+    weights, so the warm-started net decides as the loaded one whatever the jammer features say; a network of
+    another shape is refused."""
+    import torch
+
+    from uavjam_rl.d3qn import Agent, AgentConfig, QNetwork
+
+    torch.manual_seed(0)
+    src = QNetwork(149, 37, (32, 16))
+    src.eval()
+    path = tmp_path / "base.pt"
+    torch.save(src.state_dict(), path)
+    agent = Agent(174, 37, AgentConfig(hidden=(32, 16)))
+    train.warm_start(agent, path)
+    w = agent.q.state_dict()["body.0.weight"]
+    assert torch.equal(w[:, :149], src.state_dict()["body.0.weight"]) and torch.count_nonzero(w[:, 149:]) == 0
+    assert all(torch.equal(a, b) for a, b in zip(agent.q.state_dict().values(), agent.target.state_dict().values()))
+    agent.q.eval()
+    x = torch.randn(8, 149)
+    jam = torch.cat([x, torch.randn(8, 25) * 10.0], dim=1)
+    with torch.no_grad():
+        assert torch.allclose(agent.q(jam), src(x), atol=1e-5)
+    with pytest.raises(SystemExit, match="shape"):
+        train.warm_start(Agent(174, 37, AgentConfig(hidden=(64, 16))), path)
+    with pytest.raises(SystemExit, match="no such file"):
+        train.warm_start(agent, tmp_path / "missing.pt")
