@@ -141,6 +141,10 @@ def test_fig9_synthetic(tmp_path: Path) -> None:
     assert rec["ranking_secondary"]["0.9"]["order"] == ["dqn", "d3qn", "ddqn"]
     assert a["dqn"]["secondary"]["0.8"]["mean_updates"] == pytest.approx(3125 * 7 / 3)
     assert rec["runs"][0]["mean_validation_sr"] == pytest.approx((0.5 + 9 * 0.97) / 10)
+    # statistics over seeds: DQN's three runs' mean validation SR, mean and IQM (3 seeds: equal)
+    mv = [100 * r["mean_validation_sr"] for r in rec["runs"] if r["algo"] == "dqn"]
+    row = next(line for line in md.splitlines() if line.startswith("| DQN | 3 |") and "±" in line)
+    assert f"{np.mean(mv):.1f} ± {np.std(mv, ddof=1):.1f} [{min(mv):.1f}, {max(mv):.1f}] | {np.mean(mv):.1f} [" in row
     # other logs draw another figure: DDQN's runs removed, its colour is gone and the rest moves
     for seed in (1, 2, 3):
         for f in (logs / f"fig9_ddqn_s{seed}").iterdir():

@@ -661,6 +661,37 @@ def secondary_markdown(rec: Record) -> str:
     return "\n".join(out) + "\n"
 
 
+FIG9_SEED_MEASURES = (("mean_validation_sr", "mean validation SR over the run %", 100.0),
+                      ("final_validation_sr", "final validation SR %", 100.0),
+                      ("best_validation_score", "best validation score (SR x DR) %", 100.0))
+
+
+def fig9_seed_statistics(rec: Record) -> str:
+    """Per algorithm, over its training seeds: mean ± sample std [min, max] and the IQM with its stratified
+    bootstrap 95% interval (rliable, tools.matrix.stats.seed_stats) of each run-level measure."""
+    from tools.matrix.stats import seed_stats  # rliable: a requirement of make deps (requirements-matrix.txt)
+
+    head = ("| algorithm | seeds | " + " | ".join(f"{t}: mean ± std [min, max] | IQM [95% CI]" for _, t, _ in
+                                                  FIG9_SEED_MEASURES) + " |")
+    out = [head, "| --- | --- | " + " | ".join("--- | ---" for _ in FIG9_SEED_MEASURES) + " |"]
+    for algo in FIG9_ALGOS:
+        runs = [r for r in rec["runs"] if r["algo"] == algo]
+        if not runs:
+            continue
+        cells = []
+        for key, _, k in FIG9_SEED_MEASURES:
+            v = [float(r[key]) for r in runs if r.get(key) is not None]
+            if not v:
+                cells += ["-", "-"]
+                continue
+            st = seed_stats(v)
+            cells += [f"{k * st.mean:.1f} ± {k * st.std:.1f} [{k * st.min:.1f}, {k * st.max:.1f}]",
+                      f"{k * st.iqm:.1f} [{k * st.ci_lo:.1f}, {k * st.ci_hi:.1f}]"]
+        out.append(f"| {algo.upper()} | {len(runs)} | " + " | ".join(cells) + " |")
+    return ("Over training seeds (rliable: with 3 seeds the IQM trims nothing and equals the mean; its interval is the "
+            "stratified bootstrap over seeds, 2000 replications):\n\n" + "\n".join(out) + "\n")
+
+
 def fig9_markdown(rec: Record) -> str:
     out = [f"Logs: `{rec['logs']}/fig9_<algo>_s<seed>/` (progress.csv, validation.csv, provenance.json; sha256 in "
            "`power/fig9.json`). Figure: `fig9_convergence.png`: the mean return over the last 100 training episodes "
@@ -697,6 +728,7 @@ def fig9_markdown(rec: Record) -> str:
     out.append("Lower targets and threshold-free measures (the mean of every validation SR of a run is larger for a "
                "run that gets good sooner):\n")
     out.append(secondary_markdown(rec))
+    out.append(fig9_seed_statistics(rec))
     for t, rk2 in rec.get("ranking_secondary", {}).items():
         st = {a: {"runs": s["runs"], **s["secondary"][t]} for a, s in algos.items()}
         out.append(f"- Order ({rk2['rule']}): {order_text(rk2, st)}. " + verdict(rk2))
