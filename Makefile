@@ -205,13 +205,18 @@ paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs 
 	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES)) $(if $(OUT),--out $(OUT))
 
 RECORD_POLICIES ?= none_d100 vj_d100 hst_d100 none_d200 vj_d200 hst_d200
-policy-record: deps all world-release ## Per-episode records of each committed policy (RECORD_POLICIES) on 200 episodes, in its own scenario and deadline, and the scripted pilot's figure on 5000 (tests/data), checked by make test
+policy-record: deps all world-release ## Per-episode records of each committed policy (RECORD_POLICIES) on 200 episodes, in its own scenario and deadline, of none_d200 and vd2 against the jammer J2 on 50, and the scripted pilot's figure on 5000 (tests/data), checked by make test
 	@set -e; for p in $(RECORD_POLICIES); do \
 	  echo "policy-record: $$p"; \
 	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$$p/policy.pt --episodes 200 --seed 1000 --no-progress \
 	    --per-episode tests/data/policy_$${p}_seed1000_200.csv; \
 	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$$p/policy.pt --episodes 200 --seed 1000 --no-progress \
 	    --jammer continuous --jammer-pos 0 0 --per-episode tests/data/policy_$${p}_jam00_seed1000_200.csv; \
+	done
+	@set -e; for pair in none_d200:j2 vd2:j2; do p=$${pair%%:*}; j=$${pair##*:}; \
+	  echo "policy-record: $$p against the intelligent jammer $$j"; \
+	  $(PY) -m uavjam_rl.evaluate --policy training/policies/$$p/policy.pt --uav-jammer training/policies/$$j/$$j.ujpb \
+	    --episodes 50 --seed 1000 --no-progress --per-episode tests/data/policy_$${p}_vs_$${j}_seed1000_50.csv; \
 	done
 	$(PY) -m uavjam_rl.rollout --episodes 5000 --seed 1000 --no-progress --record tests/data/pilot_seed1000_5000.json
 

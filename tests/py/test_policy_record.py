@@ -97,3 +97,27 @@ def test_paper_ground_smoke(tmp_path: Path) -> None:
                for r in rec["results"])
     md = (tmp_path / "ground_jamming.md").read_text()
     assert "Table III" in md and "Table VI" in md and "quality bar needs tables 2, 4" in md
+
+
+JAMMER_RECORDS = {  # (typical UAV policy, intelligent jammer): its committed per-episode record (make policy-record)
+    ("none_d200", "j2"): "tests/data/policy_none_d200_vs_j2_seed1000_50.csv",
+    ("vd2", "j2"): "tests/data/policy_vd2_vs_j2_seed1000_50.csv",
+}
+
+
+@pytest.mark.parametrize("uav,jammer", sorted(JAMMER_RECORDS))
+def test_policy_against_the_intelligent_jammer_reproduces_its_record(uav: str, jammer: str, tmp_path: Path) -> None:
+    """The undefended pi^V_2 and the defence pi^Vd_2 against the committed jammer J2 (its blob flown by libuavjam's
+    forward pass in the world, at its training power and deadline): episodes 0..49 of seed 1000, per episode
+    exactly as committed, so a change of the jammer's features, reward, exported blob or the world shows here."""
+    import subprocess
+    import sys
+
+    got = tmp_path / "got.csv"
+    cmd = [sys.executable, "-m", "uavjam_rl.evaluate", "--policy", str(policy_path(uav)), "--uav-jammer",
+           str(ROOT / f"training/policies/{jammer}/{jammer}.ujpb"), "--episodes", "50", "--seed", str(SEED),
+           "--no-progress", "--per-episode", str(got)]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    want = _read(ROOT / JAMMER_RECORDS[(uav, jammer)])
+    assert len(want) == 50 and _read(got) == want
