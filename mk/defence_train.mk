@@ -7,32 +7,38 @@
 #   make train-defence J=1 SEED=1 ASSUMPTION=1   the same with the jammer sensed everywhere (assumption-1)
 #   make train-defence J=2 SEED=1 WARM=1         warm start from the attacked policy's teacher.pt (its base-layout
 #                                               weights, zero weights on the jammer block), no demonstrations
-# into training/runs/vd<J>_s<SEED> (ASSUMPTION=1: training/runs/vd<J>_a1_s<SEED>; WARM=1: vd<J>_w..._s<SEED>).
+#   make train-defence J=2 SEED=1 WARM=1 ALGO=dqn   the same learner rule as DQN or DDQN (ALGO=dqn|ddqn; default
+#                                               d3qn): the warm start's dueling head becomes the plain head of the
+#                                               same Q-function; the convergence comparison of the defence
+# into training/runs/vd<J>_s<SEED> (ASSUMPTION=1: training/runs/vd<J>_a1_s<SEED>; WARM=1: vd<J>_w..._s<SEED>;
+# ALGO=dqn: vd<J>_w_dqn_s<SEED>).
 #
-# The jammer is the trained run training/runs/j<J>_s<JSEED>/ (make train-jammer J=<J> SEED=<JSEED>; JSEED=1),
-# flown as a policy BLOB, not as a compiled header: a blob loads into the world at run time, so no committed
-# jammer header and no rebuild of libujworld.so is needed, and it sits beside the jammer's provenance.json,
-# from which the trainer reads the jammer's power and deadline. The blob j<J>.ujpb (and its header j<J>.h) is
-# exported into that run folder from its policy_best.pt when it is missing or older (uavjam_rl.export --blob:
-# calibrated on the jammer's own training world). The typical UAV's deadline is loosened to the jammer's own
+# The jammer is the committed policy training/policies/j<J>/ by default (JAMMER_DIR=training/runs/j<J>_s<n> for a
+# jammer of make train-jammer J=<J> SEED=<n>), flown as a policy BLOB, not as a compiled header: a blob loads into
+# the world at run time, so no rebuild of libujworld.so is needed, and it sits beside the jammer's provenance.json,
+# from which the trainer reads the jammer's power and deadline. In a run folder the blob j<J>.ujpb (and its header
+# j<J>.h) is exported from its policy_best.pt when it is missing or older (uavjam_rl.export --blob: calibrated on
+# the jammer's own training world); a committed jammer folder carries its blob already. The typical UAV's deadline is loosened to the jammer's own
 # (150 s for J1/J3, 300 s for J2/J4; see --deadline in python -m uavjam_rl.train --help).
 
 .PHONY: train-defence
 
-JSEED ?= 1
 ASSUMPTION ?= 2
-DEFENCE_JAMMER_RUN = training/runs/j$(J)_s$(JSEED)
+JAMMER_DIR ?= training/policies/j$(J)
+DEFENCE_JAMMER_RUN = $(JAMMER_DIR)
 DEFENCE_BLOB = $(DEFENCE_JAMMER_RUN)/j$(J).ujpb
-DEFENCE_OUT = training/runs/vd$(J)$(if $(filter 1,$(WARM)),_w)$(if $(filter 1,$(ASSUMPTION)),_a1)_s$(SEED)
+DEFENCE_ALGO = $(if $(filter-out d3qn,$(ALGO)),$(ALGO))
+DEFENCE_OUT = training/runs/vd$(J)$(if $(filter 1,$(WARM)),_w)$(if $(filter 1,$(ASSUMPTION)),_a1)$(if $(DEFENCE_ALGO),_$(DEFENCE_ALGO))_s$(SEED)
 DEFENCE_WARM = $(if $(filter 1,$(WARM)),--init-from training/policies/$(JAMMER_UAV_$(J))/teacher.pt --demo '')
 
-train-defence: deps all world-release ## Train the defence pi^Vd against the trained jammer J=1|2|3|4 (training/runs/j$(J)_s1, exported to a blob; recipe ijdef; ASSUMPTION=1|2) into training/runs/vd$(J)_s$(SEED)
+train-defence: deps all world-release ## Train the defence pi^Vd against the jammer J=1|2|3|4 (training/policies/j$(J), or JAMMER_DIR=<run>; recipe ijdef; ASSUMPTION=1|2; WARM=1) into training/runs/vd$(J)_s$(SEED)
 	@case "$(J)" in 1|2|3|4) ;; *) echo "train-defence: J must be 1, 2, 3 or 4 (got '$(J)'): the jammer J<J> of make train-jammer" >&2; exit 2;; esac
 	@case "$(ASSUMPTION)" in 1|2) ;; *) echo "train-defence: ASSUMPTION must be 1 (jammer always sensed) or 2 (sensed within the sensing radius, estimated outside; default), got '$(ASSUMPTION)'" >&2; exit 2;; esac
-	@test -f $(DEFENCE_JAMMER_RUN)/policy_best.pt || { echo "train-defence: the jammer J$(J) is missing: $(DEFENCE_JAMMER_RUN)/policy_best.pt does not exist; train it first (make train-jammer J=$(J) SEED=$(JSEED))" >&2; exit 2; }
+	@test -f $(DEFENCE_BLOB) || test -f $(DEFENCE_JAMMER_RUN)/policy_best.pt || { echo "train-defence: the jammer J$(J) is missing: neither $(DEFENCE_BLOB) nor $(DEFENCE_JAMMER_RUN)/policy_best.pt exists; train it first (make train-jammer J=$(J) SEED=1, then JAMMER_DIR=training/runs/j$(J)_s1)" >&2; exit 2; }
 	@test -f $(DEFENCE_JAMMER_RUN)/provenance.json || { echo "train-defence: $(DEFENCE_JAMMER_RUN)/provenance.json is missing: the jammer's power and deadline come from it" >&2; exit 2; }
-	@if [ ! -f $(DEFENCE_BLOB) ] || [ $(DEFENCE_JAMMER_RUN)/policy_best.pt -nt $(DEFENCE_BLOB) ]; then \
+	@if [ -f $(DEFENCE_JAMMER_RUN)/policy_best.pt ] && { [ ! -f $(DEFENCE_BLOB) ] || [ $(DEFENCE_JAMMER_RUN)/policy_best.pt -nt $(DEFENCE_BLOB) ]; }; then \
 	  echo "$(PY) -m uavjam_rl.export --policy $(DEFENCE_JAMMER_RUN)/policy_best.pt --name j$(J) --out $(DEFENCE_JAMMER_RUN)/j$(J).h --blob $(DEFENCE_BLOB)"; \
 	  $(PY) -m uavjam_rl.export --policy $(DEFENCE_JAMMER_RUN)/policy_best.pt --name j$(J) --out $(DEFENCE_JAMMER_RUN)/j$(J).h --blob $(DEFENCE_BLOB) || exit 1; \
 	fi
-	$(PY) -m uavjam_rl.train --recipe ijdef --uav-jammer $(DEFENCE_BLOB) $(if $(filter 1,$(ASSUMPTION)),--jammer-always-sensed) $(DEFENCE_WARM) $(TRAIN_OPTS) --out $(DEFENCE_OUT)
+	@case "$(or $(ALGO),d3qn)" in d3qn|ddqn|dqn) ;; *) echo "train-defence: ALGO must be d3qn, ddqn or dqn (got '$(ALGO)')" >&2; exit 2;; esac
+	$(PY) -m uavjam_rl.train --recipe ijdef --uav-jammer $(DEFENCE_BLOB) $(if $(filter 1,$(ASSUMPTION)),--jammer-always-sensed) $(DEFENCE_WARM) $(if $(DEFENCE_ALGO),--algo $(DEFENCE_ALGO)) $(TRAIN_OPTS) --out $(DEFENCE_OUT)

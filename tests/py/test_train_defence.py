@@ -249,3 +249,30 @@ def test_warm_start_extends_the_first_layer_with_zero_weights(tmp_path: Path) ->
         train.warm_start(Agent(174, 37, AgentConfig(hidden=(64, 16))), path)
     with pytest.raises(SystemExit, match="no such file"):
         train.warm_start(agent, tmp_path / "missing.pt")
+
+
+@pytest.mark.parametrize("algo", ["dqn", "ddqn"])
+def test_warm_start_of_a_plain_head_from_a_dueling_policy_keeps_its_q_values(tmp_path: Path, algo: str) -> None:
+    """--init-from a D3QN policy into a DQN or DDQN run (a plain head): the head is rewritten as the same
+    Q-function (train.plain_head), so the warm-started network's Q-values equal the loaded one's, on the base
+    inputs and with the extra ijdef inputs at zero weight."""
+    import torch
+
+    from uavjam_rl.d3qn import Agent, AgentConfig, QNetwork
+
+    torch.manual_seed(1)
+    src = QNetwork(149, 37, (32, 16))
+    with torch.no_grad():  # a dueling head with non-trivial value and advantage parts
+        src.value.bias.fill_(3.0)
+        src.advantage.bias.copy_(torch.linspace(-1.0, 1.0, 37))
+    src.eval()
+    path = tmp_path / "d3qn.pt"
+    torch.save(src.state_dict(), path)
+    agent = Agent(174, 37, AgentConfig(hidden=(32, 16), algo=algo))
+    assert not agent.q.dueling
+    train.warm_start(agent, path)
+    agent.q.eval()
+    x = torch.randn(16, 149)
+    with torch.no_grad():
+        got, want = agent.q(torch.cat([x, torch.randn(16, 25)], dim=1)), src(x)
+    assert torch.allclose(got, want, atol=1e-5) and torch.equal(got.argmax(1), want.argmax(1))

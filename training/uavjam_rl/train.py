@@ -481,15 +481,30 @@ def seed_everything(a: Args) -> np.random.Generator:
     return np.random.default_rng(a.seed)
 
 
+def plain_head(sd: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """A dueling network's state dict with its head rewritten as the plain head of the same Q-function:
+    Q = V + A - mean(A) is linear in the last hidden layer, so q.weight = A.w - mean_rows(A.w) + V.w and
+    q.bias = A.b - mean(A.b) + V.b give the same Q-values (DQN and DDQN warm-started from a D3QN policy start
+    from its very decisions)."""
+    out = {k: v for k, v in sd.items() if not k.startswith(("value.", "advantage."))}
+    aw, ab, vw, vb = sd["advantage.weight"], sd["advantage.bias"], sd["value.weight"], sd["value.bias"]
+    out["q.weight"] = aw - aw.mean(dim=0, keepdim=True) + vw
+    out["q.bias"] = ab - ab.mean() + vb
+    return out
+
+
 def warm_start(agent: Agent, path: Path) -> None:
     """Load `path` (a saved QNetwork state dict) into the online and target nets. Every tensor must match in
     shape, except the first layer's weight, which may have fewer input columns than the run's: the layouts are
     prefix-extended (ijdef = base + the jammer block), so the loaded columns map to the same features and the
-    extra inputs start at zero weight (the loaded policy's decisions are unchanged until training moves them)."""
+    extra inputs start at zero weight (the loaded policy's decisions are unchanged until training moves them).
+    A dueling policy loads into a plain-head network (--algo dqn|ddqn) as the same Q-function (plain_head)."""
     if not path.is_file():
         raise SystemExit(f"--init-from {path}: no such file")
     sd = torch.load(path, map_location="cpu", weights_only=True)
     own = agent.q.state_dict()
+    if "q.weight" in own and "value.weight" in sd:
+        sd = plain_head(sd)
     if set(sd) != set(own):
         raise SystemExit(f"--init-from {path}: another network (tensors {sorted(set(sd) ^ set(own))[:4]} differ)")
     first = next(k for k in own if k.endswith("weight"))
