@@ -80,7 +80,7 @@ class FrozenJammer:
     (power, deadlines, target, scenario) are None where no jammer provenance was found."""
 
     spec: str                      # as given on the command line
-    kind: str                      # "blob" | "header"
+    kind: str                      # "blob" | "header" | "pursuer" (the scripted baseline, pursuer())
     name: str                      # the header's name, or the blob's file stem
     path: Path | None              # the blob file (kind "blob")
     sha256: str | None
@@ -96,13 +96,20 @@ class FrozenJammer:
     def install(self, world: World) -> None:
         """Make this jammer fly `world`'s jammer from the world's next reset on; ValueError if refused."""
         try:
-            if self.kind == "blob":
+            if self.kind == "pursuer":
+                world.set_jammer_policy_blob(None)  # its actions come from outside, every step (actions())
+            elif self.kind == "blob":
                 assert self.data is not None
                 world.set_jammer_policy_blob(self.data)
             else:
                 world.set_jammer_policy(self.name)
         except WorldError as e:
             raise ValueError(f"--uav-jammer {self.spec}: the world refused it: {e}") from None
+
+    def actions(self, world: World) -> npt.NDArray[np.int32] | None:
+        """The jammer actions to step `world` with: None (the trained jammer decides inside the world), or the
+        world's scripted pursuer's decision per slot (kind "pursuer")."""
+        return world.jammer_pursuer_actions() if self.kind == "pursuer" else None
 
     def record(self) -> dict[str, Any]:
         """The provenance entry of this jammer (paths repo-relative where inside the repository)."""
@@ -115,6 +122,16 @@ class FrozenJammer:
                 "trained": {"power_w": self.power_w, "deadline_s": self.deadline_s,
                             "jammer_deadline_s": self.jammer_deadline_s, "target": self.target,
                             "scenario_sha256": self.scenario_sha256}}
+
+
+def pursuer(power_w: float) -> FrozenJammer:
+    """The world's scripted pursuer as a jammer (a baseline no training produced): each step the action that ends
+    nearest to where the typical UAV will be at its current velocity, and home to its destination when its time
+    runs short (uj_world_jammer_pursuer_actions); it flies at power_w with the scenario's jammer deadline."""
+    if not (math.isfinite(power_w) and power_w > 0):
+        raise ValueError(f"the pursuer's power must be a positive finite number, got {power_w!r}")
+    return FrozenJammer("pursuer", "pursuer", "pursuer", None, None, None, None, float(power_w), None, None, None,
+                        None)
 
 
 def _jammer_provenance(path: Path) -> dict[str, Any] | None:
@@ -175,6 +192,23 @@ def resolve_jammer(spec: str, lib: str | Path | None = None) -> FrozenJammer:
     meta = _jammer_provenance(pj)
     return FrozenJammer(spec, "header", spec, None, src or None, prov.sha256_file(hdr) if hdr.is_file() else None,
                         pj.resolve() if meta is not None else None, **_from_meta(meta))
+
+
+def recorded_jammer(fj: dict[str, Any]) -> FrozenJammer:
+    """The jammer a defence was trained against, from its provenance's frozen_jammer entry: the recorded blob if it
+    is still there with the recorded sha256, else the committed jammer blob (training/policies/*/*.ujpb) of that
+    sha256 (a run folder is not committed; promote copies the blob it flew), else a header of that name.
+    ValueError naming what was looked for."""
+    sha, blob = fj.get("sha256"), fj.get("blob")
+    if fj.get("kind") == "header":
+        return resolve_jammer(str(fj.get("name")))
+    cands = [REPO_ROOT / blob] if blob else []
+    cands += sorted(POLICIES_DIR.glob(f"*/*{BLOB_SUFFIX}"))
+    for c in cands:
+        if c.is_file() and (sha is None or prov.sha256_file(c) == sha):
+            return resolve_jammer(str(c))
+    raise ValueError(f"the jammer blob {blob} (sha256 {str(sha)[:16]}...) is neither there nor among the committed "
+                     f"jammers {POLICIES_DIR}/*/*{BLOB_SUFFIX}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -257,7 +291,7 @@ class DefenceVectorEnv(UavJamVectorEnv):
             raise ValueError("DefenceVectorEnv: the jammer flies its own policy; jammer_vel is not accepted")
         if self._seed is None:
             raise RuntimeError("DefenceVectorEnv.step before reset")
-        out = self.world.step_jammer(_check_actions(actions, (self.num_envs,)), None)
+        out = self.world.step_jammer(_check_actions(actions, (self.num_envs,)), self.jammer.actions(self.world))
         obs, reward, term, trunc, winfo, jinfo = out[0], out[1], out[2], out[3], out[4], out[9]
         done = term | trunc
         reward, term, trunc = reward.copy(), term.copy(), trunc.copy()
@@ -299,7 +333,7 @@ def evaluate_vs_jammer(n_episodes: int, seed: int, config: WorldConfig, jammer: 
         bar = tqdm(total=n_episodes, unit="ep", disable=not progress, file=sys.stderr)
         while finished < n_episodes:
             a = np.asarray(policy(obs, world)).astype(np.int32, copy=False)
-            out = world.step_jammer(a, None)
+            out = world.step_jammer(a, jammer.actions(world))
             info, jinfo = out[4], out[9]
             obs = out[0]
             done = np.flatnonzero(info["done"] != 0)

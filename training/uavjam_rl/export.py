@@ -350,6 +350,35 @@ class JammerRollout:
     uav_policy: str
 
 
+@dataclasses.dataclass(frozen=True)
+class DefenceRollout:
+    """A defence policy's training world (a jammer-agent world, ijdef layout) and the frozen jammer it was trained
+    against (its provenance's frozen_jammer entry, uavjam_rl.defence.recorded_jammer)."""
+
+    config: WorldConfig
+    frozen_jammer: dict[str, Any]
+
+
+def defence_rollout_states(net: QNetwork, n_episodes: int, seed: int, case: DefenceRollout,
+                           scenario: str | Path = DEFAULT_SCENARIO) -> npt.NDArray[np.float32]:
+    """Typical-UAV observations seen by the greedy float defence policy over episodes 0..n_episodes-1 of world seed
+    `seed`, its frozen jammer flying in the world (uavjam_rl.defence.evaluate_vs_jammer)."""
+    from uavjam_rl import defence as dfn
+    rec: list[npt.NDArray[np.float32]] = []
+
+    @torch.no_grad()
+    def policy(obs: npt.NDArray[np.float32], world: Any) -> npt.NDArray[np.int64]:
+        rec.append(np.array(obs, dtype=np.float32, copy=True))
+        return net(torch.as_tensor(obs, dtype=torch.float32)).argmax(dim=1).numpy()
+
+    try:
+        jam = dfn.recorded_jammer(case.frozen_jammer)
+    except ValueError as e:
+        raise SystemExit(f"calibration world of the defence: {e}") from None
+    dfn.evaluate_vs_jammer(n_episodes, seed, case.config, jam, policy, scenario=scenario)
+    return np.concatenate(rec, axis=0)
+
+
 def jammer_rollout_states(net: QNetwork, n_episodes: int, seed: int, case: JammerRollout,
                           scenario: str | Path = DEFAULT_SCENARIO) -> npt.NDArray[np.float32]:
     """Jammer observations seen by the greedy float jammer policy over episodes 0..n_episodes-1 of world seed
@@ -373,6 +402,8 @@ def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfi
     the jammer's, jammer_rollout_states)."""
     if isinstance(config, JammerRollout):
         return jammer_rollout_states(net, n_episodes, seed, config, scenario)
+    if isinstance(config, DefenceRollout):
+        return defence_rollout_states(net, n_episodes, seed, config, scenario)
     rec: list[npt.NDArray[np.float32]] = []
 
     @torch.no_grad()
@@ -384,11 +415,15 @@ def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfi
     return np.concatenate(rec, axis=0)
 
 
-def world_configs(meta: dict[str, Any], scenario: Path) -> tuple[WorldConfig, WorldConfig] | tuple[JammerRollout]:
+def world_configs(meta: dict[str, Any], scenario: Path
+                  ) -> tuple[WorldConfig, WorldConfig] | tuple[JammerRollout] | tuple[DefenceRollout]:
     """The worlds of the calibration and agreement states: without and with a continuous jammer at (0, 0) for the
-    typical UAV; for a jammer policy (meta["jammer"]), its training world against its frozen typical UAV."""
+    typical UAV; for a jammer policy (meta["jammer"]), its training world against its frozen typical UAV; for a
+    defence against the UAV jammer (meta["defence"]), its training world against its frozen jammer."""
     if "jammer" in meta:
         return (JammerRollout(WorldConfig(**meta["jammer"]["world_config"]), meta["jammer"]["uav_policy"]),)
+    if "defence" in meta:
+        return (DefenceRollout(WorldConfig(**meta["defence"]["world_config"]), meta["defence"]["frozen_jammer"]),)
     deadline = float(meta["deadline"]) if "deadline" in meta else load_scenario(scenario).time.deadline_s
     over = {"deadline_s": deadline, "layout": Layout(meta.get("layout", "base"))}
     base = WorldConfig.from_scenario(scenario, **over)
@@ -653,6 +688,10 @@ def load_meta(policy: Path) -> dict[str, Any]:
             if not isinstance(wc, dict) or not isinstance(meta.get("frozen_uav"), dict):
                 raise SystemExit(f"{policy}: a jammer policy's provenance needs world_config and frozen_uav")
             out["jammer"] = {"world_config": wc, "uav_policy": str(meta["frozen_uav"]["name"])}
+        elif isinstance(meta.get("frozen_jammer"), dict):  # uavjam_rl.train --uav-jammer: a defence (pi^Vd)
+            if not isinstance(wc, dict) or not wc.get("jammer_agent"):
+                raise SystemExit(f"{policy}: a defence policy's provenance needs its jammer-agent world_config")
+            out["defence"] = {"world_config": wc, "frozen_jammer": meta["frozen_jammer"]}
         return out
     ck = policy.parent / "checkpoint.pt"
     if ck.is_file():
@@ -785,6 +824,11 @@ def header_info(args: argparse.Namespace, argv: Sequence[str] | None, sha: str, 
                       f"{args.calib_episodes} episodes against {meta['jammer']['uav_policy']} (deadline "
                       f"{meta['deadline']} s), jammer {float(jw['jammer_power_w']):.6g} W, deadline "
                       f"{float(jw['jammer_deadline_s']):g} s")
+    if "defence" in meta:
+        dw, fj = meta["defence"]["world_config"], meta["defence"]["frozen_jammer"]
+        calib_text = (f"{calib.shape[0]} states of greedy rollouts, world seed {CALIB_SEED}, {args.calib_episodes} "
+                      f"episodes against the frozen jammer {fj.get('name')} (blob sha256 {str(fj.get('sha256'))[:16]}"
+                      f"...) at {float(dw['jammer_power_w']):.6g} W, deadline {meta['deadline']} s")
     return {"policy": shown, "sha256": sha, "scenario": prov.scenario_record(scenario), "layout": layout,
             "command": cmd, "calib": calib_text,
             "rounding": ("nearest, on the int8 grid of the training/uavjam_rl/qat.py student (stored input scale; max "
@@ -833,6 +877,11 @@ def agreement_section(args: argparse.Namespace, net: QNetwork, qm: dict[str, Any
         what = (f"greedy float jammer rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes against "
                 f"{cfgs[0].uav_policy}, {xs.shape[0]} jammer states sampled")
         report(f"jammer rollout states (seed {prov.EVAL_SEED_DEFAULT}, against {cfgs[0].uav_policy})", ag)
+    elif isinstance(cfgs[0], DefenceRollout):
+        jn = cfgs[0].frozen_jammer.get("name")
+        what = (f"greedy float-policy rollouts of world seed {prov.EVAL_SEED_DEFAULT}, {n_ep} episodes against the "
+                f"frozen jammer {jn}, {xs.shape[0]} sampled")
+        report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, against the jammer {jn})", ag)
     else:
         report(f"rollout states (seed {prov.EVAL_SEED_DEFAULT}, half with a continuous jammer)", ag)
     if grid is not None:
