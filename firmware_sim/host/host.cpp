@@ -4,6 +4,9 @@
 // World::step, publishes ground truth and episode summaries, and prints SR/DR/TR/CR.
 // --inproc runs the in-process C path instead (the world's own onboard context runs
 // uavjam_step with the policy): same table, same per-episode CSV, no LCM.
+// --jammer-blob flies an intelligent UAV jammer (a trained jammer policy blob) inside the world
+// by libuavjam's forward pass; the typical UAV senses it within its sensing radius and the
+// sensor message carries the sighting.
 #include <lcm/lcm.h>
 #include <sys/select.h>
 #include <unistd.h>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "registry.h"
+#include "uavjam/blob.h"
 #include "world.hpp"
 
 extern "C" {
@@ -41,15 +45,15 @@ double mono_s() {
 
 struct Options {
   std::string url, scenario = "firmware_sim/world/scenario_default.json", policy, check, inproc, csv;
-  std::string jammer = "none";
+  std::string jammer = "none", jblob;
   float jpos[2] = {0.0f, 0.0f};
-  float jpower = -1.0f, jon = -1.0f, deadline = -1.0f, threshold = -1.0f;
+  float jpower = -1.0f, jon = -1.0f, deadline = -1.0f, threshold = -1.0f, jdeadline = -1.0f;
   uint64_t seed = 1000, first = 0, episodes = 20;
   double speed = 1.0;
   bool speed_set = false;
   int cmd_timeout_ms = 200, retries = 3, max_timeouts = 50;
   int64_t run_id = 0;
-  bool truth = true, stats = false, quiet = false;
+  bool truth = true, stats = false, quiet = false, jreward = false, jsensed = false;
 };
 
 constexpr char kUsage[] =
@@ -58,6 +62,12 @@ constexpr char kUsage[] =
     "  --scenario PATH          scenario JSON (firmware_sim/world/scenario_default.json)\n"
     "  --seed S --episodes N --first-episode K   episodes K..K+N-1 of world seed S (1000, 20, 0)\n"
     "  --jammer none|continuous|periodic|uav  [--jammer-pos X Y] [--jammer-power W] [--jammer-on S]\n"
+    "  --jammer-blob FILE.ujpb  an intelligent UAV jammer flying this trained jammer policy (layout\n"
+    "                           'jammer'; implies --jammer uav) [--jammer-deadline S] (its own deadline,\n"
+    "                           default the scenario's uav_jammer.deadline_s); pass its training power\n"
+    "                           with --jammer-power (1e-3/3 for J1/J2)\n"
+    "  --jammer-reward          the typical UAV's reward gets the jammer term R^V_J (as a defence is trained)\n"
+    "  --jammer-always-sensed   the typical UAV senses the UAV jammer everywhere (the paper's assumption-1)\n"
     "  --deadline S --threshold T   mission deadline and SINR threshold in force (deadline: the named\n"
     "                           policy's envelope, else the scenario's; threshold: the scenario's)\n"
     "  --speed X                1 = real time (default; --inproc: 0), 2 = twice as fast, 0 = as fast as possible\n"
@@ -69,8 +79,25 @@ constexpr char kUsage[] =
     "  --run-id N               episode ids are N*100000 + k (default: from the clock)\n"
     "  --csv FILE               per-episode outcomes (hex floats, for bit comparisons)\n"
     "  --no-truth --stats --quiet\n"
-    "A UAV jammer hovers where it starts (its velocity comes from outside; none is given here).\n";
+    "Without --jammer-blob a UAV jammer hovers where it starts (its velocity comes from outside).\n";
 [[noreturn]] void usage(int rc) { std::exit(ujp_usage(kUsage, rc)); }
+
+// A power in W, also as a quotient the way the paper writes it ("1e-3/3"); -1 (refused below) if
+// it is not a positive number.
+float parse_power(const char* text) {
+  char* end = nullptr;
+  double w = std::strtod(text, &end);
+  if (end != text && *end == '/') {
+    const char* den = end + 1;
+    const double d = std::strtod(den, &end);
+    w = end != den && d > 0.0 ? w / d : -1.0;
+  }
+  if (end == text || *end != '\0' || !(w > 0.0) || !std::isfinite(w)) {
+    std::fprintf(stderr, "uj_host: --jammer-power %s: not a positive power in W (e.g. 0.01 or 1e-3/3)\n", text);
+    usage(2);
+  }
+  return static_cast<float>(w);
+}
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -87,8 +114,12 @@ Options parse(int argc, char** argv) {
     else if (a == "--first-episode") { need(1); o.first = std::strtoull(argv[++i], nullptr, 10); }
     else if (a == "--jammer") { need(1); o.jammer = argv[++i]; }
     else if (a == "--jammer-pos") { need(2); o.jpos[0] = std::strtof(argv[++i], nullptr); o.jpos[1] = std::strtof(argv[++i], nullptr); }
-    else if (a == "--jammer-power") { need(1); o.jpower = std::strtof(argv[++i], nullptr); }
+    else if (a == "--jammer-power") { need(1); o.jpower = parse_power(argv[++i]); }
     else if (a == "--jammer-on") { need(1); o.jon = std::strtof(argv[++i], nullptr); }
+    else if (a == "--jammer-blob") { need(1); o.jblob = argv[++i]; o.jammer = "uav"; }
+    else if (a == "--jammer-deadline") { need(1); o.jdeadline = std::strtof(argv[++i], nullptr); }
+    else if (a == "--jammer-reward") o.jreward = true;
+    else if (a == "--jammer-always-sensed") o.jsensed = true;
     else if (a == "--deadline") { need(1); o.deadline = std::strtof(argv[++i], nullptr); }
     else if (a == "--threshold") { need(1); o.threshold = std::strtof(argv[++i], nullptr); }
     else if (a == "--speed") { need(1); o.speed = std::strtod(argv[++i], nullptr); o.speed_set = true; }
@@ -107,6 +138,18 @@ Options parse(int argc, char** argv) {
     else { std::fprintf(stderr, "uj_host: unknown argument %s\n", a.c_str()); usage(2); }
   }
   if (o.speed < 0.0 || o.cmd_timeout_ms < 1 || o.retries < 0 || o.max_timeouts < 1) usage(2);
+  if (!o.jblob.empty() && o.jammer != "uav") {
+    std::fprintf(stderr, "uj_host: --jammer-blob flies a UAV jammer; it cannot go with --jammer %s\n", o.jammer.c_str());
+    usage(2);
+  }
+  if ((o.jreward || o.jsensed) && o.jammer != "uav") {
+    std::fprintf(stderr, "uj_host: --jammer-reward and --jammer-always-sensed need a UAV jammer (--jammer-blob)\n");
+    usage(2);
+  }
+  if (o.jdeadline != -1.0f && (o.jblob.empty() || !(o.jdeadline > 0.0f))) {
+    std::fprintf(stderr, "uj_host: --jammer-deadline needs --jammer-blob and a positive number of seconds\n");
+    usage(2);
+  }
   if (!o.inproc.empty() && !o.speed_set) o.speed = 0.0;  // the C path runs as fast as possible unless asked
   if (o.run_id <= 0) o.run_id = (ujp_wall_us() / 1000) % 1000000000 + 1;
   return o;
@@ -130,6 +173,12 @@ uj_config_t make_config(const Options& o) {
   c.jammer_pos_m[1] = o.jpos[1];
   if (o.jpower > 0.0f) c.jammer_power_w = o.jpower;
   if (o.jon >= 0.0f) c.jammer_on_s = o.jon;
+  if (!o.jblob.empty()) {
+    c.jammer_agent = 1;  // flies its own policy (set_up loads it)
+    if (o.jdeadline > 0.0f) c.jammer_deadline_s = o.jdeadline;
+  }
+  c.jammer_reward = o.jreward ? 1 : 0;
+  c.jammer_always_sensed = o.jsensed ? 1 : 0;
   if (o.deadline > 0.0f) {
     c.deadline_s = o.deadline;
   } else {
@@ -146,6 +195,11 @@ uj_config_t make_config(const Options& o) {
     }
   }
   if (o.threshold > 0.0f) c.sinr_threshold = o.threshold;
+  // The feature layout the named policy was trained on (a defence against the UAV jammer: ijdef).
+  const std::string& pname = !o.inproc.empty() ? o.inproc : !o.policy.empty() ? o.policy : o.check;
+  if (const uavjam_model_t* m = pname.empty() ? nullptr : uavjam_policy_find(pname.c_str())) {
+    if (m->layout_hash == uavjam_features_hash(UAVJAM_LAYOUT_IJDEF)) c.layout = UAVJAM_LAYOUT_IJDEF;
+  }
   return c;
 }
 
@@ -440,10 +494,40 @@ struct Run {
   Host h;
   std::vector<float> obs;
   Tally tally;
+  std::vector<uint64_t> jblob;  // the jammer policy blob's bytes (8-byte aligned), mapped by jmodel
+  uavjam_model_t jmodel{};
+  std::vector<float> jobs;      // the jammer's observation (World::step_jammer's output)
   std::vector<double> rtt;
   int consecutive = 0;  // unanswered steps in a row
   int64_t steps_total = 0, mseq = 0;
 };
+
+// The jammer policy blob of --jammer-blob, checked (uavjam_blob_load: format, CRC, shapes; then
+// the jammer layout and this world's jammer action count), flying the world's jammer.
+void load_jammer(Run& r, const std::string& path) {
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error("--jammer-blob: cannot open " + path);
+  std::vector<unsigned char> bytes;
+  unsigned char buf[65536];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.insert(bytes.end(), buf, buf + n);
+  const bool bad = std::ferror(f) != 0;
+  std::fclose(f);
+  if (bad || bytes.empty()) throw std::runtime_error("--jammer-blob: cannot read " + path + (bad ? "" : " (empty file)"));
+  r.jblob.assign((bytes.size() + 7) / 8, 0);
+  std::memcpy(r.jblob.data(), bytes.data(), bytes.size());
+  int err = uavjam_blob_load(&r.jmodel, r.jblob.data(), bytes.size());
+  if (err == UAVJAM_OK) {
+    err = uavjam_model_check(&r.jmodel, uavjam_features_hash(UAVJAM_LAYOUT_JAMMER), UAVJAM_FEAT_N_JAMMER,
+                             r.w.jn_actions());
+  }
+  if (err != UAVJAM_OK) {
+    throw std::runtime_error("--jammer-blob " + path + ": not a jammer policy of this world (layout 'jammer', " +
+                             std::to_string(UAVJAM_FEAT_N_JAMMER) + " inputs, " + std::to_string(r.w.jn_actions()) +
+                             " actions): " + uavjam_strerror(err));
+  }
+  r.w.set_jammer_model(&r.jmodel);
+  r.jobs.assign(r.w.jobs_size(), 0.0f);
+}
 
 // Set-up: the policy onboard the world (--inproc, --check), the policy the mission names, LCM.
 void set_up(Run& r) {
@@ -451,6 +535,7 @@ void set_up(Run& r) {
   if (r.inproc) r.w.set_model(find_policy(o.inproc));
   else if (!o.check.empty()) r.w.set_model(r.check = find_policy(o.check));
   if (!o.policy.empty() && !r.inproc) (void)find_policy(o.policy);
+  if (!o.jblob.empty()) load_jammer(r, o.jblob);
   if (!r.inproc) {
     r.lcm = lcm_create(o.url.empty() ? nullptr : o.url.c_str());
     if (!r.lcm) throw std::runtime_error("lcm_create failed for " + (o.url.empty() ? std::string("the default URL") : o.url));
@@ -548,7 +633,16 @@ bool run_episode(Run& r, uint64_t k, double period, double& next_tick, bool& gav
     float rew = 0.0f;
     uint8_t term = 0, trunc = 0;
     uj_info_t info;
-    r.w.step(0, action, r.cfg.jammer_kind == UJ_JAMMER_UAV ? zero_jv : nullptr, r.obs.data(), &rew, &term, &trunc, &info);
+    if (r.w.jammer_agent()) {  // the jammer flies its own decision, taken from the same observation time
+      float jrew = 0.0f;
+      uint8_t jterm = 0, jtrunc = 0;
+      uj_jammer_info_t jinfo;
+      r.w.step_jammer(0, action, s.jonboard_action, r.obs.data(), &rew, &term, &trunc, &info, r.jobs.data(), &jrew,
+                      &jterm, &jtrunc, &jinfo);
+    } else {
+      r.w.step(0, action, r.cfg.jammer_kind == UJ_JAMMER_UAV ? zero_jv : nullptr, r.obs.data(), &rew, &term, &trunc,
+               &info);
+    }
     r.steps_total++;
     if (!r.inproc && o.truth) r.h.publish_truth(r.w, eid, action, sched, rew, info);
     if (period > 0.0) {

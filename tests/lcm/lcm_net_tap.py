@@ -14,6 +14,10 @@ Node and host run as separate processes over udpm on loopback (ttl=0):
      mission with the reports, and the new node picks the episode up.
   6. the "By hand" block of firmware_sim/README.md, run as a bash script: it records, stops its
      processes, and its log replays bit-identical (nothing lost at the paced speed it uses).
+  7. the intelligent UAV jammer: the host flies the committed jammer J2 (its blob) in the world and
+     publishes its sighting in the sensor message; the node flies the defence pi^Vd_2 (vd2, layout
+     ijdef: the jammer track inside libuavjam) against it, every command bit-equal to the world's
+     own uavjam_step and the outcomes equal to the in-process C path.
 Usage: python tests/lcm/lcm_net_tap.py BUILD_DIR URL
 """
 from __future__ import annotations
@@ -56,9 +60,9 @@ def lcm_tool(name: str) -> str:
     return os.path.join(site, "bin", name)
 
 
-def start_node(binary: str, *extra: str) -> subprocess.Popen:
+def start_node(binary: str, *extra: str, policy: str = POLICY) -> subprocess.Popen:
     out = open(os.path.join(TMP, f"node_{time.monotonic_ns()}.log"), "w")
-    p = subprocess.Popen([binary, "--lcm-url", URL, "--policy", POLICY, "--status-period-ms", "200", *extra],
+    p = subprocess.Popen([binary, "--lcm-url", URL, "--policy", policy, "--status-period-ms", "200", *extra],
                          stdout=out, stderr=subprocess.STDOUT)
     time.sleep(0.4)
     return p
@@ -69,8 +73,8 @@ def host(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
                           text=True, timeout=timeout)
 
 
-def inproc(csv: str, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([os.path.join(REL, "uj_host"), "--inproc", POLICY, "--csv", csv, *args],
+def inproc(csv: str, *args: str, policy: str = POLICY) -> subprocess.CompletedProcess:
+    return subprocess.run([os.path.join(REL, "uj_host"), "--inproc", policy, "--csv", csv, *args],
                           capture_output=True, text=True, timeout=300)
 
 
@@ -263,6 +267,35 @@ def test_node_killed() -> None:
     ok(stop(node) == 0, "restarted node exits on SIGTERM")
 
 
+# The defence against the intelligent jammer and the jammer it was trained against (its training power
+# and own deadline: training/policies/j2/provenance.json), flown as in Table IX's bold row.
+DEFENCE, JAMMER_BLOB = "vd2", os.path.join(ROOT, "training", "policies", "j2", "j2.ujpb")
+JAMMER_ARGS = ("--jammer-blob", JAMMER_BLOB, "--jammer-power", "1e-3/3", "--jammer-deadline", "300", "--jammer-reward")
+
+
+def test_uav_jammer() -> None:
+    n = "4"
+    c = inproc(os.path.join(TMP, "uav_c.csv"), "--episodes", n, "--seed", "1000", *JAMMER_ARGS, policy=DEFENCE)
+    ok(c.returncode == 0, f"in-process C path: {DEFENCE} against the UAV jammer J2, {n} episodes", c.stdout + c.stderr)
+    node = start_node(os.path.join(REL, "uj_node"), policy=DEFENCE)
+    pub = lcm_testpub.Pub(URL, BUILD)
+    r = host("--episodes", n, "--seed", "1000", "--speed", "0", "--policy", DEFENCE, "--check", DEFENCE,
+             *JAMMER_ARGS, "--csv", os.path.join(TMP, "uav_lcm.csv"))
+    st = status_of(pub)
+    ok(r.returncode == 0 and "0 timeouts, 0 differing" in r.stdout,
+       f"{DEFENCE} against J2 over LCM: no command timeout, every command bit-equal to the onboard check",
+       r.stdout + r.stderr)
+    same = os.path.exists(os.path.join(TMP, "uav_lcm.csv")) and \
+        read(os.path.join(TMP, "uav_lcm.csv")) == read(os.path.join(TMP, "uav_c.csv"))
+    ok(same and table(r.stdout) == table(c.stdout), f"{DEFENCE} against J2: outcomes over LCM equal the C path bit for bit",
+       r.stdout + c.stdout)
+    steps = sum(int(line.split(",")[2]) for line in read(os.path.join(TMP, "uav_c.csv")).splitlines()[1:])
+    ok(st is not None and st.steps == steps and st.missions == int(n) and st.mission_refused == 0,
+       f"node status against J2: {steps} steps, {n} missions, none refused (ijdef layout)",
+       "" if st is None else f"steps={st.steps} missions={st.missions} refused={st.mission_refused}")
+    ok(stop(node) == 0, "node exits on SIGTERM")
+
+
 README_MARK = "<!-- by-hand block: tests/lcm/lcm_net_tap.py runs it as a script -->"
 
 
@@ -302,7 +335,7 @@ def test_readme_block() -> None:
 
 def main() -> int:
     for t in (test_end_to_end, test_committed_log, test_faults, test_host_killed, test_node_killed,
-              test_readme_block):
+              test_readme_block, test_uav_jammer):
         try:
             t()
         except Exception as e:  # a crash of the harness is a failure, not a silent pass
