@@ -204,13 +204,21 @@ def _has_header(name: str) -> bool:
 def test_engine_c_flies_the_policies_with_a_header(out: Path, policy_dir: Path, tmp_path: Path) -> None:
     assert pi.main([*EPISODES, "--tables", "8,9", "--engine", "c", "--out", str(tmp_path),
                     "--policy-dir", str(policy_dir)]) == 0
-    t8, t9 = _rec(tmp_path, "8"), _rec(tmp_path, "9")
+    # the C rows go beside the PyTorch ones (table<k>_c.json), never over them
+    assert not (tmp_path / "intelligent" / "table8.json").exists()
+    t8, t9 = _rec(tmp_path, "8_c"), _rec(tmp_path, "9_c")
     assert t8["sources"]["pi1"]["engine"] == "c" and t8["results"][0]["key"]["engine"] == "c"
     assert t8["sources"]["pi1"]["header"] == "libuavjam/policies/none_d100.h"
     _check_metrics(t8["results"][0])
     r9 = t9["results"][0]  # pi^Vd_1 has no header: PyTorch, and the row says so
     assert r9["key"]["engine"] == "torch" and any("flown by PyTorch" in n for n in r9["notes"])
     assert r9["metrics"] == _rec(out, "9")["results"][0]["metrics"]
+    # beside the PyTorch record, the report compares the rows libuavjam flew
+    shutil.copy(out / "intelligent" / "table8.json", tmp_path / "intelligent" / "table8.json")
+    md = pi.write_report(tmp_path).read_text()
+    assert "Table VIII through the C fixed-point path" in md and "Largest difference on a bold row" in md
+    sec = md.split("through the C fixed-point path", 1)[1].split("\n## ", 1)[0]
+    assert any(line.startswith("| pi^V_1 | J1 |") for line in sec.splitlines()), sec
 
 
 def _copy_dir(src: Path, dst: Path) -> Path:
@@ -255,3 +263,20 @@ def test_empty_policy_dir_lists_every_row_and_notes_merge(tmp_path: Path) -> Non
     md = (o / "intelligent_jammer.md").read_text()
     assert md.index("## Table VII") < md.index("After seven.") < md.index("## Table VIII")
     assert md.index("## Table IX") < md.index("After nine.") < md.index("## The jammers")
+
+
+def test_table_u_flies_the_scripted_pursuer_the_whole_mission(out: Path) -> None:
+    """Beyond the paper: the committed policies against the world's scripted pursuer at both powers (no file, no
+    training); the pursuer's own deadline is the typical UAV's, so it attacks the whole mission long."""
+    tu = _rec(out, "u")
+    assert _pairs(tu, "results") == [("pi1", "P1"), ("pi2", "P1"), ("pid1", "P1"), ("pid1", "P3")]
+    for r in tu["results"]:
+        w = r["world"]
+        assert r["config"]["jammer"] == "uav" and w["jammer_deadline_s"] == w["uav_deadline_s"]
+        assert r["key"]["jammer_sha256"] is None and r["jammer_metrics"]["min_dist_m"]["n"] == 8
+        _check_metrics(r)
+    p1, p3 = (r["world"]["jammer_power_w"] for r in tu["results"][2:])
+    assert p1 == pytest.approx(1e-3 / 3, rel=1e-6) and p3 == pytest.approx(1e-4, rel=1e-6)
+    assert tu["jammers"]["P1"]["pursuer"] and tu["jammers"]["P1"]["kind"] == "pursuer"
+    md = (out / "intelligent_jammer.md").read_text()
+    assert "Beyond the paper: jammers that no table names" in md and "the scripted pursuer" in md

@@ -50,11 +50,15 @@ class Trajectory:
 
 def run_episode(seed: int, episode: int, config: WorldConfig, scenario: str | Path = DEFAULT_SCENARIO,
                 lib: str | Path | None = None, policy: Policy = scripted_pilot,
-                onboard: str | None = None) -> Trajectory:
+                onboard: str | None = None, jammer: Any = None) -> Trajectory:
     """Fly episode `episode` of `seed` with `policy`, recording positions each step.
 
-    onboard: a committed policy header's name: libuavjam decides (policy = uavjam_rl.rollout.onboard_policy)."""
+    onboard: a committed policy header's name: libuavjam decides (policy = uavjam_rl.rollout.onboard_policy).
+    jammer: a uavjam_rl.defence.FrozenJammer flying the world's UAV jammer (config must be a jammer-agent world,
+    uavjam_rl.defence.defence_config); it decides by libuavjam's forward pass inside the world."""
     with World(1, config, scenario, lib, onboard=onboard) as world:
+        if jammer is not None:
+            jammer.install(world)
         obs = world.reset(seed, episode)
         layout = world.nodes(0)
         uav, other, jam = [], [], []
@@ -67,7 +71,12 @@ def run_episode(seed: int, episode: int, config: WorldConfig, scenario: str | Pa
 
         record()
         while True:
-            obs, _, _, _, info = world.step(np.asarray(policy(obs, world)).reshape(1))
+            a = np.asarray(policy(obs, world)).reshape(1)
+            if jammer is not None:
+                out = world.step_jammer(a.astype(np.int32), jammer.actions(world))
+                obs, info = out[0], out[4]
+            else:
+                obs, _, _, _, info = world.step(a)
             record()
             if info["done"][0]:
                 break
@@ -82,7 +91,7 @@ def reliable_radii(ch: UavJam, scn: Scenario, config: WorldConfig, nodes_xy: F32
     radii = []
     for p in nodes_xy:
         in_w = c.noise_w
-        if config.jammer is not JammerKind.NONE:
+        if config.jammer not in (JammerKind.NONE, JammerKind.UAV):  # a UAV jammer moves: no fixed disc
             h_jam = config.jammer_altitude_m if config.jammer is JammerKind.UAV else 0.0
             d = float(np.hypot(*(p - np.asarray(config.jammer_pos))))
             in_w += ch.jammer_interference_w(config.jammer_power_w, c.path_loss_exponent, d, c.uav_altitude_m, h_jam)
@@ -110,13 +119,16 @@ def draw(path: Path, traj: Trajectory, scn: Scenario, config: WorldConfig, ch: U
     for i, (p, r) in enumerate(zip(xy, reliable_radii(ch, scn, config, xy))):
         if r > 0:
             ax.add_patch(Circle(tuple(p), r, fc="gold", ec="goldenrod", alpha=0.35, lw=0.8,
-                                label="reliable transmission" if i == 0 else None))
+                                label=("reliable transmission" + (" without the jammer" if config.jammer is
+                                                                  JammerKind.UAV else "")) if i == 0 else None))
         done = traj.nodes.remaining[i] - traj.remaining_end[i]
         ax.annotate(f"{done:.1f}/{traj.nodes.remaining[i]:.0f}", p, xytext=(4, -10),
                     textcoords="offset points", fontsize=7, color="navy")
     ax.plot(xy[:, 0], xy[:, 1], "^", color="tab:blue", ms=8, ls="none", label="node (collected/data)")
     for k in range(traj.other.shape[1]):
-        o = traj.other[:, k]
+        o = traj.other[:, k].astype(np.float64)
+        jump = np.flatnonzero(np.hypot(*np.diff(o, axis=0).T) > 2.0 * scn.typical_uav.max_speed_mps)
+        o = np.insert(o, jump + 1, np.nan, axis=0)  # a UAV that reached its goal starts again elsewhere: no line
         ax.plot(o[:, 0], o[:, 1], ":", color="tab:red", lw=1.2, label="other UAVs" if k == 0 else None)
         ax.plot(*o[0], "o", color="tab:red", ms=3)
     u = traj.uav
@@ -127,7 +139,8 @@ def draw(path: Path, traj: Trajectory, scn: Scenario, config: WorldConfig, ch: U
     if config.jammer is not JammerKind.NONE:
         j = traj.jammer
         if config.jammer is JammerKind.UAV:
-            ax.plot(j[:, 0], j[:, 1], "-", color="tab:red", lw=0.8)
+            ax.plot(j[:, 0], j[:, 1], "-", color="tab:red", lw=0.8, label="UAV jammer's path")
+            ax.plot(*j[0], "o", color="red", ms=4)
         ax.plot(*j[-1], "^", color="red", ms=12, mec="k", label=f"{config.jammer.value} jammer")
     ax.set_xlim(scn.area_m.lo[0] - 2, scn.area_m.hi[0] + 2)
     ax.set_ylim(scn.area_m.lo[1] - 2, scn.area_m.hi[1] + 2)

@@ -31,8 +31,10 @@ not evaluated: the record lists it and the report prints one line for it ("pi^Vd
 policy than its table says, stops the run with an error naming it (its power and deadline would be guesses).
 
 `--engine c` flies each typical-UAV policy that has a committed header compiled into the world (exported from
-that very policy file, sha256 checked) by libuavjam's uavjam_step instead of PyTorch; the others (the pi^Vd have
-no header) stay on PyTorch, and the record and the report say which engine flew each row.
+that very policy file, sha256 checked) by libuavjam's uavjam_step instead of PyTorch; the others stay on
+PyTorch, and the record says which engine flew each row. Its records go to <out>/intelligent/table<k>_c.json,
+beside the PyTorch ones, and the report compares the two engines' SR and DR row by row (the bar: within 0.5
+points on the bold rows).
 
 Columns: SR, DR (over the successful episodes, the paper's), DR over all episodes, TR, CR, NR, each with its
 95% interval (Wilson for rates, normal for DR), and the jammer's mean minimum distance to the typical UAV (m);
@@ -73,8 +75,8 @@ if TYPE_CHECKING:  # uavjam_rl.defence is imported where a jammer flies (--repor
     from uavjam_rl.defence import FrozenJammer
 
 REPO = rp.REPO
-ALL_TABLES = ("7", "8", "9")
-ROMAN = {"7": "VII", "8": "VIII", "9": "IX"}
+ALL_TABLES = ("7", "8", "9", "u")
+ROMAN = {"7": "VII", "8": "VIII", "9": "IX"}   # "u": ours, jammers that no table of the paper names
 SUBDIR = "intelligent"                       # <out>/intelligent/table<key>.json
 REPORT_NAME = "intelligent_jammer.md"
 NOTES_NAME = "intelligent_jammer.notes.md"
@@ -96,8 +98,9 @@ class JammerSpec:
 
     key: str                 # "J1"
     k: int
-    target: str              # the committed typical-UAV policy it was trained against
-    power_w: float           # the paper's power
+    target: str              # the committed typical-UAV policy it was trained against ("": a pursuer)
+    power_w: float           # the paper's power (a pursuer: the power it flies at)
+    pursuer: bool = False    # the world's scripted pursuer (uavjam_rl.defence.pursuer): no file, no training
 
     @property
     def folder(self) -> str:
@@ -107,6 +110,8 @@ class JammerSpec:
 JAMMERS: dict[str, JammerSpec] = {
     "J1": JammerSpec("J1", 1, "none_d100", 1e-3 / 3), "J2": JammerSpec("J2", 2, "none_d200", 1e-3 / 3),
     "J3": JammerSpec("J3", 3, "none_d100", 1e-4), "J4": JammerSpec("J4", 4, "none_d200", 1e-4),
+    # jammers that no table of the paper names: the scripted pursuer (flies at the typical UAV all mission long)
+    "P1": JammerSpec("P1", 0, "", 1e-3 / 3, pursuer=True), "P3": JammerSpec("P3", 0, "", 1e-4, pursuer=True),
 }
 
 SOURCES: dict[str, Source] = {
@@ -141,9 +146,11 @@ class Table:
 
 
 def tables() -> dict[str, Table]:
-    t9 = [Pair("pid1", "J1", bold=True), *(Pair("pid2", j, bold=j == "J2") for j in JAMMERS),
-          Pair("pid3", "J3", bold=True), *(Pair("pid4", j, bold=j == "J4") for j in JAMMERS),
+    trained = [k for k, j in JAMMERS.items() if not j.pursuer]   # the paper's J1..J4
+    t9 = [Pair("pid1", "J1", bold=True), *(Pair("pid2", j, bold=j == "J2") for j in trained),
+          Pair("pid3", "J3", bold=True), *(Pair("pid4", j, bold=j == "J4") for j in trained),
           *(Pair(f"pid{k}_a1", f"J{k}", optional=True) for k in range(1, 5))]
+    tu = [Pair("pi1", "P1"), Pair("pi2", "P1"), *(Pair(f"pid{k}", p) for k in range(1, 5) for p in ("P1", "P3"))]
     return {
         "7": Table("7", "Table VII: the typical UAV's policies without a jammer",
                    "pi^V_1 (none_d100) and pi^V_2 (none_d200), each in its own training scenario and deadline, "
@@ -157,6 +164,11 @@ def tables() -> dict[str, Table]:
                    "each pi^Vd_K (ijdef layout, R^V_J, its loosened deadline) against its own J_K (bold), pi^Vd_2 and "
                    "pi^Vd_4 against all four jammers, and any committed assumption-1 defence against its own jammer",
                    tuple(t9)),
+        "u": Table("u", "Beyond the paper: jammers that no table names",
+                   "the undefended and the defended policies against the world's scripted pursuer (P1 at 1e-3/3 W, P3 "
+                   "at 1e-4 W), which each step flies to where the typical UAV will be and stays on it for the whole "
+                   "mission (its deadline is the UAV's); no policy was trained against it",
+                   tuple(tu)),
     }
 
 
@@ -208,6 +220,8 @@ def record_file(rec: Record, out: Path) -> str:
 # ---------------------------------------------------------------- the jammers
 def missing_jammer(spec: JammerSpec) -> str | None:
     """Why J<k> cannot fly (not committed, or its blob not exported), or None."""
+    if spec.pursuer:
+        return None
     if not jammer_dir(spec).is_dir():
         return f"{show(jammer_dir(spec))} missing"
     if not blob_path(spec).is_file():
@@ -221,6 +235,8 @@ def load_jammer(spec: JammerSpec) -> FrozenJammer:
     """The committed jammer as uavjam_rl.defence.FrozenJammer, checked: its provenance.json is beside the blob, is a
     jammer run's, and names the typical UAV of its table. IntelligentError otherwise."""
     from uavjam_rl import defence as dfn
+    if spec.pursuer:
+        return dfn.pursuer(spec.power_w)
     blob = blob_path(spec)
     pj = blob.parent / "provenance.json"
     if not pj.is_file():
@@ -242,6 +258,8 @@ def load_jammer(spec: JammerSpec) -> FrozenJammer:
 def jammer_record(spec: JammerSpec, jam: FrozenJammer) -> Record:
     """Blob, sha256, provenance, its training (power, deadlines, target, run) and the paper's settings."""
     rec = jam.record()
+    if spec.pursuer:
+        return {**rec, "key": spec.key, "folder": None, "paper": None, "training": None, "pursuer": True}
     meta = json.loads(Path(jam.provenance).read_text())
     rec.update({"key": spec.key, "folder": show(jammer_dir(spec)), "paper": {"target": spec.target,
                                                                               "power_w": spec.power_w},
@@ -322,7 +340,8 @@ def jammer_world(ground: WorldConfig, scenario: Path, wc: Mapping[str, Any], jam
     from uavjam_rl import defence as dfn
     from uavjam_rl.scenario import load_scenario
     scen = scenario if load_scenario(scenario).uav_jammer is not None else DEFAULT_SCENARIO
-    s = dfn.resolve_settings(jam, scen, deadline_s=ground.deadline_s)
+    s = dfn.resolve_settings(jam, scen, deadline_s=ground.deadline_s,   # a pursuer: the whole mission long
+                             jammer_deadline_s=ground.deadline_s if jam.kind == "pursuer" else None)
     cfg = dfn.defence_config(s, scen, layout=ground.layout, jammer_reward=bool(wc.get("jammer_reward", False)),
                              always_sensed=bool(wc.get("jammer_always_sensed", False)),
                              sinr_threshold=ground.sinr_threshold)
@@ -374,7 +393,7 @@ def resolve(pair: Pair, engine: str, jammers: Mapping[str, FrozenJammer]) -> Fli
     jam = jammers[pair.jammer]
     scen, cfg = jammer_world(ground, scenario, wc, jam)
     spec = JAMMERS[pair.jammer]
-    if jam.scenario_sha256 and jam.scenario_sha256 != prov.scenario_record(scen)["sha256"]:
+    if not spec.pursuer and jam.scenario_sha256 and jam.scenario_sha256 != prov.scenario_record(scen)["sha256"]:
         notes.append(f"{pair.jammer} was trained in a scenario of sha256 {jam.scenario_sha256[:16]}..., flown here in "
                      f"{scen.name}")
     if not math.isclose(cfg.jammer_power_w, spec.power_w, rel_tol=1e-4):
@@ -523,7 +542,7 @@ def committed_jammers(todo: Sequence[Table]) -> dict[str, FrozenJammer]:
 # ---------------------------------------------------------------- markdown
 def paper_for(table: str, r: Mapping[str, Any]) -> Mapping[str, float] | None:
     """The paper's printed values for a row (source key and jammer), or None (not a paper row)."""
-    if r.get("optional"):
+    if r.get("optional") or table not in ROMAN:
         return None
     t = ROMAN[table]
     if table == "7":
@@ -647,6 +666,7 @@ def provenance_lines(rec: Record) -> str:
     jams = "; ".join(f"{k}: `{j['blob']}` (sha256 {j['sha256'][:16]}...), trained at "
                      f"{power_text(j['trained']['power_w'])} against {j['trained']['target']}, its deadline "
                      f"{j['trained']['jammer_deadline_s']:g} s, provenance `{j['provenance']}`"
+                     if not j.get("pursuer") else f"{k}: the scripted pursuer at {power_text(j['trained']['power_w'])}"
                      for k, j in rec["jammers"].items())
     g = rec["git"]
     res = rec["results"]
@@ -677,8 +697,11 @@ def jammers_markdown(recs: Sequence[Record]) -> str:
     out = ["| jammer | folder | trained against (paper) | power (paper) | its deadline s | blob sha256 | run: env "
            "steps, wall s, stop | best validation: jammer return, UAV SR |",
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    pursuers = sorted(k for k in seen if seen[k].get("pursuer"))
     for k in sorted(seen):
         j = seen[k]
+        if j.get("pursuer"):
+            continue
         t, tr = j["training"], j["trained"]
         best = t.get("policy_best") or {}
         sr, ret = best.get("uav_sr"), best.get("jammer_return")
@@ -686,6 +709,10 @@ def jammers_markdown(recs: Sequence[Record]) -> str:
                    f"({power_text(j['paper']['power_w'])}) | {tr['jammer_deadline_s']:g} | {j['sha256'][:16]}... | "
                    f"{t.get('env_steps')}, {t.get('wall_s')}, {t.get('stop_reason')} | "
                    f"{'-' if ret is None else f'{ret:.1f}'}, {'-' if sr is None else f'{100 * sr:.1f}%'} |")
+    if pursuers:
+        out.append(f"\n{', '.join(pursuers)}: the world's scripted pursuer (uj_world_jammer_pursuer_actions), no "
+                   "training and no file; " + "; ".join(f"{k} at {power_text(seen[k]['trained']['power_w'])}"
+                                                       for k in pursuers) + ".")
     return "\n".join(out) + "\n"
 
 
@@ -706,6 +733,34 @@ def policies_markdown(recs: Sequence[Record]) -> str:
         out.append(f"| {s['label']} | `{s['policy']}` | {s['policy_sha256'][:16]}... | {t.get('env_steps')}, "
                    f"{t.get('updates')}, {t.get('wall_s')}, {t.get('stop_reason')} | {against} |")
     return "\n".join(out) + "\n"
+
+
+def c_path_markdown(torch_rec: Record, c_rec: Record) -> str:
+    """The rows flown by libuavjam's fixed-point path (--engine c) beside the same rows in PyTorch: SR and DR and
+    their differences in points (the bar: within 0.5 on the bold rows)."""
+    have = {(r["source"], r["jammer"]): r for r in torch_rec["results"]}
+    lines = [f"### {torch_rec['title'].split(':')[0]} through the C fixed-point path\n",
+             f"{c_rec['episodes']} episodes per row, the same seeds, each policy with a committed header flown by "
+             "libuavjam's uavjam_step inside the world (Q16: int8 weights, int16 activations), beside PyTorch's "
+             "float network above.\n",
+             "| who | jammer | SR % C | SR % PyTorch | SR diff | DR % C | DR % PyTorch | DR diff |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    worst = 0.0
+    for r in c_rec["results"]:
+        t = have.get((r["source"], r["jammer"]))
+        if r["world"]["engine"] != "c" or t is None or t["episodes"] != r["episodes"]:
+            continue
+        cs, ts = r["metrics"]["sr"]["value"], t["metrics"]["sr"]["value"]
+        cd, td = r["metrics"]["dr"]["value"], t["metrics"]["dr"]["value"]
+        ds, dd = 100 * (cs - ts), 100 * (cd - td)
+        if r["bold"]:
+            worst = max(worst, abs(ds), abs(dd))
+        lines.append(rp.md_row([_bold(r["label"].split(" vs ")[0], r["bold"]), _bold(r["jammer"] or "no jammer",
+                                                                                     r["bold"]),
+                                f"{100 * cs:.1f}", f"{100 * ts:.1f}", f"{ds:+.1f}", f"{100 * cd:.1f}", f"{100 * td:.1f}",
+                                f"{dd:+.1f}"]))
+    lines.append(f"\nLargest difference on a bold row: {worst:.1f} points (bar: 0.5).\n")
+    return "\n".join(lines) + "\n"
 
 
 def write_report(out: Path) -> Path:
@@ -739,6 +794,15 @@ def write_report(out: Path) -> Path:
             parts.append(body + provenance_lines(rec))
         if k in notes:
             parts.append(notes[k] + "\n")
+        c_path = out / SUBDIR / f"table{k}_c.json"
+        if k in recs and c_path.is_file():
+            parts.append(c_path_markdown(recs[k], json.loads(c_path.read_text())))
+    figs = out / SUBDIR / "figures.json"
+    if figs.is_file():
+        from tools.paper.intelligent_figs import figures_markdown
+        parts.append(figures_markdown(json.loads(figs.read_text())))
+        if "figures" in notes:
+            parts.append(notes["figures"] + "\n")
     done = list(recs.values())
     parts.append("## The jammers\n\n" + jammers_markdown(done))
     if "jammers" in notes:
@@ -795,7 +859,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for tab in todo:
             rec = evaluate_table(tab, a.episodes, a.seed, a.engine, cache, jammers,
                                  sys.argv[1:] if argv is None else argv)
-            path = out / SUBDIR / f"table{tab.key}.json"
+            path = out / SUBDIR / f"table{tab.key}{'_c' if a.engine == 'c' else ''}.json"   # C rows beside
             path.write_text(record_file(rec, out))
             print(f"table {tab.key}: {len(rec['results'])} rows evaluated, {len(rec['missing'])} not "
                   f"({rec['wall_s']:.0f} s) -> {path}", file=sys.stderr)
