@@ -75,8 +75,8 @@ if TYPE_CHECKING:  # uavjam_rl.defence is imported where a jammer flies (--repor
     from uavjam_rl.defence import FrozenJammer
 
 REPO = rp.REPO
-ALL_TABLES = ("7", "8", "9", "u")
-ROMAN = {"7": "VII", "8": "VIII", "9": "IX"}   # "u": ours, jammers that no table of the paper names
+ALL_TABLES = ("7", "8", "9", "u", "a")
+ROMAN = {"7": "VII", "8": "VIII", "9": "IX"}   # ours: "u" jammers no table names, "a" the arms race
 SUBDIR = "intelligent"                       # <out>/intelligent/table<key>.json
 REPORT_NAME = "intelligent_jammer.md"
 NOTES_NAME = "intelligent_jammer.notes.md"
@@ -101,10 +101,11 @@ class JammerSpec:
     target: str              # the committed typical-UAV policy it was trained against ("": a pursuer)
     power_w: float           # the paper's power (a pursuer: the power it flies at)
     pursuer: bool = False    # the world's scripted pursuer (uavjam_rl.defence.pursuer): no file, no training
+    name: str = ""           # its folder under training/policies (default j<k>)
 
     @property
     def folder(self) -> str:
-        return f"j{self.k}"
+        return self.name or f"j{self.k}"
 
 
 JAMMERS: dict[str, JammerSpec] = {
@@ -112,13 +113,17 @@ JAMMERS: dict[str, JammerSpec] = {
     "J3": JammerSpec("J3", 3, "none_d100", 1e-4), "J4": JammerSpec("J4", 4, "none_d200", 1e-4),
     # jammers that no table of the paper names: the scripted pursuer (flies at the typical UAV all mission long)
     "P1": JammerSpec("P1", 0, "", 1e-3 / 3, pursuer=True), "P3": JammerSpec("P3", 0, "", 1e-4, pursuer=True),
+    # the arms race (mk/arms_race.mk): round 1's jammer, trained against pi^Vd_2
+    "A1": JammerSpec("A1", 0, "vd2", 1e-3 / 3, name="ar1_j"),
 }
+PAPER_JAMMERS = ("J1", "J2", "J3", "J4")
 
 SOURCES: dict[str, Source] = {
     "pi1": Source("pi1", "pi^V_1", "none_d100"),
     "pi2": Source("pi2", "pi^V_2", "none_d200"),
     **{f"pid{k}": Source(f"pid{k}", f"pi^Vd_{k}", f"vd{k}") for k in range(1, 5)},
     **{f"pid{k}_a1": Source(f"pid{k}_a1", f"pi^Vd_{k} (assumption-1)", f"vd{k}_a1") for k in range(1, 5)},
+    "ard1": Source("ard1", "pi^Vd_2 round 1", "ar1_d"),
 }
 
 
@@ -146,9 +151,8 @@ class Table:
 
 
 def tables() -> dict[str, Table]:
-    trained = [k for k, j in JAMMERS.items() if not j.pursuer]   # the paper's J1..J4
-    t9 = [Pair("pid1", "J1", bold=True), *(Pair("pid2", j, bold=j == "J2") for j in trained),
-          Pair("pid3", "J3", bold=True), *(Pair("pid4", j, bold=j == "J4") for j in trained),
+    t9 = [Pair("pid1", "J1", bold=True), *(Pair("pid2", j, bold=j == "J2") for j in PAPER_JAMMERS),
+          Pair("pid3", "J3", bold=True), *(Pair("pid4", j, bold=j == "J4") for j in PAPER_JAMMERS),
           *(Pair(f"pid{k}_a1", f"J{k}", optional=True) for k in range(1, 5))]
     tu = [Pair("pi1", "P1"), Pair("pi2", "P1"), *(Pair(f"pid{k}", p) for k in range(1, 5) for p in ("P1", "P3"))]
     return {
@@ -169,6 +173,12 @@ def tables() -> dict[str, Table]:
                    "at 1e-4 W), which each step flies to where the typical UAV will be and stays on it for the whole "
                    "mission (its deadline is the UAV's); no policy was trained against it",
                    tuple(tu)),
+        "a": Table("a", "Beyond the paper: the arms race",
+                   "round 0 is pi^Vd_2 against J2; round 1 trains a new jammer A1 against pi^Vd_2 (mk/arms_race.mk), "
+                   "then retrains pi^Vd_2 against A1 (pi^Vd_2 round 1, bold), which is also flown against the older "
+                   "jammer J2 and the scripted pursuer",
+                   (Pair("pid2", "J2"), Pair("pid2", "A1"), Pair("ard1", "A1", bold=True), Pair("ard1", "J2"),
+                    Pair("ard1", "P1"))),
     }
 
 
