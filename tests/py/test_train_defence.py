@@ -276,3 +276,28 @@ def test_warm_start_of_a_plain_head_from_a_dueling_policy_keeps_its_q_values(tmp
     with torch.no_grad():
         got, want = agent.q(torch.cat([x, torch.randn(16, 25)], dim=1)), src(x)
     assert torch.allclose(got, want, atol=1e-5) and torch.equal(got.argmax(1), want.argmax(1))
+
+
+def test_pursuer_mixture_flies_the_pursuer_in_every_nth_slot(blob: Path, tmp_path: Path) -> None:
+    """--pursuer-every n: the scripted pursuer takes every n-th slot, the trained jammer the others (their actions
+    are the world's own decisions slot by slot), and the provenance records it; without --uav-jammer it is refused."""
+    from uavjam_rl import defence as dfn
+    from uavjam_rl.world import World
+
+    jam = dfn.resolve_jammer(str(blob))
+    mix = dfn.WithPursuer(jam, 2)
+    cfg = dfn.defence_config(dfn.resolve_settings(jam))
+    with World(6, cfg) as w:
+        mix.install(w)
+        w.reset(1000, np.arange(6))
+        got, own, pur = mix.actions(w), w.jammer_onboard_actions().copy(), w.jammer_pursuer_actions()
+    assert np.array_equal(got[::2], pur[::2]) and np.array_equal(got[1::2], own[1::2])
+    assert mix.kind == jam.kind and mix.record()["pursuer_every"] == 2
+    with pytest.raises(ValueError):
+        dfn.WithPursuer(dfn.pursuer(1e-4), 2)
+    out = tmp_path / "mix"
+    assert train.main([*DEFENCE_SMOKE, "--total-steps", "512", "--eval-every", "0", "--hidden", "16", "--defence",
+                       "ijdef", "--uav-jammer", str(blob), "--pursuer-every", "2", "--out", str(out)]) == 0
+    assert json.loads((out / "provenance.json").read_text())["frozen_jammer"]["pursuer_every"] == 2
+    with pytest.raises(SystemExit):
+        train.main([*DEFENCE_SMOKE, "--pursuer-every", "2", "--out", str(tmp_path / "bad")])

@@ -134,6 +134,34 @@ def pursuer(power_w: float) -> FrozenJammer:
                         None)
 
 
+@dataclasses.dataclass(frozen=True)
+class WithPursuer:
+    """A trained jammer in most slots and the scripted pursuer (same power and deadline) in every `every`-th slot
+    (slots 0, every, 2 every, ...): a defence trained against both is not tuned to one jammer's habits. It flies
+    like a FrozenJammer (install, actions, record); the other attributes are the trained jammer's."""
+
+    base: FrozenJammer
+    every: int
+
+    def __post_init__(self) -> None:
+        if self.base.kind == "pursuer" or self.every < 1:
+            raise ValueError("WithPursuer mixes a trained jammer with the pursuer in every n-th slot (n >= 1)")
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.base, name)
+
+    def install(self, world: World) -> None:
+        self.base.install(world)
+
+    def actions(self, world: World) -> npt.NDArray[np.int32]:
+        a = np.array(world.jammer_onboard_actions(), dtype=np.int32, copy=True)
+        a[::self.every] = world.jammer_pursuer_actions()[::self.every]
+        return a
+
+    def record(self) -> dict[str, Any]:
+        return {**self.base.record(), "pursuer_every": self.every}
+
+
 def _jammer_provenance(path: Path) -> dict[str, Any] | None:
     """A train_jammer provenance.json (its feature layout is the jammer's), else None."""
     if not path.is_file():

@@ -126,6 +126,9 @@ class Args:
     jammer_reward: bool | None = _opt(None, "--uav-jammer: the typical UAV's jammer term R^V_J, -reward.alpha7_jammer "
                                             "x (1 - d / d_b2) a step within d_b2 = reward.jammer_buffer_m (15 m) of "
                                             "the jammer (default: on with --uav-jammer)")
+    pursuer_every: int = _opt(0, "--uav-jammer: in every n-th env (and validation slot) the world's scripted pursuer "
+                                 "flies instead of the trained jammer, at its power and deadline, so that the "
+                                 "defence is not tuned to one jammer (0: never)")
     jammer_always_sensed: bool = _opt(False, "--uav-jammer: the typical UAV senses the jammer everywhere (the "
                                              "paper's assumption-1); default assumption-2: sensed within its sensing "
                                              "radius, estimated outside by libuavjam's velocity filter")
@@ -524,7 +527,11 @@ def warm_start(agent: Agent, path: Path) -> None:
 def build(a: Args, rng: np.random.Generator) -> Setup:
     """The training world (UavJamVectorEnv), the agent, the replay buffer and the n-step collector."""
     wcfg = world_config(a)
-    jammer = dfn.resolve_jammer(a.uav_jammer, a.lib or None) if a.uav_jammer else None
+    jammer: Any = dfn.resolve_jammer(a.uav_jammer, a.lib or None) if a.uav_jammer else None
+    if jammer is not None and a.pursuer_every > 0:
+        jammer = dfn.WithPursuer(jammer, a.pursuer_every)
+    elif a.pursuer_every < 0 or (a.pursuer_every > 0 and jammer is None):
+        raise SystemExit("--pursuer-every needs --uav-jammer and a count >= 1")
     env = (UavJamVectorEnv(a.n_envs, wcfg, a.scenario, a.lib or None) if jammer is None
            else dfn.DefenceVectorEnv(a.n_envs, wcfg, jammer, a.scenario, a.lib or None))
     obs_size, n_actions = env.single_observation_space.shape[0], int(env.single_action_space.n)
