@@ -263,7 +263,8 @@ train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3 
 
 # Quantisation-aware distillation (training/uavjam_rl/qat.py): training/policies/<name>/teacher.pt (the trained float
 # policy, kept) -> policy.pt (the committed policy: int8-grid weights) + the "qat" section of provenance.json.
-QAT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
+QAT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100 \
+  $(DEFENCE_POLICIES)
 qat: deps world-release ## int8-grid student policy.pt of committed policy NAME from its teacher.pt (about 3 min)
 	@test -f "training/policies/$(NAME)/teacher.pt" || \
 	  { echo "make qat: no training/policies/$(NAME)/teacher.pt (NAME=<one of $(QAT_POLICIES)>)"; exit 2; }

@@ -301,3 +301,20 @@ def test_pursuer_mixture_flies_the_pursuer_in_every_nth_slot(blob: Path, tmp_pat
     assert json.loads((out / "provenance.json").read_text())["frozen_jammer"]["pursuer_every"] == 2
     with pytest.raises(SystemExit):
         train.main([*DEFENCE_SMOKE, "--pursuer-every", "2", "--out", str(tmp_path / "bad")])
+
+
+def test_qat_distils_a_defence_in_its_training_world_against_its_jammer(vd_run: Path, tmp_path: Path) -> None:
+    """make qat on a pi^Vd: the student is distilled on rollouts with the defence's own frozen jammer flying (found
+    from its provenance), the SR/DR check flies the same world, and the wide worlds are refused."""
+    from uavjam_rl import qat
+
+    pol = tmp_path / "vd"
+    shutil.copytree(vd_run, pol)
+    args = ["--teacher", str(pol / "policy_best.pt"), "--out", str(pol / "student.pt"), "--episodes", "8",
+            "--check-episodes", "8", "--steps", "20", "--holdout-states", "500", "--no-progress"]
+    assert qat.main(args) == 0
+    q = json.loads((pol / "provenance.json").read_text())["qat"]
+    assert q["worlds"] == ["training world against jtest"] and q["world_configs"][0]["jammer_agent"]
+    assert set(q["check"]["student"]) == {"training world against jtest"}
+    with pytest.raises(SystemExit, match="training world only"):
+        qat.main([*args, "--worlds", "wide"])

@@ -39,6 +39,10 @@ section (teacher path and sha256, arguments, command, the stored input scale, lo
 figures, a validation-seed SR/DR check of teacher and student, timing). uavjam_rl.export reads that
 section: with it, the first layer uses the stored input scale and the weights are rounded to
 nearest, which recovers the student's grid exactly (checked there).
+
+A defence against the intelligent UAV jammer (a teacher whose provenance has a frozen_jammer) is distilled in its
+own training world with that jammer flying (its committed blob, found by sha256: uavjam_rl.defence.recorded_jammer),
+and its SR/DR check flies the same world; the wide worlds are refused for it.
 """
 from __future__ import annotations
 
@@ -59,7 +63,7 @@ from tqdm import tqdm
 from uavjam_rl import export as E
 from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork
-from uavjam_rl.evaluate import load_policy, run_episodes
+from uavjam_rl.evaluate import load_policy, policy_function, run_episodes
 from uavjam_rl.metrics import summarize
 from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import REPO_ROOT, JammerKind, WorldConfig
@@ -130,9 +134,20 @@ def distill_configs(meta: dict[str, Any], scenario: Path, seed: int, n_random: i
     return out
 
 
+def episodes_in(policy: Any, n: int, seed: int, config: WorldConfig, scenario: Path, jammer: Any = None
+                ) -> npt.NDArray[Any]:
+    """Episodes 0..n-1 of `seed` (uj_info_t rows): run_episodes, or with the frozen UAV jammer `jammer` (a
+    defence's training world) uavjam_rl.defence.evaluate_vs_jammer."""
+    if jammer is None:
+        return run_episodes(policy, n, seed, config, scenario=scenario)
+    from uavjam_rl import defence as dfn
+    return dfn.evaluate_vs_jammer(n, seed, config, jammer, policy_function(policy, None), scenario=scenario)[0]
+
+
 def rollout_states(policy: Any, cfgs: Sequence[tuple[str, WorldConfig]], episodes: int, seed: int,
-                   scenario: Path) -> npt.NDArray[np.float32]:
-    """Observations of greedy rollouts of policy(obs) -> actions: `episodes` split evenly over the worlds."""
+                   scenario: Path, jammer: Any = None) -> npt.NDArray[np.float32]:
+    """Observations of greedy rollouts of policy(obs) -> actions: `episodes` split evenly over the worlds (with the
+    frozen UAV jammer `jammer` flying in them, for a defence)."""
     rec: list[npt.NDArray[np.float32]] = []
 
     def fn(obs: npt.NDArray[np.float32], world: Any) -> npt.NDArray[np.int64]:
@@ -141,7 +156,7 @@ def rollout_states(policy: Any, cfgs: Sequence[tuple[str, WorldConfig]], episode
 
     per_world = max(1, -(-episodes // len(cfgs)))
     for _, c in cfgs:
-        run_episodes(fn, per_world, seed, c, scenario=scenario)
+        episodes_in(fn, per_world, seed, c, scenario, jammer)
     return np.concatenate(rec, axis=0)
 
 
@@ -214,10 +229,10 @@ def agreement(q_ref: npt.NDArray[np.float64], q: npt.NDArray[np.float64]) -> flo
 
 
 def check_sr_dr(net: QNetwork, cfgs: Sequence[tuple[str, WorldConfig]], episodes: int, seed: int,
-                scenario: Path) -> dict[str, dict[str, float]]:
+                scenario: Path, jammer: Any = None) -> dict[str, dict[str, float]]:
     out = {}
     for lab, c in cfgs:
-        m = summarize(run_episodes(net, episodes, seed, c, scenario=scenario))
+        m = summarize(episodes_in(net, episodes, seed, c, scenario, jammer))
         out[lab] = {"sr": m.sr.value, "dr": m.dr.value, "tr": m.tr.value}
     return out
 
@@ -232,6 +247,7 @@ class Teacher:
     meta: dict[str, Any]           # its training arguments (uavjam_rl.export.load_meta)
     scenario: Path
     cfgs: list[tuple[str, WorldConfig]]
+    jammer: Any = None             # a defence's frozen UAV jammer (uavjam_rl.defence.recorded_jammer), else None
 
     def q(self, x: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
         return E.torch_q(self.net, x)
@@ -254,16 +270,26 @@ def load_teacher(a: Args) -> Teacher:
     meta = E.load_meta(a.teacher)
     scenario = Path(meta["scenario"])
     tw = training_world(tmeta)
-    cfgs = ([("training world", tw)] if a.worlds == "training"
+    jammer = None
+    if "defence" in meta:  # a defence against the UAV jammer: only its training world, with its frozen jammer
+        from uavjam_rl import defence as dfn
+        if a.worlds != "training":
+            raise SystemExit("qat: a defence against the UAV jammer distils in its training world only (--worlds "
+                             "training)")
+        try:
+            jammer = dfn.recorded_jammer(meta["defence"]["frozen_jammer"])
+        except ValueError as e:
+            raise SystemExit(f"qat: {e}") from None
+    cfgs = ([(f"training world{'' if jammer is None else ' against ' + jammer.name}", tw)] if a.worlds == "training"
             else distill_configs(meta, scenario, a.seed, a.random_jammers))
     print(f"qat: teacher {a.teacher} ({prov.sha256_file(a.teacher)[:12]}), worlds: " + "; ".join(l for l, _ in cfgs))
-    return Teacher(net, tmeta, meta, scenario, cfgs)
+    return Teacher(net, tmeta, meta, scenario, cfgs, jammer)
 
 
 def teacher_states(a: Args, t: Teacher, seed0: int) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
     """Round 0's states (the teacher's rollouts) and the held-out states for the agreement figures."""
-    xs = rollout_states(t.greedy, t.cfgs, a.episodes, seed0, t.scenario)
-    hold = rollout_states(t.greedy, t.cfgs, max(8, a.episodes // 4), seed0 + 99, t.scenario)
+    xs = rollout_states(t.greedy, t.cfgs, a.episodes, seed0, t.scenario, t.jammer)
+    hold = rollout_states(t.greedy, t.cfgs, max(8, a.episodes // 4), seed0 + 99, t.scenario, t.jammer)
     hold = hold[np.random.default_rng(a.seed).choice(len(hold), min(a.holdout_states, len(hold)), replace=False)]
     return xs, hold
 
@@ -283,7 +309,7 @@ def distil(a: Args, t: Teacher, student: Student, xs: npt.NDArray[np.float32], h
     history: list[dict[str, Any]] = []
     for rnd in range(a.dagger_rounds + 1):
         if rnd > 0:  # DAgger: the student's own states, labelled by the teacher
-            new = rollout_states(student.greedy, t.cfgs, a.episodes, seed0 + rnd, t.scenario)
+            new = rollout_states(student.greedy, t.cfgs, a.episodes, seed0 + rnd, t.scenario, t.jammer)
             x_all = torch.cat([x_all, torch.tensor(new, dtype=torch.float64)])
             t_all = torch.cat([t_all, torch.tensor(t.q(new))])
         bar = tqdm(range(a.steps), desc=f"qat round {rnd}", unit="step", disable=not a.progress, mininterval=5)
@@ -335,11 +361,14 @@ def sr_dr_checks(a: Args, t: Teacher, net: QNetwork) -> dict[str, Any]:
     if not a.check_episodes:
         return {}
     vs = prov.VALID_SEED_BASE + a.seed
-    two = E.world_configs(t.meta, t.scenario)
-    cases = [("no jammer", two[0]), ("continuous (0,0)", two[1])]
+    if t.jammer is not None:
+        cases = list(t.cfgs)
+    else:
+        two = E.world_configs(t.meta, t.scenario)
+        cases = [("no jammer", two[0]), ("continuous (0,0)", two[1])]
     checks = {"seed": vs, "episodes": a.check_episodes,
-              "teacher": check_sr_dr(t.net, cases, a.check_episodes, vs, t.scenario),
-              "student": check_sr_dr(net, cases, a.check_episodes, vs, t.scenario)}
+              "teacher": check_sr_dr(t.net, cases, a.check_episodes, vs, t.scenario, t.jammer),
+              "student": check_sr_dr(net, cases, a.check_episodes, vs, t.scenario, t.jammer)}
     for who in ("teacher", "student"):
         print(f"qat check ({a.check_episodes} episodes of validation seed {vs}) {who}: " + "; ".join(
             f"{lab} SR {100 * r['sr']:.1f} DR {100 * r['dr']:.1f}" for lab, r in checks[who].items()))
