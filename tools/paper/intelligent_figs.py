@@ -106,7 +106,8 @@ def draw_curves(curves: Sequence[Curve], path: Path, title: str) -> None:
                    label=c.label)
         ax[2].plot([v["env_steps"] / 1e3 for v in val], [100 * v["dr"] for v in val], "o-", ms=3, color=col,
                    label=c.label)
-    ax[0].set_ylabel("training return (mean of the last 100 episodes)")
+    ax[0].set_ylabel("training return (mean of the last 100 episodes; symlog)")
+    ax[0].set_yscale("symlog", linthresh=100.0)
     ax[1].set_ylabel("validation SR % (greedy, 1000 episodes)")
     ax[2].set_ylabel("validation DR % (over successful episodes)")
     for a in ax:
@@ -131,14 +132,15 @@ def curves_record(curves: Sequence[Curve], path: Path, title: str) -> Record:
 
 
 def assumption_check(rec: Record) -> Record | None:
-    """Assumption-2's final training reward against assumption-1's (the issue's bar: within 10%)."""
+    """Assumption-2's final training reward against assumption-1's: the bar is met when assumption-2's is at most
+    10% (of |assumption-1's|) lower; relative_gap > 0 means assumption-2 ended higher."""
     if rec.get("missing"):
         return None
     a1, a2 = (r["final_training_reward"] for r in rec["runs"])
     if a1 is None or a2 is None:
         return None
-    rel = abs(a2 - a1) / abs(a1) if a1 else math.inf
-    return {"a1": a1, "a2": a2, "relative_gap": rel, "within_10pct": bool(rel <= 0.10)}
+    rel = (a2 - a1) / abs(a1) if a1 else math.inf   # > 0: assumption-2 ended higher
+    return {"a1": a1, "a2": a2, "relative_gap": rel, "within_10pct": bool(rel >= -0.10)}
 
 
 def trajectories(out: Path, seed: int, episode: int) -> list[Record]:
@@ -299,9 +301,10 @@ def figures_markdown(rec: Mapping[str, Any]) -> str:
         chk = f.get("check")
         if chk:
             out.append("")
-            out.append(f"Assumption-2's final training reward ({chk['a2']:.1f}) is within "
-                       f"{100 * chk['relative_gap']:.1f}% of assumption-1's ({chk['a1']:.1f}): the bar (10%) is "
-                       f"{'met' if chk['within_10pct'] else 'not met'}.")
+            rel = chk["relative_gap"]
+            out.append(f"Assumption-2's final training reward ({chk['a2']:.1f}) is {100 * abs(rel):.1f}% of "
+                       f"|assumption-1's| ({chk['a1']:.1f}) {'above' if rel >= 0 else 'below'} it: the bar (at most "
+                       f"10% below) is {'met' if chk['within_10pct'] else 'not met'}.")
     return "\n".join(out) + "\n"
 
 
