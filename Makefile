@@ -282,7 +282,7 @@ qat-all: deps world-release ## make qat for every committed policy, two at a tim
 # the committed LCM log, golden vectors and M4 checks rest on them. Exported again today their calibration differs
 # (the world's rollouts moved in rare steps since: a commanded speed no longer exceeds vmax by one float ulp), so
 # make export leaves them alone unless EXPORT_V1=1.
-# The defences against the intelligent jammer (vd1..vd4, where committed): float policies exported by GPTQ.
+# The defences against the intelligent jammer (vd1..vd4, where committed): int8-grid students (make qat NAME=vd<K>).
 DEFENCE_POLICIES ?= $(notdir $(wildcard training/policies/vd[1-4]))
 EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 $(DEFENCE_POLICIES) $(if $(EXPORT_V1),none_d100 vj_d100 hst_d100)
 AGREEMENT_POLICIES ?= none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
