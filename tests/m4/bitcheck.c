@@ -295,6 +295,9 @@ static void mission_run(const char *name, const uavjam_model_t *model) {
   int rc;
   uavjam_mission_default(&g_mission);
   if (model && model->envelope) g_mission.deadline_s = model->envelope->deadline_s; /* uavjam_init checks it */
+  if (model && model->layout_hash == uavjam_features_hash(UAVJAM_LAYOUT_IJDEF)) {
+    g_mission.layout = UAVJAM_LAYOUT_IJDEF; /* a defence against the UAV jammer: the sighting below is its input */
+  }
   g_mission.n_nodes = M_NODES;
   for (n = 0; n < M_NODES; ++n) {
     g_mission.node_pos_m[n][0] = node_xy[n][0];

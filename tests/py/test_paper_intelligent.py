@@ -36,10 +36,10 @@ EPISODES = ["--episodes", "8"]
 
 @pytest.fixture(autouse=True)
 def _keep_policy_dir() -> Iterator[None]:
-    """main() sets report.POLICY_DIR (--policy-dir); the other paper tests expect the committed one."""
-    before = rp.POLICY_DIR
+    """main() sets report.POLICY_DIR (--policy-dir); the other paper tests expect the committed one. (The module
+    fixtures run main() before this fixture starts, so it restores the committed folder, not what it found.)"""
     yield
-    rp.set_policy_dir(before)
+    rp.set_policy_dir(REPO_ROOT / "training" / "policies")
 
 
 @pytest.fixture(scope="module")

@@ -226,11 +226,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT, help="test seed of the trajectory figures")
     ap.add_argument("--episode", type=int, default=0, help="episode of the trajectory figures")
     ap.add_argument("--collect", nargs="+", metavar="RUN", help="copy training/runs/RUN logs to training/logs/defence")
+    ap.add_argument("--policy-dir", default=str(REPO / "training" / "policies"),
+                    help="holds none_d200, vd2, vd2_a1 and the jammers (the trajectories fly from there)")
     a = ap.parse_args(sys.argv[1:] if argv is None else argv)
-    if a.collect:
-        return collect(a.collect)
     if a.seed >= prov.TRAIN_SEED_BASE:
         ap.error(f"--seed {a.seed} is in the training/validation range")
+    before = rp.POLICY_DIR
+    rp.set_policy_dir(a.policy_dir)
+    try:
+        return run(a, argv)
+    finally:
+        rp.set_policy_dir(before)
+
+
+def run(a: argparse.Namespace, argv: Sequence[str] | None) -> int:
+    """The figures and results/intelligent/figures.json (main's work, with the policy dir set)."""
+    if a.collect:
+        return collect(a.collect)
     out = Path(a.out)
     (out / pi.SUBDIR).mkdir(parents=True, exist_ok=True)
     fig8 = curves_record(FIG8, out / "fig8_assumption.png",
