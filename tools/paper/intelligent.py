@@ -113,6 +113,8 @@ JAMMERS: dict[str, JammerSpec] = {
     "J3": JammerSpec("J3", 3, "none_d100", 1e-4), "J4": JammerSpec("J4", 4, "none_d200", 1e-4),
     # jammers that no table of the paper names: the scripted pursuer (flies at the typical UAV all mission long)
     "P1": JammerSpec("P1", 0, "", 1e-3 / 3, pursuer=True), "P3": JammerSpec("P3", 0, "", 1e-4, pursuer=True),
+    # J2's recipe with another training seed (make train-jammer J=2 SEED=2)
+    "J2s2": JammerSpec("J2s2", 0, "none_d200", 1e-3 / 3, name="j2_s2"),
     # the arms race (mk/arms_race.mk): round 1's jammer, trained against pi^Vd_2
     "A1": JammerSpec("A1", 0, "vd2", 1e-3 / 3, name="ar1_j"),
 }
@@ -154,7 +156,8 @@ def tables() -> dict[str, Table]:
     t9 = [Pair("pid1", "J1", bold=True), *(Pair("pid2", j, bold=j == "J2") for j in PAPER_JAMMERS),
           Pair("pid3", "J3", bold=True), *(Pair("pid4", j, bold=j == "J4") for j in PAPER_JAMMERS),
           *(Pair(f"pid{k}_a1", f"J{k}", optional=True) for k in range(1, 5))]
-    tu = [Pair("pi1", "P1"), Pair("pi2", "P1"), *(Pair(f"pid{k}", p) for k in range(1, 5) for p in ("P1", "P3"))]
+    tu = [Pair("pi1", "P1"), Pair("pi2", "P1"), *(Pair(f"pid{k}", p) for k in range(1, 5) for p in ("P1", "P3")),
+          Pair("pi2", "J2s2"), Pair("pid2", "J2s2"), Pair("pid4", "J2s2")]
     return {
         "7": Table("7", "Table VII: the typical UAV's policies without a jammer",
                    "pi^V_1 (none_d100) and pi^V_2 (none_d200), each in its own training scenario and deadline, "
@@ -171,7 +174,8 @@ def tables() -> dict[str, Table]:
         "u": Table("u", "Beyond the paper: jammers that no table names",
                    "the undefended and the defended policies against the world's scripted pursuer (P1 at 1e-3/3 W, P3 "
                    "at 1e-4 W), which each step flies to where the typical UAV will be and stays on it for the whole "
-                   "mission (its deadline is the UAV's); no policy was trained against it",
+                   "mission (its deadline is the UAV's), and J2s2, J2's recipe trained with another seed (seed 2) "
+                   "against pi^V_2; no policy was trained against either",
                    tuple(tu)),
         "a": Table("a", "Beyond the paper: the arms race",
                    "round 0 is pi^Vd_2 against J2; round 1 trains a new jammer A1 against pi^Vd_2 (mk/arms_race.mk), "
