@@ -179,12 +179,13 @@ uj_config_t make_config(const Options& o) {
   }
   c.jammer_reward = o.jreward ? 1 : 0;
   c.jammer_always_sensed = o.jsensed ? 1 : 0;
+  // The policy the missions are for (--inproc, else --policy, else --check): its deadline and layout.
+  const std::string& name = !o.inproc.empty() ? o.inproc : !o.policy.empty() ? o.policy : o.check;
+  const uavjam_model_t* m = name.empty() ? nullptr : uavjam_policy_find(name.c_str());
   if (o.deadline > 0.0f) {
     c.deadline_s = o.deadline;
   } else {
     // No --deadline: fly the policy's own deadline (its envelope; uavjam_init refuses any other).
-    const std::string& name = !o.inproc.empty() ? o.inproc : !o.policy.empty() ? o.policy : o.check;
-    const uavjam_model_t* m = name.empty() ? nullptr : uavjam_policy_find(name.c_str());
     if (m && m->envelope && m->envelope->deadline_s > 0.0f && m->envelope->deadline_s != c.deadline_s) {
       if (!o.quiet) {
         std::fprintf(stderr, "uj_host: policy %s was trained for a %g s deadline: missions of %g s (the scenario's "
@@ -196,10 +197,7 @@ uj_config_t make_config(const Options& o) {
   }
   if (o.threshold > 0.0f) c.sinr_threshold = o.threshold;
   // The feature layout the named policy was trained on (a defence against the UAV jammer: ijdef).
-  const std::string& pname = !o.inproc.empty() ? o.inproc : !o.policy.empty() ? o.policy : o.check;
-  if (const uavjam_model_t* m = pname.empty() ? nullptr : uavjam_policy_find(pname.c_str())) {
-    if (m->layout_hash == uavjam_features_hash(UAVJAM_LAYOUT_IJDEF)) c.layout = UAVJAM_LAYOUT_IJDEF;
-  }
+  if (m && m->layout_hash == uavjam_features_hash(UAVJAM_LAYOUT_IJDEF)) c.layout = UAVJAM_LAYOUT_IJDEF;
   return c;
 }
 

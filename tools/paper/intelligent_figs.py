@@ -50,14 +50,7 @@ class Curve:
     folder: Path
 
     def missing(self) -> str | None:
-        return None if (self.folder / "progress.csv").is_file() else f"{rp_show(self.folder)}/progress.csv missing"
-
-
-def rp_show(p: Path) -> str:
-    try:
-        return str(p.resolve().relative_to(REPO))
-    except ValueError:
-        return str(p)
+        return None if (self.folder / "progress.csv").is_file() else f"{pi.show(self.folder)}/progress.csv missing"
 
 
 FIG8 = (Curve("assumption-1 (jammer sensed everywhere)", REPO / "training/policies/vd2_a1"),
@@ -82,7 +75,7 @@ def curve_summary(c: Curve) -> Record:
     pv = json.loads(pj.read_text()) if pj.is_file() else {}
     best = max(val, key=lambda v: v.get("score", -math.inf)) if val else None
     pick = lambda v: None if v is None else {k: v.get(k) for k in ("env_steps", "sr", "dr", "tr", "cr")}  # noqa: E731
-    return {"label": c.label, "folder": rp_show(c.folder), "final_training_reward": float(np.mean(tail)) if tail else None,
+    return {"label": c.label, "folder": pi.show(c.folder), "final_training_reward": float(np.mean(tail)) if tail else None,
             "final_window_env_steps": [prog[-TAIL]["env_steps"], prog[-1]["env_steps"]] if len(prog) >= TAIL else None,
             "best_validation": pick(best), "last_validation": pick(val[-1] if val else None),
             "env_steps": pv.get("env_steps"), "updates": pv.get("updates"), "wall_s": pv.get("wall_s"),
@@ -210,13 +203,13 @@ def collect(runs: Sequence[str]) -> int:
     for run in runs:
         src = REPO / "training" / "runs" / run
         if not (src / "provenance.json").is_file():
-            print(f"error: {rp_show(src)} has no provenance.json (not a finished run)", file=sys.stderr)
+            print(f"error: {pi.show(src)} has no provenance.json (not a finished run)", file=sys.stderr)
             return 2
         dst = LOGS / run
         dst.mkdir(parents=True, exist_ok=True)
         for f in LOG_FILES:
             shutil.copy2(src / f, dst / f)
-        print(f"collected {rp_show(src)} -> {rp_show(dst)}")
+        print(f"collected {pi.show(src)} -> {pi.show(dst)}")
     return 0
 
 

@@ -350,6 +350,11 @@ class JammerRollout:
     uav_policy: str
 
 
+# Episodes side by side in a world with a frozen UAV jammer (uavjam_rl.defence.evaluate_vs_jammer's default), the
+# batch the committed defence headers and students were made with: the states come in this order.
+JAMMER_BATCH = 256
+
+
 @dataclasses.dataclass(frozen=True)
 class DefenceRollout:
     """A defence policy's training world (a jammer-agent world, ijdef layout) and the frozen jammer it was trained
@@ -357,26 +362,6 @@ class DefenceRollout:
 
     config: WorldConfig
     frozen_jammer: dict[str, Any]
-
-
-def defence_rollout_states(net: QNetwork, n_episodes: int, seed: int, case: DefenceRollout,
-                           scenario: str | Path = DEFAULT_SCENARIO) -> npt.NDArray[np.float32]:
-    """Typical-UAV observations seen by the greedy float defence policy over episodes 0..n_episodes-1 of world seed
-    `seed`, its frozen jammer flying in the world (uavjam_rl.defence.evaluate_vs_jammer)."""
-    from uavjam_rl import defence as dfn
-    rec: list[npt.NDArray[np.float32]] = []
-
-    @torch.no_grad()
-    def policy(obs: npt.NDArray[np.float32], world: Any) -> npt.NDArray[np.int64]:
-        rec.append(np.array(obs, dtype=np.float32, copy=True))
-        return net(torch.as_tensor(obs, dtype=torch.float32)).argmax(dim=1).numpy()
-
-    try:
-        jam = dfn.recorded_jammer(case.frozen_jammer)
-    except ValueError as e:
-        raise SystemExit(f"calibration world of the defence: {e}") from None
-    dfn.evaluate_vs_jammer(n_episodes, seed, case.config, jam, policy, scenario=scenario)
-    return np.concatenate(rec, axis=0)
 
 
 def jammer_rollout_states(net: QNetwork, n_episodes: int, seed: int, case: JammerRollout,
@@ -396,14 +381,20 @@ def jammer_rollout_states(net: QNetwork, n_episodes: int, seed: int, case: Jamme
     return np.concatenate(rec, axis=0)
 
 
-def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfig | JammerRollout,
+def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfig | JammerRollout | DefenceRollout,
                    scenario: str | Path = DEFAULT_SCENARIO) -> npt.NDArray[np.float32]:
     """Observations seen by the greedy float policy over n_episodes of world seed `seed` (a JammerRollout:
-    the jammer's, jammer_rollout_states)."""
+    the jammer's, jammer_rollout_states; a DefenceRollout: the typical UAV's with its frozen jammer flying)."""
     if isinstance(config, JammerRollout):
         return jammer_rollout_states(net, n_episodes, seed, config, scenario)
-    if isinstance(config, DefenceRollout):
-        return defence_rollout_states(net, n_episodes, seed, config, scenario)
+    jam, batch = None, None
+    if isinstance(config, DefenceRollout):  # the defence's training world, its frozen jammer flying in it
+        from uavjam_rl import defence as dfn
+        try:
+            jam = dfn.recorded_jammer(config.frozen_jammer)
+        except ValueError as e:
+            raise SystemExit(f"calibration world of the defence: {e}") from None
+        config, batch = config.config, JAMMER_BATCH
     rec: list[npt.NDArray[np.float32]] = []
 
     @torch.no_grad()
@@ -411,7 +402,7 @@ def rollout_states(net: QNetwork, n_episodes: int, seed: int, config: WorldConfi
         rec.append(np.array(obs, dtype=np.float32, copy=True))
         return net(torch.as_tensor(obs, dtype=torch.float32)).argmax(dim=1).numpy()
 
-    run_episodes(policy, n_episodes, seed, config, scenario=scenario)
+    run_episodes(policy, n_episodes, seed, config, batch, scenario=scenario, jammer=jam)
     return np.concatenate(rec, axis=0)
 
 

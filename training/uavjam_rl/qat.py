@@ -63,7 +63,7 @@ from tqdm import tqdm
 from uavjam_rl import export as E
 from uavjam_rl import provenance as prov
 from uavjam_rl.d3qn import QNetwork
-from uavjam_rl.evaluate import load_policy, policy_function, run_episodes
+from uavjam_rl.evaluate import load_policy, run_episodes
 from uavjam_rl.metrics import summarize
 from uavjam_rl.scenario import load_scenario
 from uavjam_rl.world import REPO_ROOT, JammerKind, WorldConfig
@@ -134,16 +134,6 @@ def distill_configs(meta: dict[str, Any], scenario: Path, seed: int, n_random: i
     return out
 
 
-def episodes_in(policy: Any, n: int, seed: int, config: WorldConfig, scenario: Path, jammer: Any = None
-                ) -> npt.NDArray[Any]:
-    """Episodes 0..n-1 of `seed` (uj_info_t rows): run_episodes, or with the frozen UAV jammer `jammer` (a
-    defence's training world) uavjam_rl.defence.evaluate_vs_jammer."""
-    if jammer is None:
-        return run_episodes(policy, n, seed, config, scenario=scenario)
-    from uavjam_rl import defence as dfn
-    return dfn.evaluate_vs_jammer(n, seed, config, jammer, policy_function(policy, None), scenario=scenario)[0]
-
-
 def rollout_states(policy: Any, cfgs: Sequence[tuple[str, WorldConfig]], episodes: int, seed: int,
                    scenario: Path, jammer: Any = None) -> npt.NDArray[np.float32]:
     """Observations of greedy rollouts of policy(obs) -> actions: `episodes` split evenly over the worlds (with the
@@ -156,7 +146,8 @@ def rollout_states(policy: Any, cfgs: Sequence[tuple[str, WorldConfig]], episode
 
     per_world = max(1, -(-episodes // len(cfgs)))
     for _, c in cfgs:
-        episodes_in(fn, per_world, seed, c, scenario, jammer)
+        run_episodes(fn, per_world, seed, c, None if jammer is None else E.JAMMER_BATCH, scenario=scenario,
+                     jammer=jammer)
     return np.concatenate(rec, axis=0)
 
 
@@ -232,7 +223,8 @@ def check_sr_dr(net: QNetwork, cfgs: Sequence[tuple[str, WorldConfig]], episodes
                 scenario: Path, jammer: Any = None) -> dict[str, dict[str, float]]:
     out = {}
     for lab, c in cfgs:
-        m = summarize(episodes_in(net, episodes, seed, c, scenario, jammer))
+        m = summarize(run_episodes(net, episodes, seed, c, None if jammer is None else E.JAMMER_BATCH,
+                                   scenario=scenario, jammer=jammer))
         out[lab] = {"sr": m.sr.value, "dr": m.dr.value, "tr": m.tr.value}
     return out
 
