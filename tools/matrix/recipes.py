@@ -23,6 +23,11 @@ def _power(defence: str, p: str) -> tuple[str, ...]:
             "--scenario", f"firmware_sim/world/scenario_node_power_{p}.json")
 
 
+def _power_v2(defence: str, p: str) -> tuple[str, ...]:
+    return ("--recipe", "power", "--defence", defence,
+            "--scenario", f"firmware_sim/world/scenario_node_power_{p}_d200.json")
+
+
 # name -> (flags, expected wall time on one core in s: for ground the 800k env steps at ~860 env steps/s
 # (recipe ground's runs stop on total_steps); else the recipe's --max-wall-s (those runs stop on it:
 # ~865 env steps/s here, so 1.56M of the 3M steps in 30 min), or for fig9 the mean of the nine committed
@@ -38,6 +43,13 @@ RECIPES: dict[str, tuple[tuple[str, ...], float | None]] = {
     "none_p16": (_power("none", "p16"), 1200.0),
     "hst_p18": (_power("hst", "p18"), 1200.0),
     "hst_p16": (_power("hst", "p16"), 1200.0),
+    "none_p18_d200": (_power_v2("none", "p18"), 1000.0),
+    "none_p16_d200": (_power_v2("none", "p16"), 1000.0),
+    "hst_p18_d200": (_power_v2("hst", "p18"), 1000.0),
+    "hst_p16_d200": (_power_v2("hst", "p16"), 1000.0),
+    "fig9_d200_dqn": (("--recipe", "fig9-d200", "--algo", "dqn"), 300.0),
+    "fig9_d200_ddqn": (("--recipe", "fig9-d200", "--algo", "ddqn"), 300.0),
+    "fig9_d200_d3qn": (("--recipe", "fig9-d200", "--algo", "d3qn"), 300.0),
     "fig9_dqn": (("--recipe", "fig9", "--algo", "dqn"), 300.0),
     "fig9_ddqn": (("--recipe", "fig9", "--algo", "ddqn"), 300.0),
     "fig9_d3qn": (("--recipe", "fig9", "--algo", "d3qn"), 300.0),

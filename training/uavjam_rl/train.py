@@ -217,6 +217,15 @@ RECIPES: dict[str, Recipe] = {
     "fig9": Recipe("one Fig. 9 run (DQN / DDQN / D3QN, pick with --algo): the HST setting, 500k env steps, "
                    "scenario v1", {**_COMMITTED, "defence": "hst", "total_steps": 500_000, "max_wall_s": 0.0,
                                    "eval_every": 50_000, "scenario": str(V1_SCENARIO)}),
+    # Table V in scenario v2: the ground recipe at another node power. Fig. 9 in scenario v2: fig9's schedule (plain
+    # TD learning, no demonstrations: the figure compares the three learners, and the oracle's demonstrations and
+    # margin loss would carry all three alike) in the default scenario (deadline 200 s, goal on arrival).
+    "power": Recipe("the Table V policies in scenario v2 (none/hst x p18/p16 _d200): ground's schedule with "
+                    "--scenario firmware_sim/world/scenario_node_power_<p>_d200.json", dict(_GROUND)),
+    "fig9-d200": Recipe("one Fig. 9 run in scenario v2 (DQN / DDQN / D3QN, pick with --algo): fig9's schedule (no "
+                        "demonstrations), the HST setting, 500k env steps, the default scenario (deadline 200 s)",
+                        {**_COMMITTED, "defence": "hst", "total_steps": 500_000, "max_wall_s": 0.0,
+                         "eval_every": 50_000}),
 }
 
 
