@@ -251,19 +251,32 @@ train-hst: deps world-release ## Train the HST-defence policy (SINR threshold 3.
 train-v1: deps world-release ## Re-make a v1 policy (DEF=none|vj|hst; recipe ground-d100: scenario v1, 100 s, 30 min) into training/runs/$(DEF)_d100_s$(SEED)
 	$(PY) -m uavjam_rl.train --recipe ground-d100 --defence $(DEF) $(TRAIN_OPTS) --out training/runs/$(DEF)_d100_s$(SEED)
 
-# Paper Table V: node power 10^-1.8 / 10^-1.6 W, no defence and HST, 20 min each.
-train-power: deps world-release ## Table V policies: no defence and HST for node power 10^-1.8 and 10^-1.6 W (P=p18|p16, DEF=none|hst; recipe power-d100, 20 min)
-	$(PY) -m uavjam_rl.train --recipe power-d100 --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P).json \
-	  $(TRAIN_OPTS) --out training/runs/$(DEF)_$(P)_d100_s$(SEED)
+# Paper Table V: node power 10^-1.8 / 10^-1.6 W, no defence and HST in scenario v2 (recipe power = ground's schedule at
+# the other node power). The committed ones come out of the experiment matrix (make matrix ONLY=p1; make promote-power).
+train-power: deps world-release ## One Table V policy by hand (P=p18|p16, DEF=none|hst; recipe power: ground's schedule, scenario v2) into training/runs/$(DEF)_$(P)_d200_s$(SEED)
+	$(PY) -m uavjam_rl.train --recipe power --defence $(DEF) --scenario firmware_sim/world/scenario_node_power_$(P)_d200.json \
+	  $(TRAIN_OPTS) --out training/runs/$(DEF)_$(P)_d200_s$(SEED)
 
-# Paper Fig. 9 counterpart: DQN / DDQN / D3QN in the HST setting, the same 500k env-step budget.
-train-fig9: deps world-release ## One Fig. 9 run: ALGO=dqn|ddqn|d3qn, SEED=1..3 (recipe fig9: HST setting, 500k env steps)
-	$(PY) -m uavjam_rl.train --recipe fig9 --algo $(ALGO) $(TRAIN_OPTS) $(if $(FIG9_STEPS),--total-steps $(FIG9_STEPS)) \
+promote-power: deps ## Copy the matrix's Table V trainings to training/policies/<def>_<p>_d200 (then make qat NAME=...)
+	@set -e; for d in none hst; do for p in p18 p16; do \
+	  run=$$(ls -dt $(MATRIX_STORE)/train/$${d}_$${p}_d200_s1-* 2>/dev/null | head -1); \
+	  test -n "$$run" || { echo "promote-power: no matrix training $${d}_$${p}_d200_s1 in $(MATRIX_STORE)/train (make matrix ONLY=$${p}_d200)"; exit 2; }; \
+	  case $$d in none) w="the no-defence D3QN policy";; hst) w="the HST-defence D3QN policy (SINR threshold 3.9 in training, tested at 3.5)";; esac; \
+	  case $$p in p18) pw="10^-1.8 W";; p16) pw="10^-1.6 W";; esac; \
+	  $(PY) -m tools.promote --run $$run --name $${d}_$${p}_d200 --force --what "$$w trained at node power $$pw (paper Table V); scenario v2, deadline 200 s" \
+	    --made-by "make matrix (tools/matrix/matrix.toml: $${d}_$${p}_d200, trainer recipe power, seed 1)" \
+	    --note "One training seed (Table V is one seed in the matrix); test episodes (seed 1000) played no part in any choice."; \
+	done; done
+
+# Paper Fig. 9 counterpart: DQN / DDQN / D3QN in the HST setting of scenario v2, the same 500k env-step budget. The
+# figure reads the matrix's trainings (make matrix ONLY=fig9); this target makes one by hand.
+train-fig9: deps world-release ## One Fig. 9 run by hand: ALGO=dqn|ddqn|d3qn, SEED=1..3 (recipe fig9-d200: HST setting, 500k env steps, scenario v2)
+	$(PY) -m uavjam_rl.train --recipe fig9-d200 --algo $(ALGO) $(TRAIN_OPTS) $(if $(FIG9_STEPS),--total-steps $(FIG9_STEPS)) \
 	  --out training/runs/fig9_$(ALGO)_s$(SEED)
 
 # Quantisation-aware distillation (training/uavjam_rl/qat.py): training/policies/<name>/teacher.pt (the trained float
 # policy, kept) -> policy.pt (the committed policy: int8-grid weights) + the "qat" section of provenance.json.
-QAT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100 \
+QAT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200 \
   $(DEFENCE_POLICIES)
 qat: deps world-release ## int8-grid student policy.pt of committed policy NAME from its teacher.pt (about 3 min)
 	@test -f "training/policies/$(NAME)/teacher.pt" || \
@@ -285,7 +298,7 @@ qat-all: deps world-release ## make qat for every committed policy, two at a tim
 # The defences against the intelligent jammer (vd1..vd4, where committed): int8-grid students (make qat NAME=vd<K>).
 DEFENCE_POLICIES ?= $(notdir $(wildcard training/policies/vd[1-4]))
 EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 $(DEFENCE_POLICIES) $(if $(EXPORT_V1),none_d100 vj_d100 hst_d100)
-AGREEMENT_POLICIES ?= none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100
+AGREEMENT_POLICIES ?= none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200
 export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)
 	@for n in $(EXPORT_POLICIES); do \
 	  g=""; [ $$n = none_d100 ] && g="--golden tests/data/golden_none_d100.h"; \

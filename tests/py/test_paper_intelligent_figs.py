@@ -17,7 +17,7 @@ NEEDED = [REPO_ROOT / "training/policies" / n / "policy.pt" for n in ("none_d200
 
 @pytest.mark.skipif(not all(p.is_file() for p in NEEDED), reason="needs the committed vd2, vd2_a1, J2 and Fig. 10 logs")
 def test_figures_from_the_committed_files(tmp_path: Path) -> None:
-    assert figs.main(["--out", str(tmp_path)]) == 0
+    assert figs.main(["--out", str(tmp_path), "--cause-episodes", "8"]) == 0
     rec = json.loads((tmp_path / pi.SUBDIR / figs.FIGURES_JSON).read_text())
     assert [r["algo"] for r in rec["fig10"]["runs"]] == ["dqn", "ddqn", "d3qn"]
     assert [r["assumption"] for r in rec["fig8"]["runs"]] == [1, 2]
@@ -33,8 +33,11 @@ def test_figures_from_the_committed_files(tmp_path: Path) -> None:
     strong, weak = rec["denial"]
     assert strong["power_w"] > weak["power_w"] and strong["denial_distance_m"] > weak["denial_distance_m"] > 0.0
     assert strong["radius_at_0_m"] < 0 and weak["radius_at_25_m"] > 0   # the weak jammer 25 m away leaves a disc
+    flown = [c for c in rec["causes"] if not c["missing"]]
+    assert {"pi^Vd_2 vs J2", "pi^Vd_4 vs J4"} <= {c["label"] for c in flown}
+    assert all(c["episodes"] == 8 and 0.0 <= c["inside_share_mean"] <= 1.0 for c in flown)
     md = figs.figures_markdown(rec)
-    assert "Fig. 8:" in md and "Fig. 10:" in md and "no node's link is reliable" in md
+    assert "Fig. 8:" in md and "Fig. 10:" in md and "no node's link is reliable" in md and "per-episode causes" in md
 
 
 def test_assumption_check_reads_higher_as_better() -> None:

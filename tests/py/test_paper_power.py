@@ -26,7 +26,7 @@ TABLE5_P18 = [
 
 
 def _have_policies(power: str) -> bool:
-    return all((POLICIES / f"{d}_{power}_d100" / "policy.pt").is_file() for d in ("none", "hst"))
+    return all((POLICIES / f"{d}_{power}_d200" / "policy.pt").is_file() for d in ("none", "hst"))
 
 
 @pytest.mark.skipif(not _have_policies("p18"), reason="Table V policies not committed yet")
@@ -34,8 +34,9 @@ def test_table5_smoke(tmp_path: Path) -> None:
     assert pp.main(["--parts", "table5,radii", "--powers", "p18", "--episodes", "20", "--out", str(tmp_path)]) == 0
     rec = json.loads((tmp_path / "power" / "table5_p18.json").read_text())
     assert rec["episodes"] == 20 and rec["seed"] == 1000
-    assert rec["scenario"]["path"] == "firmware_sim/world/scenario_node_power_p18.json"
-    assert rec["sources"]["none"]["policy"] == "training/policies/none_p18_d100/policy.pt"
+    assert rec["scenario"]["path"] == "firmware_sim/world/scenario_node_power_p18_d200.json"
+    assert rec["sources"]["none"]["policy"] == "training/policies/none_p18_d200/policy.pt"
+    assert rec["deadline_s"] == pytest.approx(200.0)
     assert rec["sources"]["hst"]["training_world_config"]["sinr_threshold"] == pytest.approx(3.9)
     powers = sorted({r["config"]["jammer_power_w"] for r in rec["results"] if r["config"]["jammer"] == "continuous"})
     assert powers == pytest.approx([1e-3, 2e-3])
@@ -88,10 +89,11 @@ def _write(path: Path, rows: list[dict[str, float]]) -> None:
         w.writerows(rows)
 
 
-def _fake_run(root: Path, algo: str, seed: int, reach_at: int | None, finished: bool = True) -> None:
+def _fake_run(root: Path, algo: str, seed: int, reach_at: int | None, finished: bool = True, suffix: str = "") -> None:
     """Validation every 50k env steps (3125 updates); SR jumps to 0.97 at validation index reach_at.
-    Training returns rise linearly, 40 apart per algorithm (so the curves do not hide each other)."""
-    d = root / f"fig9_{algo}_s{seed}"
+    Training returns rise linearly, 40 apart per algorithm (so the curves do not hide each other).
+    suffix: "-<address>" lays the run out as the matrix store does."""
+    d = root / f"fig9_{algo}_s{seed}{suffix}"
     up = 40.0 * ("dqn", "ddqn", "d3qn").index(algo)
     prog = [{"env_steps": 10_000 * i, "updates": 625 * i, "mean_return": -100.0 + 2.0 * i + seed + up,
              "wall_s": 10.0 * i} for i in range(1, 51)]
@@ -123,7 +125,8 @@ def test_fig9_synthetic(tmp_path: Path) -> None:
     reach = {"dqn": (2, 3, 2), "ddqn": (4, 4, None), "d3qn": (5, 6, 7)}
     for algo, r in reach.items():
         for seed, at in zip((1, 2, 3), r):
-            _fake_run(logs, algo, seed, at, finished=not (algo == "d3qn" and seed == 3))
+            _fake_run(logs, algo, seed, at, finished=not (algo == "d3qn" and seed == 3),
+                      suffix="-0123456789abcdef" if seed == 2 else "")   # seed 2 as a matrix store entry
     assert pp.main(["--parts", "fig9", "--fig9-dir", str(logs), "--out", str(out)]) == 0
     rec = json.loads((out / "power" / "fig9.json").read_text())
     img = _png(out / "fig9_convergence.png")
@@ -135,6 +138,7 @@ def test_fig9_synthetic(tmp_path: Path) -> None:
     assert a["ddqn"]["reached"] == 2 and a["d3qn"]["mean_updates"] == pytest.approx(3125 * 6)
     assert rec["ranking"]["order"] == ["dqn", "d3qn", "ddqn"] and not rec["ranking"]["d3qn_fastest"]
     assert rec["unfinished"] == ["fig9_d3qn_s3"]
+    assert rec["folders"]["fig9_dqn_s2"] == "fig9_dqn_s2-0123456789abcdef" and rec["folders"]["fig9_dqn_s1"] == "fig9_dqn_s1"
     md = (out / "power_study.md").read_text()
     assert "To SR >= 95%, **D3QN is not the fastest: DQN is**" in md and "unfinished" in md
     # synthetic SR jumps 0.5 -> 0.97, so the lower targets are first reached at the same validation
@@ -147,7 +151,7 @@ def test_fig9_synthetic(tmp_path: Path) -> None:
     assert f"{np.mean(mv):.1f} ± {np.std(mv, ddof=1):.1f} [{min(mv):.1f}, {max(mv):.1f}] | {np.mean(mv):.1f} [" in row
     # other logs draw another figure: DDQN's runs removed, its colour is gone and the rest moves
     for seed in (1, 2, 3):
-        for f in (logs / f"fig9_ddqn_s{seed}").iterdir():
+        for f in next(logs.glob(f"fig9_ddqn_s{seed}*")).iterdir():
             f.unlink()
     assert pp.main(["--parts", "fig9", "--fig9-dir", str(logs), "--out", str(out)]) == 0
     img2 = _png(out / "fig9_convergence.png")

@@ -117,6 +117,8 @@ JAMMERS: dict[str, JammerSpec] = {
     "J2s2": JammerSpec("J2s2", 0, "none_d200", 1e-3 / 3, name="j2_s2"),
     # the arms race (mk/arms_race.mk): round 1's jammer, trained against pi^Vd_2
     "A1": JammerSpec("A1", 0, "vd2", 1e-3 / 3, name="ar1_j"),
+    # round 2's jammer, trained against round 1's defence (ar1_d)
+    "A2": JammerSpec("A2", 0, "ar1_d", 1e-3 / 3, name="ar2_j"),
 }
 PAPER_JAMMERS = ("J1", "J2", "J3", "J4")
 
@@ -126,6 +128,7 @@ SOURCES: dict[str, Source] = {
     **{f"pid{k}": Source(f"pid{k}", f"pi^Vd_{k}", f"vd{k}") for k in range(1, 5)},
     **{f"pid{k}_a1": Source(f"pid{k}_a1", f"pi^Vd_{k} (assumption-1)", f"vd{k}_a1") for k in range(1, 5)},
     "ard1": Source("ard1", "pi^Vd_2 round 1", "ar1_d"),
+    "ard2": Source("ard2", "pi^Vd_2 round 2", "ar2_d"),
 }
 
 
@@ -180,9 +183,13 @@ def tables() -> dict[str, Table]:
         "a": Table("a", "Beyond the paper: the arms race",
                    "round 0 is pi^Vd_2 against J2; round 1 trains a new jammer A1 against pi^Vd_2 (mk/arms_race.mk), "
                    "then retrains pi^Vd_2 against A1 (pi^Vd_2 round 1, bold), which is also flown against the older "
-                   "jammer J2 and the scripted pursuer",
+                   "jammer J2 and the scripted pursuer; round 2 does the same again: A2 against round 1's defence, "
+                   "then that defence retrained against A2 (pi^Vd_2 round 2, bold), flown against every older jammer",
                    (Pair("pid2", "J2"), Pair("pid2", "A1"), Pair("ard1", "A1", bold=True), Pair("ard1", "J2"),
-                    Pair("ard1", "P1"))),
+                    Pair("ard1", "P1"),
+                    *(Pair(src, j, bold=src == "ard2" and j == "A2", optional=True)
+                      for src, j in (("pid2", "A2"), ("ard1", "A2"), ("ard2", "A2"), ("ard2", "A1"), ("ard2", "J2"),
+                                     ("ard2", "P1"))))),
     }
 
 

@@ -14,6 +14,8 @@ Usage: python -m tools.paper.intelligent_figs [--out results] [--seed 1000] [--e
 - Fig. 10 (results/fig10_defence_convergence.png): the same curves for DQN, DDQN and D3QN training the defence
   pi^Vd_2 against J2 (training/logs/defence/vd2_w_{dqn,ddqn}_s1 and training/policies/vd2), all three warm-started
   from pi^V_2's weights (the dueling head rewritten as the same Q-function for the plain heads).
+- Per-episode causes (tools/paper/intelligent_causes.py): on the first --cause-episodes test episodes of every bold
+  row, how long the jammer stays within its denial distance and how many collection opportunities it denies.
 The numbers go to results/intelligent/figures.json; make paper-intelligent's report shows them.
 """
 from __future__ import annotations
@@ -31,6 +33,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from tools.paper import intelligent as pi
+from tools.paper import intelligent_causes as causes
 from tools.paper import report as rp
 from uavjam_rl import provenance as prov
 
@@ -218,6 +221,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--out", default=str(REPO / "results"))
     ap.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT, help="test seed of the trajectory figures")
     ap.add_argument("--episode", type=int, default=0, help="episode of the trajectory figures")
+    ap.add_argument("--cause-episodes", type=int, default=500,
+                    help="test episodes per bold row for the per-episode causes (0: none)")
     ap.add_argument("--collect", nargs="+", metavar="RUN", help="copy training/runs/RUN logs to training/logs/defence")
     ap.add_argument("--policy-dir", default=str(REPO / "training" / "policies"),
                     help="holds none_d200, vd2, vd2_a1 and the jammers (the trajectories fly from there)")
@@ -246,7 +251,8 @@ def run(a: argparse.Namespace, argv: Sequence[str] | None) -> int:
                           " one seed each)")
     rec: Record = {"fig8": {**fig8, "check": assumption_check(fig8)}, "fig10": fig10,
                    "trajectories": trajectories(out, a.seed, a.episode), "tail_points": TAIL,
-                   "denial": denial_distances(),
+                   "denial": (den := denial_distances()),
+                   "causes": causes.run(a.seed, a.cause_episodes, den) if a.cause_episodes > 0 else [],
                    "git": prov.git_record(), "command": prov.command("tools.paper.intelligent_figs",
                                                                       list(sys.argv[1:] if argv is None else argv))}
     path = out / pi.SUBDIR / FIGURES_JSON
@@ -274,6 +280,9 @@ def figures_markdown(rec: Mapping[str, Any]) -> str:
                        f"right below the UAV and {max(d['radius_at_25_m'], 0.0):.1f} m with it 25 m away "
                        f"({d['radius_no_jammer_m']:.1f} m without it).")
         out.append("")
+    cm = causes.markdown(rec.get("causes") or [])
+    if cm:
+        out += [cm, ""]
     for t in rec.get("trajectories", []):
         if t["missing"]:
             out.append(f"- {t['label']}: not drawn ({'; '.join(t['missing'])}).")

@@ -2,15 +2,15 @@
 
 Usage: python -m tools.paper.power [--parts table5,radii,fig9] [--episodes 5000] [--seed 1000]
        [--out results] [--policy-dir DIR] [--fig9-dir DIR] [--report-only]
-       python -m tools.paper.power --install-policies   (training/runs -> training/policies, once)
-       python -m tools.paper.power --collect-fig9       (training/runs/fig9_* logs -> training/logs/fig9)
 
 `make paper-power` runs every part with 5000 episodes per row, reading only committed files:
-the Table V policies in training/policies/{none,hst}_{p18,p16}_d100/ and the Fig. 9 training
-logs in training/logs/fig9/fig9_<algo>_s<seed>/ (progress.csv, validation.csv, provenance.json).
+the Table V policies in training/policies/{none,hst}_{p18,p16}_d200/ (promoted from the experiment
+matrix's store by `make promote-power`) and the Fig. 9 trainings in the matrix store,
+results/matrix/train/fig9_<algo>_s<seed>-<address>/ (progress.csv, validation.csv, provenance.json;
+`make matrix ONLY=fig9` makes them). Both in scenario v2 (deadline 200 s, goal reward on arrival).
 
   table5  for each node power (10^-1.8 W and 10^-1.6 W, scenario files
-          firmware_sim/world/scenario_node_power_p18.json / _p16.json): the no-defence policy
+          firmware_sim/world/scenario_node_power_p18_d200.json / _p16_d200.json): the no-defence policy
           retrained for that node power with no jammer and with a continuous jammer at (0, 0) of
           the paper's two powers (1e-3 and 2e-3 W; 2e-3 and 4e-3 W), the HST policy (threshold 3.9
           in training) retrained for that node power on the same rows (the paper's "Defense" row is
@@ -39,8 +39,6 @@ import argparse
 import csv
 import json
 import math
-import re
-import shutil
 import sys
 import time
 from dataclasses import dataclass, replace
@@ -57,8 +55,7 @@ from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, Layout, WorldConfig
 
 REPO = rp.REPO
 WORLD_DIR = REPO / "firmware_sim/world"
-RUNS_DIR = REPO / "training/runs"
-FIG9_DIR = REPO / "training/logs/fig9"
+FIG9_DIR = REPO / "results/matrix/train"   # the matrix store's trainings: fig9_<algo>_s<seed>-<address>/
 FIG9_ALGOS = ("dqn", "ddqn", "d3qn")
 FIG9_SEEDS = (1, 2, 3)
 SR_TARGET = 0.95
@@ -81,8 +78,8 @@ class PowerSetting:
 
 
 POWERS: tuple[PowerSetting, ...] = (
-    PowerSetting("p18", "10^-1.8 W", 10.0 ** -1.8, WORLD_DIR / "scenario_node_power_p18.json", (1e-3, 2e-3)),
-    PowerSetting("p16", "10^-1.6 W", 10.0 ** -1.6, WORLD_DIR / "scenario_node_power_p16.json", (2e-3, 4e-3)),
+    PowerSetting("p18", "10^-1.8 W", 10.0 ** -1.8, WORLD_DIR / "scenario_node_power_p18_d200.json", (1e-3, 2e-3)),
+    PowerSetting("p16", "10^-1.6 W", 10.0 ** -1.6, WORLD_DIR / "scenario_node_power_p16_d200.json", (2e-3, 4e-3)),
 )
 PAPER = numbers.load()          # tools/paper/paper_numbers.json: the paper's printed tables
 
@@ -99,9 +96,9 @@ def jam_label(p_w: float) -> str:
 
 
 def sources(p: PowerSetting) -> dict[str, Source]:
-    """The policies of one node power (training/policies/<def>_<p>_d100), the pilot and the oracle planner."""
-    return {"none": Source("none", f"D3QN, no defence, trained at {p.label}", f"none_{p.key}_d100"),
-            "hst": Source("hst", f"D3QN, HST defence, trained at {p.label}", f"hst_{p.key}_d100"),
+    """The policies of one node power (training/policies/<def>_<p>_d200), the pilot and the oracle planner."""
+    return {"none": Source("none", f"D3QN, no defence, trained at {p.label}", f"none_{p.key}_d200"),
+            "hst": Source("hst", f"D3QN, HST defence, trained at {p.label}", f"hst_{p.key}_d200"),
             "pilot": Source("pilot", "scripted pilot", None, "pilot"),
             "oracle": Source("oracle", "oracle planner, collect all", None, "oracle"),
             "oracle_ot": Source("oracle_ot", "oracle planner, on time", None, "oracle-on-time")}
@@ -115,7 +112,7 @@ def check_scenario(p: PowerSetting) -> None:
 
 def rows_for(p: PowerSetting) -> list[Row]:
     """No jammer, then the continuous jammer at (0, 0) at each paper power; scenario threshold, no VJ."""
-    base = WorldConfig.from_scenario(p.scenario, vj_enabled=False)  # the scenario's deadline (100 s)
+    base = WorldConfig.from_scenario(p.scenario, vj_enabled=False)  # the scenario's deadline (200 s)
     out = [Row("no jammer", replace(base, jammer=JammerKind.NONE))]
     for w in p.jammers_w:
         out.append(Row(jam_label(w), replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=JAM_POS,
@@ -158,6 +155,7 @@ def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str
     results = rp.evaluate_rows(list(srcs.values()), rows, episodes,
                                lambda src, row, n: play(src, row.config, p.scenario, n, seed), {}, PrintProgress(p.key))
     return {"table": f"5_{p.key}", "power": p.key, "label": p.label, "node_power_w": p.node_power_w,
+            "deadline_s": rows[0].config.deadline_s,
             "jammers_w": list(p.jammers_w), "jammer_pos": list(JAM_POS), "episodes": episodes, "seed": seed,
             "episode_indices": [0, episodes - 1], "rows": [r.label for r in rows],
             "sources": {k: rp.source_record(s) for k, s in srcs.items()},
@@ -447,19 +445,26 @@ class Fig9Run:
     progress: list[dict[str, float]]
     validation: list[dict[str, float]]
     provenance: Record | None          # None: the run had not finished when its logs were collected
+    folder: str = ""                   # the folder read (a matrix store entry's <key>-<address>)
 
 
 def load_fig9(root: Path) -> list[Fig9Run]:
+    """The Fig. 9 runs under root: a folder fig9_<algo>_s<seed>/ (a trainer's --out), or else the newest matrix
+    store entry fig9_<algo>_s<seed>-<address>/ (a store holds one per code version that trained it)."""
     out = []
     for algo in FIG9_ALGOS:
         for seed in FIG9_SEEDS:
-            d = root / f"fig9_{algo}_s{seed}"
+            name = f"fig9_{algo}_s{seed}"
+            d = root / name
             if not (d / "progress.csv").is_file():
-                continue
+                cands = [c for c in root.glob(f"{name}-*") if (c / "progress.csv").is_file()]
+                if not cands:
+                    continue
+                d = max(cands, key=lambda c: (c / "progress.csv").stat().st_mtime)
             pj = d / "provenance.json"
             val = read_csv(d / "validation.csv") if (d / "validation.csv").is_file() else []
-            out.append(Fig9Run(d.name, algo, seed, read_csv(d / "progress.csv"), val,
-                               json.loads(pj.read_text()) if pj.is_file() else None))
+            out.append(Fig9Run(name, algo, seed, read_csv(d / "progress.csv"), val,
+                               json.loads(pj.read_text()) if pj.is_file() else None, d.name))
     return out
 
 
@@ -555,6 +560,7 @@ def draw_fig9(runs: Sequence[Fig9Run], path: Path, title_note: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    pv = next((r.provenance for r in runs if r.provenance), None) or {}
     fig, ax = plt.subplots(1, 3, figsize=(16, 4.8))
     colours = {"dqn": "C0", "ddqn": "C1", "d3qn": "C2"}
     for algo in FIG9_ALGOS:
@@ -575,7 +581,8 @@ def draw_fig9(runs: Sequence[Fig9Run], path: Path, title_note: str) -> None:
         a_.set_yscale("symlog", linthresh=100.0)
     ax[2].axhline(100 * SR_TARGET, color="k", ls=":", lw=1)
     ax[2].set_xlabel("gradient updates (k)")
-    ax[2].set_ylabel("validation SR % (greedy, 256 episodes, threshold 3.9)")
+    n_val = pv.get("args", {}).get("eval_episodes")
+    ax[2].set_ylabel(f"validation SR % (greedy, {f'{n_val} episodes, ' if n_val else ''}threshold 3.9)")
     ax[2].set_ylim(0, 101)
     ax[0].set_title("training return vs env steps (mean, min-max band)")
     ax[1].set_title("training return vs updates (mean, min-max band)")
@@ -583,7 +590,9 @@ def draw_fig9(runs: Sequence[Fig9Run], path: Path, title_note: str) -> None:
     for a_ in ax:
         a_.grid(alpha=0.3)
         a_.legend(fontsize=8, loc="lower right")
-    fig.suptitle("DQN / DDQN / D3QN in the HST setting (threshold 3.9 in training, no jammer; deadline 100 s)"
+    dl = pv.get("world_config", {}).get("deadline_s")
+    fig.suptitle("DQN / DDQN / D3QN in the HST setting (threshold 3.9 in training, no jammer"
+                 + (f"; deadline {dl:g} s)" if dl else ")")
                  + (f"\nINCOMPLETE: {title_note}" if title_note else ""), fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -602,13 +611,18 @@ def fig9_record(root: Path, fig_path: Path) -> Record | None:
                                  f"unfinished {', '.join(unfinished)}" if unfinished else "") if x)
     draw_fig9(runs, fig_path, note)
     algos = algo_summary(summ)
-    files = {r.name: {n: prov.sha256_file(root / r.name / n) for n in ("progress.csv", "validation.csv", "provenance.json")
-                      if (root / r.name / n).is_file()} for r in runs}
+    files = {r.name: {n: prov.sha256_file(root / (r.folder or r.name) / n)
+                      for n in ("progress.csv", "validation.csv", "provenance.json")
+                      if (root / (r.folder or r.name) / n).is_file()} for r in runs}
+    folders = {r.name: r.folder or r.name for r in runs}
     secondary = {f"{t:g}": fastest({a: {"runs": s["runs"], **s["secondary"][f"{t:g}"]} for a, s in algos.items()}, t)
                  for t in SECONDARY_TARGETS}
+    pv = next((r.provenance for r in runs if r.provenance), None) or {}
     return {"runs": summ, "algos": algos, "ranking": fastest(algos), "ranking_secondary": secondary,
+            "deadline_s": pv.get("world_config", {}).get("deadline_s"),
+            "validation_episodes": pv.get("args", {}).get("eval_episodes"),
             "missing": missing, "unfinished": unfinished,
-            "logs": str(root.relative_to(REPO)) if root.is_relative_to(REPO) else str(root), "log_sha256": files,
+            "logs": str(root.relative_to(REPO)) if root.is_relative_to(REPO) else str(root), "log_sha256": files, "folders": folders,
             "figure": fig_path.name, "sr_target": SR_TARGET, "git": prov.git_record()}
 
 
@@ -696,8 +710,10 @@ def fig9_markdown(rec: Record) -> str:
     out = [f"Logs: `{rec['logs']}/fig9_<algo>_s<seed>/` (progress.csv, validation.csv, provenance.json; sha256 in "
            "`power/fig9.json`). Figure: `fig9_convergence.png`: the mean return over the last 100 training episodes "
            "(logged every 10k env steps) against env steps and against gradient updates, mean over the seeds with "
-           "the min-max band (symmetric-log y axis, linear within +-100), and each seed's validation SR. Validation is greedy, 256 episodes of the run's "
-           "validation seed, in the training world (HST: threshold 3.9), every 50k env steps.\n"]
+           "the min-max band (symmetric-log y axis, linear within +-100), and each seed's validation SR. Validation is greedy, "
+           f"{rec.get('validation_episodes') or 'N'} episodes of the run's validation seed, in the training world (HST: "
+           "threshold 3.9), every 50k env steps"
+           + (f"; deadline {rec['deadline_s']:g} s" if rec.get("deadline_s") else "") + ".\n"]
     if rec["missing"] or rec["unfinished"]:
         out.append(f"**Incomplete:** {'missing runs: ' + ', '.join(rec['missing']) + '. ' if rec['missing'] else ''}"
                    f"{'unfinished when collected (figures up to the last logged step): ' + ', '.join(rec['unfinished']) + '.' if rec['unfinished'] else ''}\n")
@@ -755,92 +771,6 @@ def fig9_markdown(rec: Record) -> str:
     return "\n".join(out) + "\n"
 
 
-# ---------------------------------------------------------------- committed files
-def install_policies(runs: Path, dest: Path) -> list[Path]:
-    """training/runs/<def>_<p>_d100_s1 -> training/policies/<def>_<p>_d100 (teacher.pt = policy_best.pt) with a README;
-    then `make qat NAME=<def>_<p>_d100` makes policy.pt, the committed int8-grid student."""
-    done = []
-    for p in POWERS:
-        for d in ("none", "hst"):
-            run = runs / f"{d}_{p.key}_d100_s1"
-            if not (run / "provenance.json").is_file():
-                print(f"skip {run}: not finished (no provenance.json)", file=sys.stderr)
-                continue
-            pv = json.loads((run / "provenance.json").read_text())
-            best = pv["policy_best"]
-            if prov.sha256_file(run / "policy_best.pt") != best["sha256"]:
-                raise RuntimeError(f"{run}/policy_best.pt does not match its provenance sha256")
-            out = dest / f"{d}_{p.key}_d100"
-            out.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(run / "policy_best.pt", out / "teacher.pt")
-            for n in ("provenance.json", "progress.csv", "validation.csv", "curves.png"):
-                shutil.copyfile(run / n, out / n)
-            log = runs / f"train_{d}_{p.key}.log"
-            val = read_csv(run / "validation.csv")
-            (out / "README.md").write_text(policy_readme(d, p, pv, out.name, log, val))
-            done.append(out)
-    return done
-
-
-def _done_line(log: Path) -> str | None:
-    if not log.is_file():
-        return None
-    hits = [ln.strip() for ln in re.split(r"[\r\n]", log.read_text(errors="replace")) if ln.strip().startswith("done:")]
-    return hits[-1] if hits else None
-
-
-def policy_readme(defence: str, p: PowerSetting, pv: Mapping[str, Any], name: str, log: Path,
-                  val: Sequence[Mapping[str, float]]) -> str:
-    best, fv = pv["policy_best"], pv["final_validation"]
-    what = ("no-defence D3QN policy" if defence == "none" else
-            "HST-defence D3QN policy: SINR threshold 3.9 in training (data moves only above it), tested at 3.5")
-    cap = pv["args"].get("max_wall_s")
-    row = next((v for v in val if int(v["env_steps"]) == int(best["env_steps"])), None)
-    best_txt = (f"SR {100 * row['sr']:.1f}%, DR {100 * row['dr']:.1f}%, TR {100 * row['tr']:.1f}%, CR {100 * row['cr']:.1f}%"
-                if row else "")
-    done = _done_line(log)
-    return "\n".join([
-        f"# {name}: the {what}; node power {p.label} (deadline 100 s)", "",
-        f"Made by `make train-power P={p.key} DEF={defence} SEED=1` (training/uavjam_rl/train.py with the settings of "
-        f"`make train-none` and scenario `{pv['scenario']['path']}`, node power {p.node_power_w:.6g} W), in the "
-        "background, two runs at a time on the two cores. The full command, config, scenario hash, git commit, env "
-        "steps and updates are in provenance.json.", "",
-        f"- Command: `{' '.join(['python', *pv['command'][1:]])}`",
-        f"- Wall cap {cap:g} s (`--max-wall-s`); stopped by `{pv['stop_reason']}` after {pv['wall_s']:g} s: "
-        f"{pv['env_steps']:,} env steps, {pv['updates']:,} gradient updates, {pv['episodes']:,} training episodes.",
-        f"- `teacher.pt` is the run's `policy_best.pt` (sha256 {best['sha256'][:16]}...), saved at "
-        f"{best['env_steps']:,} env steps ({best['updates']:,} updates): the best validation score, the mean of "
-        f"success x data ratio over 256 greedy episodes of validation seed {pv['seeds']['valid_world_seed']:,} in the "
-        f"training world. Score {best['score']:.3f}{': ' + best_txt if best_txt else ''}.",
-        f"- Last validation ({fv['env_steps']:,} env steps): score {fv['score']:.3f}, SR {100 * fv['sr']:.1f}%, "
-        f"DR {100 * fv['dr']:.1f}%.",
-        *( [f"- Console log (training/runs/{log.name}, not committed) ends: `{done}`"] if done else []),
-        f"- `policy.pt`, the committed policy, is the teacher's int8-grid student: `make qat NAME={name}` "
-        "(training/uavjam_rl/qat.py; its figures are in the \"qat\" section of provenance.json).",
-        "- One seed only (SEED=1); test episodes (seed 1000) played no part in any choice.",
-        "- progress.csv, validation.csv and curves.png are the logs of that run; `make paper-power` evaluates it "
-        "(paper Table V).", ""])
-
-
-def collect_fig9(runs: Path, dest: Path) -> list[str]:
-    """Copy each fig9 run's progress.csv, validation.csv and (when finished) provenance.json into dest."""
-    got = []
-    for algo in FIG9_ALGOS:
-        for seed in FIG9_SEEDS:
-            src = runs / f"fig9_{algo}_s{seed}"
-            if not (src / "progress.csv").is_file():
-                continue
-            out = dest / src.name
-            out.mkdir(parents=True, exist_ok=True)
-            for n in ("progress.csv", "validation.csv", "provenance.json"):
-                if (src / n).is_file():
-                    shutil.copyfile(src / n, out / n)
-                elif (out / n).is_file():
-                    (out / n).unlink()
-            got.append(src.name + ("" if (src / "provenance.json").is_file() else " (unfinished)"))
-    return got
-
-
 # ---------------------------------------------------------------- report
 def load_json(path: Path) -> Record | None:
     return json.loads(path.read_text()) if path.is_file() else None
@@ -859,7 +789,9 @@ def report_body(out: Path, h: str) -> str:
         ep = {r["episodes"] for r in recs}
         parts.append(f"{h} Table V: node power and jammer power, jammer at (0, 0)\n\n"
                      f"{'/'.join(str(e) for e in sorted(ep))} episodes per row (episodes 0..N-1 of seed "
-                     f"{recs[0]['seed']}), test threshold 3.5, deadline 100 s, each node power in its own scenario file. "
+                     f"{recs[0]['seed']}), test threshold 3.5, deadline "
+                     f"{'/'.join(f'{d:g}' for d in sorted({r.get('deadline_s', 100.0) for r in recs}))} s, each node power "
+                     "in its own scenario file. "
                      "The paper's jammer powers (its P^J = 10^-3, 2*10^-3, 4*10^-3, in W as everywhere in the paper) are "
                      "3, 6 and 12 times our Tables II-IV continuous jammer (1e-3/3 W); the paper prints SR, DR and reward "
                      "only; the HST rows at the weaker jammer and with no jammer are ours, as is the pilot. 95% intervals "
@@ -886,7 +818,8 @@ def write_reports(out: Path) -> tuple[Path, Path]:
     md = out / "power_study.md"
     md.write_text("# Node and jammer power (paper Table V) and the DQN / DDQN / D3QN comparison (Fig. 9)\n\n"
                   "Generated by `make paper-power` (tools/paper/power.py) from the committed policies "
-                  "`training/policies/{none,hst}_{p18,p16}_d100/` and the committed training logs `training/logs/fig9/`; "
+                  "`training/policies/{none,hst}_{p18,p16}_d200/` and the Fig. 9 trainings of the experiment matrix "
+                  "(`results/matrix/train/fig9_*`); "
                   "every figure is in `results/power/*.json` with its provenance.\n\n" + report_body(out, "##"))
     gj = out / "ground_jamming.md"
     section = (f"{BEGIN}\n## Node and jammer power (paper Table V) and Fig. 9\n\nGenerated by `make paper-power` "
@@ -906,25 +839,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--episodes", type=int, default=5000, help="episodes per Table V row")
     ap.add_argument("--seed", type=int, default=prov.EVAL_SEED_DEFAULT)
     ap.add_argument("--out", default=str(REPO / "results"))
-    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds <def>_<p>_d100/policy.pt")
-    ap.add_argument("--fig9-dir", default=str(FIG9_DIR), help="holds fig9_<algo>_s<seed>/ training logs")
+    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds <def>_<p>_d200/policy.pt")
+    ap.add_argument("--fig9-dir", default=str(FIG9_DIR), help="holds fig9_<algo>_s<seed>/ or the matrix store's fig9_<algo>_s<seed>-<address>/ training logs")
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
     ap.add_argument("--report-only", action="store_true", help="rebuild the markdown from results/power/*.json")
-    ap.add_argument("--install-policies", action="store_true", help="copy finished Table V runs from training/runs "
-                    "into --policy-dir (policy.pt = policy_best.pt) with a README, then stop")
-    ap.add_argument("--collect-fig9", action="store_true", help="copy the fig9 runs' logs from training/runs into "
-                    "--fig9-dir, then stop")
-    ap.add_argument("--runs-dir", default=str(RUNS_DIR))
     a = ap.parse_args(argv)
     rp.set_policy_dir(a.policy_dir)
-    if a.install_policies:
-        for d in install_policies(Path(a.runs_dir), rp.POLICY_DIR):
-            print(f"installed {d}")
-        return 0
-    if a.collect_fig9:
-        for n in collect_fig9(Path(a.runs_dir), Path(a.fig9_dir)):
-            print(f"collected {n}")
-        return 0
     if a.seed >= prov.TRAIN_SEED_BASE:
         ap.error(f"--seed {a.seed} is in the training/validation range")
     parts = [k.strip() for k in a.parts.split(",") if k.strip()]
