@@ -98,7 +98,8 @@ def promote(run: Path, name: str, what: str, made_by: str, dest: Path, notes: Se
     return out
 
 
-def jammer_readme(name: str, what: str, pv: Mapping[str, Any], agreement: Mapping[str, Any] | None) -> str:
+def jammer_readme(name: str, what: str, pv: Mapping[str, Any], agreement: Mapping[str, Any] | None,
+                  made_by: str = "make train-jammer") -> str:
     best, fv, fu = pv["policy_best"], pv["final_validation"], pv.get("frozen_uav", {})
     wc = pv.get("world_config", {})
     agree = (f"- The int path (`{name}.h`, `{name}.ujpb`) takes the float network's action on "
@@ -106,7 +107,7 @@ def jammer_readme(name: str, what: str, pv: Mapping[str, Any], agreement: Mappin
              f"(results/export/{name}.json)." if agreement else "")
     lines = [
         f"# {name}: {what}", "",
-        "Made by `make train-jammer` (training/uavjam_rl/train_jammer.py); promoted by `python -m tools.promote "
+        f"Made by `{made_by}` (training/uavjam_rl/train_jammer.py); promoted by `python -m tools.promote "
         "--jammer`. The full command, config, scenario hash, git commit, env steps and updates are in provenance.json.",
         "",
         f"- Command: `{' '.join(['python', *pv['command'][1:]])}`",
@@ -129,7 +130,7 @@ def jammer_readme(name: str, what: str, pv: Mapping[str, Any], agreement: Mappin
 
 
 def promote_jammer(run: Path, name: str, what: str, dest: Path, force: bool = False,
-                   agreement_states: int = 20000) -> Path:
+                   agreement_states: int = 20000, made_by: str = "make train-jammer") -> Path:
     """An intelligent-jammer run as training/policies/<name>/: policy.pt, the exported header and blob, logs."""
     import subprocess
 
@@ -159,7 +160,7 @@ def promote_jammer(run: Path, name: str, what: str, dest: Path, force: bool = Fa
     if r.returncode != 0:
         raise RuntimeError(f"export failed: {' '.join(cmd)}\n{r.stdout}{r.stderr}")
     agreement = json.loads(agreement_json.read_text()) if agreement_states > 0 and agreement_json.is_file() else None
-    (out / "README.md").write_text(jammer_readme(name, what, pv, agreement))
+    (out / "README.md").write_text(jammer_readme(name, what, pv, agreement, made_by))
     return out
 
 
@@ -178,7 +179,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.jammer:
         try:
-            out = promote_jammer(a.run, a.name, a.what, a.dest, a.force, a.agreement)
+            out = promote_jammer(a.run, a.name, a.what, a.dest, a.force, a.agreement,
+                                 a.made_by or "make train-jammer")
         except (OSError, RuntimeError, KeyError, ValueError) as e:
             print(f"promote: {e}", file=sys.stderr)
             return 2
