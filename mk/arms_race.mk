@@ -7,9 +7,12 @@
 #                                        training/runs/ar<R>_j_s<SEED>, exported to a blob there
 #   make arms-race-defence DEF=vd2 R=1    round R's defence: DEF retrained against that jammer (recipe ijdef, warm
 #                                        start from DEF's teacher.pt) into training/runs/ar<R>_d_s<SEED>
-# Promote them (tools/promote.py: --jammer for the jammer) to training/policies/ar<R>_j and ar<R>_d; make
-# paper-intelligent then evaluates the round (table a of tools/paper/intelligent.py). A next round needs the new
-# defence's header (make export-one) so that the next jammer can fly against it.
+# Promote them (python -m tools.promote --run training/runs/ar<R>_j_s1 --name ar<R>_j --jammer --made-by "make
+# arms-race-jammer DEF=... R=<R>", and without --jammer for the defence; then make qat NAME=ar<R>_d) to
+# training/policies/ar<R>_j and ar<R>_d; make paper-intelligent then evaluates the round (table a of
+# tools/paper/intelligent.py). A next round needs the new defence's header (make export-one POLICY=... NAME=ar<R>_d,
+# and the name in the Makefile's ARMS_RACE_HEADERS so that make export keeps it) so that the next jammer can fly
+# against it: round 2 was made by make arms-race-jammer DEF=ar1_d R=2, then make arms-race-defence DEF=ar1_d R=2.
 
 .PHONY: arms-race-jammer arms-race-defence
 

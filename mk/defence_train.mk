@@ -14,6 +14,9 @@
 #                                               out dir vd<J>_w_n<STEPS>_s<SEED>)
 #   make train-defence J=3 SEED=1 WARM=1 PURSUER=4   the scripted pursuer flies every 4th training and validation
 #                                               slot instead of J (out dir ..._p4_s<SEED>): not tuned to J alone
+#   make train-defence J=2 SEED=1 INIT=ar2_d     warm start from another committed policy's teacher.pt (here the
+#                                               arms race's round-2 defence), no demonstrations (out dir
+#                                               vd<J>_i<INIT>_s<SEED>); INIT overrides WARM
 # into training/runs/vd<J>_s<SEED> (ASSUMPTION=1: training/runs/vd<J>_a1_s<SEED>; WARM=1: vd<J>_w..._s<SEED>;
 # ALGO=dqn: vd<J>_w_dqn_s<SEED>).
 #
@@ -32,8 +35,8 @@ JAMMER_DIR ?= training/policies/j$(J)
 DEFENCE_JAMMER_RUN = $(JAMMER_DIR)
 DEFENCE_BLOB = $(DEFENCE_JAMMER_RUN)/j$(J).ujpb
 DEFENCE_ALGO = $(if $(filter-out d3qn,$(ALGO)),$(ALGO))
-DEFENCE_OUT = training/runs/vd$(J)$(if $(filter 1,$(WARM)),_w)$(if $(filter 1,$(ASSUMPTION)),_a1)$(if $(DEFENCE_ALGO),_$(DEFENCE_ALGO))$(if $(STEPS),_n$(STEPS))$(if $(PURSUER),_p$(PURSUER))_s$(SEED)
-DEFENCE_WARM = $(if $(filter 1,$(WARM)),--init-from training/policies/$(JAMMER_UAV_$(J))/teacher.pt --demo '')
+DEFENCE_OUT = training/runs/vd$(J)$(if $(INIT),_i$(INIT),$(if $(filter 1,$(WARM)),_w))$(if $(filter 1,$(ASSUMPTION)),_a1)$(if $(DEFENCE_ALGO),_$(DEFENCE_ALGO))$(if $(STEPS),_n$(STEPS))$(if $(PURSUER),_p$(PURSUER))_s$(SEED)
+DEFENCE_WARM = $(if $(INIT),--init-from training/policies/$(INIT)/teacher.pt --demo '',$(if $(filter 1,$(WARM)),--init-from training/policies/$(JAMMER_UAV_$(J))/teacher.pt --demo ''))
 
 train-defence: deps all world-release ## Train the defence pi^Vd against the jammer J=1|2|3|4 (training/policies/j$(J), or JAMMER_DIR=<run>; recipe ijdef; ASSUMPTION=1|2; WARM=1) into training/runs/vd$(J)_s$(SEED)
 	@case "$(J)" in 1|2|3|4) ;; *) echo "train-defence: J must be 1, 2, 3 or 4 (got '$(J)'): the jammer J<J> of make train-jammer" >&2; exit 2;; esac
@@ -44,5 +47,6 @@ train-defence: deps all world-release ## Train the defence pi^Vd against the jam
 	  echo "$(PY) -m uavjam_rl.export --policy $(DEFENCE_JAMMER_RUN)/policy_best.pt --name j$(J) --out $(DEFENCE_JAMMER_RUN)/j$(J).h --blob $(DEFENCE_BLOB)"; \
 	  $(PY) -m uavjam_rl.export --policy $(DEFENCE_JAMMER_RUN)/policy_best.pt --name j$(J) --out $(DEFENCE_JAMMER_RUN)/j$(J).h --blob $(DEFENCE_BLOB) || exit 1; \
 	fi
+	@test -z "$(INIT)" || test -f training/policies/$(INIT)/teacher.pt || { echo "train-defence: INIT=$(INIT) has no training/policies/$(INIT)/teacher.pt" >&2; exit 2; }
 	@case "$(or $(ALGO),d3qn)" in d3qn|ddqn|dqn) ;; *) echo "train-defence: ALGO must be d3qn, ddqn or dqn (got '$(ALGO)')" >&2; exit 2;; esac
 	$(PY) -m uavjam_rl.train --recipe ijdef --uav-jammer $(DEFENCE_BLOB) $(if $(filter 1,$(ASSUMPTION)),--jammer-always-sensed) $(DEFENCE_WARM) $(if $(DEFENCE_ALGO),--algo $(DEFENCE_ALGO)) $(if $(STEPS),--total-steps $(STEPS)) $(if $(PURSUER),--pursuer-every $(PURSUER)) $(TRAIN_OPTS) --out $(DEFENCE_OUT)

@@ -244,26 +244,33 @@ def test_n_step_collector_matches_a_direct_computation() -> None:
 
 # ---------------------------------------------------------------- recipes and flags
 REPO = Path(__file__).resolve().parents[2]
-COMMITTED = sorted((REPO / "training" / "policies").glob("*_d100/provenance.json")) + \
-    sorted((REPO / "training" / "logs" / "fig9").glob("*/provenance.json"))
+POLICIES = REPO / "training" / "policies"
+# (provenance.json, the trainer recipe that made it): the committed policies of the ground-jamming and power
+# studies, the Fig. 9 runs of the experiment matrix's store (and any committed v1 Fig. 9 logs)
+COMMITTED: list[tuple[Path, str]] = sorted(
+    [(pj, "ground-d100") for pj in POLICIES.glob("*_d100/provenance.json") if "_p1" not in pj.parent.name]
+    + [(pj, "power-d100") for pj in POLICIES.glob("*_p1?_d100/provenance.json")]
+    + [(pj, "ground") for pj in POLICIES.glob("*_d200/provenance.json") if "_p1" not in pj.parent.name]
+    + [(pj, "power") for pj in POLICIES.glob("*_p1?_d200/provenance.json")]
+    + [(pj, "fig9") for pj in (REPO / "training" / "logs" / "fig9").glob("*/provenance.json")]
+    + [(pj, "fig9-d200") for pj in (REPO / "results" / "matrix" / "train").glob("fig9_*/provenance.json")])
 
 
-def _recipe_of(run: str) -> str:
-    return "fig9" if run.startswith("fig9_") else ("power-d100" if "_p1" in run else "ground-d100")
-
-
-@pytest.mark.parametrize("pj", COMMITTED, ids=lambda p: p.parent.name)
-def test_recipe_gives_the_committed_runs_arguments(pj: Path) -> None:
-    """--recipe plus what the Makefile still passes (defence, algo, seed, scenario, out) is how each committed
-    policy and Fig. 9 log was made: every argument its provenance records, the same value."""
+@pytest.mark.parametrize("pj,recipe", COMMITTED, ids=lambda x: x.parent.name if isinstance(x, Path) else x)
+def test_recipe_gives_the_committed_runs_arguments(pj: Path, recipe: str) -> None:
+    """--recipe plus what the Makefile or the matrix still passes (defence, algo, seed, scenario, out; the matrix's
+    --lib and --no-progress) is how each committed policy and Fig. 9 run was made: every argument its provenance
+    records, the same value."""
     doc = json.loads(pj.read_text())
     rec = doc["args"]
     # the scenario by the bytes it was trained in (its recorded path may hold a newer version since)
     scn = committed_scenario(doc["scenario"]["sha256"])
-    argv = ["--recipe", _recipe_of(pj.parent.name), "--seed", str(rec["seed"]), "--out", rec["out"],
-            "--scenario", str(scn), "--algo", rec["algo"]]
-    if _recipe_of(pj.parent.name) != "fig9":
+    argv = ["--recipe", recipe, "--seed", str(rec["seed"]), "--out", rec["out"], "--scenario", str(scn),
+            "--algo", rec["algo"]]
+    if not recipe.startswith("fig9"):
         argv += ["--defence", rec["defence"]]
+    argv += ["--lib", rec["lib"]] if rec.get("lib") else []
+    argv += [] if rec.get("progress", True) else ["--no-progress"]
     got = tr._jsonable(dataclasses.asdict(tr.parse_args(argv)))
     diff = {k: (v, got.get(k)) for k, v in rec.items() if k != "scenario" and got.get(k) != v}
     assert diff == {}
