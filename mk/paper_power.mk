@@ -2,8 +2,10 @@
 # Included at the end of the top-level Makefile: uses its PY and BUILD.
 #
 #   make paper-power               Table V (5000 episodes per row), radii, Fig. 9 and its table from the
-#                                  committed policies training/policies/{none,hst}_{p18,p16}_d100 and the
-#                                  committed logs training/logs/fig9; writes results/power_study.md,
+#                                  committed policies training/policies/{none,hst}_{p18,p16}_d200 (scenario
+#                                  v2; make matrix ONLY=p1, make promote-power, make qat) and the Fig. 9
+#                                  trainings of the matrix store results/matrix/train/fig9_* (make matrix
+#                                  ONLY=fig9); writes results/power_study.md,
 #                                  results/power/*.json, results/fig9_convergence.png and a marked section
 #                                  of results/ground_jamming.md
 #   make paper-power PARTS=fig9    one part (table5, radii, fig9); EPISODES=N for fewer episodes

@@ -73,7 +73,10 @@ def test_paper_matrix_has_every_table_and_seeds() -> None:
     for name in ("none_d200", "vj_d200", "hst_d200"):
         assert m.policies[name].n_seeds >= 3
     assert {p.group for p in m.policies.values()} >= {"Table II", "Table III", "Table IV", "Table V", "Fig. 9"}
-    assert {m.policies[f"fig9_{a}"].recipe for a in ("dqn", "ddqn", "d3qn")} == {"fig9_dqn", "fig9_ddqn", "fig9_d3qn"}
+    assert {m.policies[f"fig9_{a}"].recipe for a in ("dqn", "ddqn", "d3qn")} == {
+        "fig9_d200_dqn", "fig9_d200_ddqn", "fig9_d200_d3qn"}                      # scenario v2, as the tables
+    assert all(recipes.scenario_of(recipes.trainer_args(m.policies[f"{d}_{p}_d200"].recipe, 1)).endswith(
+        f"scenario_node_power_{p}_d200.json") for d in ("none", "hst") for p in ("p18", "p16"))
     positions = {tuple(r.settings.get("pos", ())) for r in m.rows.values() if r.settings["jammer"] == "continuous"}
     assert {(0, 0), (20, 20), (-20, 30), (-20, -10), (10, -10)} <= positions
     assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 4 + 3 * 3

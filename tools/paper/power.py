@@ -707,7 +707,11 @@ def fig9_seed_statistics(rec: Record) -> str:
 
 
 def fig9_markdown(rec: Record) -> str:
-    out = [f"Logs: `{rec['logs']}/fig9_<algo>_s<seed>/` (progress.csv, validation.csv, provenance.json; sha256 in "
+    store = any(k != v for k, v in rec.get("folders", {}).items())
+    out = [f"Logs: `{rec['logs']}/fig9_<algo>_s<seed>{'-<address>' if store else ''}/` (progress.csv, validation.csv, "
+           "provenance.json; "
+           + ("the experiment matrix's trainings (`make matrix ONLY=fig9`; the folders are in `power/fig9.json`); "
+              if store else "") + "sha256 in "
            "`power/fig9.json`). Figure: `fig9_convergence.png`: the mean return over the last 100 training episodes "
            "(logged every 10k env steps) against env steps and against gradient updates, mean over the seeds with "
            "the min-max band (symmetric-log y axis, linear within +-100), and each seed's validation SR. Validation is greedy, "
