@@ -259,7 +259,7 @@ COMMITTED: list[tuple[Path, str]] = sorted(
 @pytest.mark.parametrize("pj,recipe", COMMITTED, ids=lambda x: x.parent.name if isinstance(x, Path) else x)
 def test_recipe_gives_the_committed_runs_arguments(pj: Path, recipe: str) -> None:
     """--recipe plus what the Makefile or the matrix still passes (defence, algo, seed, scenario, out; the matrix's
-    --lib and --no-progress) is how each committed policy and Fig. 9 run was made: every argument its provenance
+    --no-progress) is how each committed policy and Fig. 9 run was made: every argument its provenance
     records, the same value."""
     doc = json.loads(pj.read_text())
     rec = doc["args"]
@@ -269,10 +269,12 @@ def test_recipe_gives_the_committed_runs_arguments(pj: Path, recipe: str) -> Non
             "--algo", rec["algo"]]
     if not recipe.startswith("fig9"):
         argv += ["--defence", rec["defence"]]
-    argv += ["--lib", rec["lib"]] if rec.get("lib") else []
     argv += [] if rec.get("progress", True) else ["--no-progress"]
     got = tr._jsonable(dataclasses.asdict(tr.parse_args(argv)))
-    diff = {k: (v, got.get(k)) for k, v in rec.items() if k != "scenario" and got.get(k) != v}
+    # --lib (the world library the run loaded: the matrix passes its own) is where the run was, not how: it
+    # must be a repository-relative path or the default, and is not parsed again (a clone has not built it)
+    assert not Path(rec.get("lib") or "").is_absolute()
+    diff = {k: (v, got.get(k)) for k, v in rec.items() if k not in ("scenario", "lib") and got.get(k) != v}
     assert diff == {}
     assert len(COMMITTED) >= 16
 
