@@ -225,11 +225,9 @@ policy-record: deps all world-release ## Per-episode records of each committed p
 PROMOTE_SEED ?= 1
 promote-ground: deps ## Copy the matrix's seed-$(PROMOTE_SEED) none/vj/hst_d200 trainings to training/policies/<def>_d200 (then make qat NAME=...)
 	@set -e; for d in none vj hst; do \
-	  run=$$(ls -dt $(MATRIX_STORE)/train/$${d}_d200_s$(PROMOTE_SEED)-* 2>/dev/null | head -1); \
-	  test -n "$$run" || { echo "promote-ground: no matrix training $${d}_d200_s$(PROMOTE_SEED) in $(MATRIX_STORE)/train (make matrix ONLY=$${d}_d200)"; exit 2; }; \
 	  case $$d in none) w="the no-defence D3QN policy";; vj) w="the VJ-defence D3QN policy (virtual 1e-3/3 W jammer at (0,0) in training only)";; \
 	    hst) w="the HST-defence D3QN policy (SINR threshold 3.9 in training, tested at 3.5)";; esac; \
-	  $(PY) -m tools.promote --run $$run --name $${d}_d200 --force --what "$$w; scenario v2, deadline 200 s" \
+	  $(PY) -m tools.promote --matrix $${d}_d200_s$(PROMOTE_SEED) --store $(MATRIX_STORE) --name $${d}_d200 --force --what "$$w; scenario v2, deadline 200 s" \
 	    --made-by "make matrix (tools/matrix/matrix.toml: $${d}_d200, recipe $$d = trainer recipe ground, seed $(PROMOTE_SEED))" \
 	    --note "The matrix trained seeds 1-3 of this configuration; seed $(PROMOTE_SEED) is committed (chosen before any test, by number), the others give the spread over seeds in the tables (make matrix-stats)."; \
 	done
@@ -259,11 +257,9 @@ train-power: deps world-release ## One Table V policy by hand (P=p18|p16, DEF=no
 
 promote-power: deps ## Copy the matrix's Table V trainings to training/policies/<def>_<p>_d200 (then make qat NAME=...)
 	@set -e; for d in none hst; do for p in p18 p16; do \
-	  run=$$(ls -dt $(MATRIX_STORE)/train/$${d}_$${p}_d200_s1-* 2>/dev/null | head -1); \
-	  test -n "$$run" || { echo "promote-power: no matrix training $${d}_$${p}_d200_s1 in $(MATRIX_STORE)/train (make matrix ONLY=$${p}_d200)"; exit 2; }; \
 	  case $$d in none) w="the no-defence D3QN policy";; hst) w="the HST-defence D3QN policy (SINR threshold 3.9 in training, tested at 3.5)";; esac; \
 	  case $$p in p18) pw="10^-1.8 W";; p16) pw="10^-1.6 W";; esac; \
-	  $(PY) -m tools.promote --run $$run --name $${d}_$${p}_d200 --force --what "$$w trained at node power $$pw (paper Table V); scenario v2, deadline 200 s" \
+	  $(PY) -m tools.promote --matrix $${d}_$${p}_d200_s1 --store $(MATRIX_STORE) --name $${d}_$${p}_d200 --force --what "$$w trained at node power $$pw (paper Table V); scenario v2, deadline 200 s" \
 	    --made-by "make matrix (tools/matrix/matrix.toml: $${d}_$${p}_d200, trainer recipe power, seed 1)" \
 	    --note "One training seed (Table V is one seed in the matrix); test episodes (seed 1000) played no part in any choice."; \
 	done; done
@@ -277,7 +273,8 @@ train-fig9: deps world-release ## One Fig. 9 run by hand: ALGO=dqn|ddqn|d3qn, SE
 # Quantisation-aware distillation (training/uavjam_rl/qat.py): training/policies/<name>/teacher.pt (the trained float
 # policy, kept) -> policy.pt (the committed policy: int8-grid weights) + the "qat" section of provenance.json.
 QAT_POLICIES ?= none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200 \
-  $(DEFENCE_POLICIES)
+  none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100 \
+  $(DEFENCE_POLICIES) $(notdir $(wildcard training/policies/vd[1-4]_a1 training/policies/ar[0-9]_d))
 qat: deps world-release ## int8-grid student policy.pt of committed policy NAME from its teacher.pt (about 3 min)
 	@test -f "training/policies/$(NAME)/teacher.pt" || \
 	  { echo "make qat: no training/policies/$(NAME)/teacher.pt (NAME=<one of $(QAT_POLICIES)>)"; exit 2; }
@@ -300,7 +297,8 @@ DEFENCE_POLICIES ?= $(notdir $(wildcard training/policies/vd[1-4]))
 # The arms race's defences a next round's jammer flies against (mk/arms_race.mk) have headers too: ARMS_RACE_HEADERS.
 ARMS_RACE_HEADERS ?= ar1_d
 EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 $(DEFENCE_POLICIES) $(ARMS_RACE_HEADERS) $(if $(EXPORT_V1),none_d100 vj_d100 hst_d100)
-AGREEMENT_POLICIES ?= none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200
+AGREEMENT_POLICIES ?= none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200 \
+  $(if $(EXPORT_V1),none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100)
 export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)
 	@for n in $(EXPORT_POLICIES); do \
 	  g=""; [ $$n = none_d100 ] && g="--golden tests/data/golden_none_d100.h"; \

@@ -166,7 +166,11 @@ def promote_jammer(run: Path, name: str, what: str, dest: Path, force: bool = Fa
 
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tools.promote", description=__doc__.splitlines()[0])
-    ap.add_argument("--run", type=Path, required=True, help="trainer output folder (has provenance.json)")
+    src = ap.add_mutually_exclusive_group(required=True)
+    src.add_argument("--run", type=Path, help="trainer output folder (has provenance.json)")
+    src.add_argument("--matrix", metavar="KEY", help="the experiment matrix's training KEY (e.g. none_d200_s1): its "
+                     "newest entry in --store (by the finish time recorded in it)")
+    ap.add_argument("--store", type=Path, default=Path("results/matrix"), help="--matrix: the matrix store")
     ap.add_argument("--name", required=True, help="committed policy name, e.g. none_d200")
     ap.add_argument("--what", required=True, help="one line: what the policy is")
     ap.add_argument("--made-by", default="", help="the command that made the run (default: the trainer's)")
@@ -177,6 +181,14 @@ def main(argv: Sequence[str] | None = None) -> int:
                     "policy.pt, exported header and blob, agreement in results/export/<name>.json")
     ap.add_argument("--agreement", type=int, default=20000, help="--jammer: int-vs-float agreement states (0: none)")
     a = ap.parse_args(argv)
+    if a.matrix:
+        from tools.matrix.store import Store
+        found = Store(a.store).find_trains(a.matrix)
+        if not found:
+            print(f"promote: no matrix training {a.matrix} in {a.store}/train (make matrix ONLY={a.matrix})",
+                  file=sys.stderr)
+            return 2
+        a.run = found[0]
     if a.jammer:
         try:
             out = promote_jammer(a.run, a.name, a.what, a.dest, a.force, a.agreement,

@@ -232,3 +232,23 @@ def test_cluster_worker_killed_and_retried_to_the_same_result(local, tmp_path: P
     finally:
         ray.shutdown()
         cluster.shutdown()
+
+
+def test_newest_entry_is_by_recorded_finish_not_file_time(tmp_path: Path) -> None:
+    """A clone's checkout gives every file the same mtime: the store orders a key's entries by the finish time
+    their records hold (promote --matrix and the Fig. 9 reader take the first)."""
+    from tools.matrix.store import Store
+
+    st = Store(tmp_path)
+    for addr, when in (("aaaaaaaaaaaaaaaa", "2026-12-22T11:00:00+00:00"), ("bbbbbbbbbbbbbbbb", "2026-12-22T09:00:00+00:00")):
+        d = tmp_path / "train" / f"x_s1-{addr}"
+        d.mkdir(parents=True)
+        (d / "task.json").write_text(json.dumps({"finished_utc": when}))
+        (tmp_path / "eval").mkdir(exist_ok=True)
+        (tmp_path / "eval" / f"x_s1@r_e10-{addr}.json").write_text(json.dumps({"finished_utc": when}))
+    (tmp_path / "train" / "x_s1-cccc").mkdir()                              # not an address: ignored
+    os.utime(tmp_path / "train" / "x_s1-aaaaaaaaaaaaaaaa", (0, 0))          # older on disk, newer in its record
+    os.utime(tmp_path / "eval" / "x_s1@r_e10-aaaaaaaaaaaaaaaa.json", (0, 0))
+    assert [p.name for p in st.find_trains("x_s1")] == ["x_s1-aaaaaaaaaaaaaaaa", "x_s1-bbbbbbbbbbbbbbbb"]
+    assert [p.name for p in st.find_evals("x_s1@r_e10")][0] == "x_s1@r_e10-aaaaaaaaaaaaaaaa.json"
+    assert st.find_trains("y_s1") == []

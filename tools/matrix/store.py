@@ -117,10 +117,32 @@ class Store:
         return json.loads(self.eval_json(t).read_text())
 
     def find_evals(self, key: str) -> list[Path]:
-        """Every stored evaluation of this key (any address), newest first."""
+        """Every stored evaluation of this key (any address), newest recorded finish first."""
         d = self.root / "eval"
         if not d.is_dir():
             return []
-        hits = [p for p in d.glob(f"{key}-*.json") if p.name[len(key) + 1:-5].isalnum()
-                and len(p.name) == len(key) + 1 + 16 + 5]
-        return sorted(hits, key=lambda p: p.stat().st_mtime, reverse=True)
+        hits = [p for p in d.glob(f"{key}-*.json") if _is_address(p.name[len(key) + 1:-5])]
+        return sorted(hits, key=recorded_finish, reverse=True)
+
+    def find_trains(self, key: str) -> list[Path]:
+        """Every stored training folder of this key (any address), newest recorded finish first."""
+        d = self.root / "train"
+        if not d.is_dir():
+            return []
+        hits = [p for p in d.glob(f"{key}-*") if _is_address(p.name[len(key) + 1:]) and (p / "task.json").is_file()]
+        return sorted(hits, key=recorded_finish, reverse=True)
+
+
+def _is_address(s: str) -> bool:
+    return len(s) == 16 and s.isalnum()
+
+
+def recorded_finish(entry: Path) -> tuple[str, str]:
+    """(the finish time its record holds, ISO UTC; its name) for ordering entries newest first. Not the file's
+    mtime: a clone's checkout gives every file the same one."""
+    rec = entry / "task.json" if entry.is_dir() else entry
+    try:
+        when = str(json.loads(rec.read_text()).get("finished_utc", ""))
+    except (OSError, ValueError):
+        when = ""
+    return when, entry.name

@@ -25,9 +25,7 @@ from tools.paper import intelligent as pi
 from tools.paper import report as rp
 
 Record = dict[str, Any]
-# (source, jammer) of the rows analysed: the bold rows of Table IX and of the arms race
-PAIRS: tuple[tuple[str, str], ...] = (("pid1", "J1"), ("pid2", "J2"), ("pid3", "J3"), ("pid4", "J4"),
-                                      ("ard1", "A1"), ("ard2", "A2"))
+TABLES = ("9", "a")                            # their bold rows are analysed
 BINS = (0.0, 0.25, 0.5, 0.75, 1.0 + 1e-9)     # share of the mission's steps inside the denial distance
 
 
@@ -51,7 +49,7 @@ def fly(got: pi.Flight, seed: int, n: int, r0_m: float, denial_m: float) -> list
         while live.any():
             pos = world.positions()
             uav, jam = pos.uav.copy(), pos.jammer.copy()
-            before = [world.nodes(i) for i in range(n)]
+            before = {i: world.nodes(i) for i in np.flatnonzero(live)}
             a = np.asarray(policy(obs, world)).astype(np.int32, copy=False)
             res = world.step_jammer(a, got.jammer.actions(world))
             obs, info = res[0], res[4]
@@ -102,17 +100,16 @@ def summarise(eps: Sequence[Mapping[str, Any]]) -> Record:
 
 
 def run(seed: int, n: int, denial: Sequence[Mapping[str, Any]]) -> list[Record]:
-    """Every PAIRS row whose policy and jammer are committed: its summary (or why it is missing)."""
+    """Every bold row of TABLES (a pi^Vd against its own jammer): its summary, or why it is missing."""
     from uavjam_rl.libuavjam import load as load_channel
     from tools.paper.region_map import load_scenario
     from uavjam_rl.world import DEFAULT_SCENARIO
 
-    by_power = {round(float(d["power_w"]), 12): float(d["denial_distance_m"]) for d in denial}
+    by_power = {float(d["power_w"]): float(d["denial_distance_m"]) for d in denial}
     ch, c = load_channel(), load_scenario(DEFAULT_SCENARIO).channel
     tabs = pi.tables()
-    pairs = list({(p.source, p.jammer): p for t in ("9", "a") for p in tabs[t].pairs
-                  if (p.source, p.jammer) in PAIRS}.values())
-    jammers = pi.committed_jammers([tabs["9"], tabs["a"]])
+    pairs = [p for t in TABLES for p in tabs[t].pairs if p.bold]
+    jammers = pi.committed_jammers([tabs[t] for t in TABLES])
     out: list[Record] = []
     for pair in pairs:
         got = pi.resolve(pair, "torch", jammers)
@@ -121,10 +118,8 @@ def run(seed: int, n: int, denial: Sequence[Mapping[str, Any]]) -> list[Record]:
             continue
         thr = got.config.sinr_threshold
         r0 = ch.reliable_radius_m(c.node_power_w, c.path_loss_exponent, c.uav_altitude_m, thr, c.noise_w)
-        p_w = round(float(got.config.jammer_power_w), 12)
-        den = by_power.get(p_w)
-        if den is None:
-            den = min(by_power.items(), key=lambda kv: abs(kv[0] - p_w))[1]
+        p_w = float(got.config.jammer_power_w)
+        den = min(by_power.items(), key=lambda kv: abs(kv[0] - p_w))[1]   # the denial distance at its power
         eps = fly(got, seed, n, r0, den)
         out.append({"label": pair.label, "missing": [], "seed": seed, "episodes_flown": n, "reliable_radius_m": r0,
                     "denial_distance_m": den, "jammer_power_w": float(got.config.jammer_power_w),

@@ -47,6 +47,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from tools.matrix.store import recorded_finish
 from tools.paper import numbers
 from tools.paper import report as rp
 from tools.paper.report import Record, Row, Source, pick
@@ -460,7 +461,7 @@ def load_fig9(root: Path) -> list[Fig9Run]:
                 cands = [c for c in root.glob(f"{name}-*") if (c / "progress.csv").is_file()]
                 if not cands:
                     continue
-                d = max(cands, key=lambda c: (c / "progress.csv").stat().st_mtime)
+                d = max(cands, key=recorded_finish)
             pj = d / "provenance.json"
             val = read_csv(d / "validation.csv") if (d / "validation.csv").is_file() else []
             out.append(Fig9Run(name, algo, seed, read_csv(d / "progress.csv"), val,
