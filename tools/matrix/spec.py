@@ -14,6 +14,10 @@ the world simulator and the Python package, i.e. everything a trained policy or 
 Documentation (*.md), the committed policy headers (libuavjam/policies/*.h: data, not code), tests and
 the package's modules that training and evaluation never run (NOT_CODE: export, QAT, the oracle's report, the
 jammer's trainer, other front ends) are left out, so a re-export or a README edit does not retrain anything.
+A jammer training also runs the jammer's trainer and the blob export (JAMMER_CODE): its code version counts
+them too (`code_version(extra=JAMMER_CODE)`), so an edit of them retrains the jammers and what depends on
+them, and nothing else. The matrix's own recipe table (tools/matrix/recipes.py) is not code: the flags it
+gives are in each training's address already, so a new recipe retrains nothing.
 """
 from __future__ import annotations
 
@@ -29,13 +33,14 @@ from typing import Any, Mapping, Sequence
 from tools.matrix import recipes
 
 REPO = Path(__file__).resolve().parents[2]
-CODE_PATHS: tuple[str, ...] = ("libuavjam/src", "libuavjam/include", "firmware_sim/world", "training/uavjam_rl",
-                               "tools/matrix/recipes.py")
+CODE_PATHS: tuple[str, ...] = ("libuavjam/src", "libuavjam/include", "firmware_sim/world", "training/uavjam_rl")
 # Modules of the Python package that neither `uavjam_rl.train` nor `uavjam_rl.evaluate` runs (export, distillation,
 # the oracle's bound report, the jammer's own trainer, other front ends): an edit of them retrains nothing.
 NOT_CODE: frozenset[str] = frozenset(f"training/uavjam_rl/{m}.py" for m in (
     "export", "onnx_export", "qat", "oracle", "train_jammer", "pz_env", "sb3", "render",
     "_gymnasium_hook"))
+# What a jammer training runs besides: the jammer's trainer and the export of its blob (NOT_CODE for the others).
+JAMMER_CODE: tuple[str, ...] = ("training/uavjam_rl/train_jammer.py", "training/uavjam_rl/export.py")
 POLICY_FILES = ("policy_best.pt", "policy.pt")
 ROW_KEYS = ("jammer", "pos", "power_w", "on_s", "deadline_s", "threshold", "scenario")
 ADDRESS_LEN = 16
@@ -58,18 +63,20 @@ def sha256_file(path: Path) -> str:
     return h.hexdigest()
 
 
-def _code_files(repo: Path) -> list[str]:
-    out = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard", "--", *CODE_PATHS],
+def _code_files(repo: Path, paths: Sequence[str] = CODE_PATHS, extra: Sequence[str] = ()) -> list[str]:
+    out = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard", "--", *paths],
                          cwd=repo, check=True, capture_output=True).stdout
     names = sorted({n for n in out.decode().split("\0") if n})
     return [n for n in names if not n.endswith(".md") and (repo / n).is_file()
-            and not n.startswith("libuavjam/policies/") and n not in NOT_CODE]
+            and not n.startswith("libuavjam/policies/") and (n not in NOT_CODE or n in extra)]
 
 
-def code_version(repo: Path = REPO) -> str:
-    """sha256 (16 hex) over the files that affect results (see the module docstring)."""
+def code_version(repo: Path = REPO, extra: Sequence[str] = (), paths: Sequence[str] = CODE_PATHS) -> str:
+    """sha256 (16 hex) over the files that affect results (see the module docstring); `extra`: modules of
+    NOT_CODE that count for this kind of task (JAMMER_CODE for a jammer training); `paths`: another rule
+    (tools.matrix.readdress checks an older one)."""
     h = hashlib.sha256()
-    for name in _code_files(repo):
+    for name in _code_files(repo, paths, extra):
         h.update(name.encode() + b"\0" + bytes.fromhex(sha256_file(repo / name)) + b"\n")
     return h.hexdigest()[:ADDRESS_LEN]
 

@@ -1,0 +1,79 @@
+"""Move store entries made under an older code-version rule to the addresses of today's rule, when the files
+their results depend on are the very files of this tree.
+
+Usage: python -m tools.matrix.readdress [--matrix tools/matrix/matrix.toml] [--store results/matrix]
+       [--old-paths P ...] [--dry-run]
+
+The old rule is a list of code paths (default: today's CODE_PATHS plus tools/matrix/recipes.py, the rule
+before recipes stopped counting as code). Its code version is computed from this tree. An entry whose
+recorded code version equals it was made by exactly these files. So it is the entry that today's rule would
+make, and it moves to that address:
+- a training folder is renamed;
+- an evaluation's .json and .log are renamed, and the evaluation's training address in its spec follows.
+Each moved record keeps `readdressed: {from, old_code}`. An entry of any other code version stays where it
+is: it is stale under both rules. Nothing is written with --dry-run. No Ray here.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+from typing import Sequence
+
+from tools.matrix import spec
+from tools.matrix.store import Store
+
+OLD_PATHS: tuple[str, ...] = (*spec.CODE_PATHS, "tools/matrix/recipes.py")
+
+
+def readdress(matrix: Path, store: Store, old_paths: Sequence[str] = OLD_PATHS, repo: Path = spec.REPO,
+              dry_run: bool = False) -> list[tuple[str, str, str]]:
+    """Move what matches; returns (key, old address, new address) per moved entry."""
+    old_code = spec.code_version(repo, paths=old_paths)
+    new = spec.load(matrix, repo=repo)
+    old = spec.load(matrix, repo=repo, code=old_code)
+    moved: list[tuple[str, str, str]] = []
+    for t_new, t_old in zip(new.tasks, old.tasks):
+        assert t_new.key == t_old.key
+        if t_new.address == t_old.address or store.done(t_new) or not store.done(t_old):
+            continue
+        moved.append((t_new.key, t_old.address, t_new.address))
+        if dry_run:
+            continue
+        note = {"from": t_old.address, "old_code": old_code}
+        if t_new.kind == "train":
+            src, dst = store.train_dir(t_old), store.train_dir(t_new)
+            rec = json.loads((src / "task.json").read_text())
+            rec.update(task=spec.as_dict(t_new), readdressed=note)
+            store.write_json(src / "task.json", rec)
+            os.rename(src, dst)
+        else:
+            src, dst = store.eval_json(t_old), store.eval_json(t_new)
+            rec = json.loads(src.read_text())
+            rec.update(task=spec.as_dict(t_new), readdressed=note)
+            if src.with_suffix(".log").is_file():
+                os.rename(src.with_suffix(".log"), dst.with_suffix(".log"))
+            store.write_json(dst, rec)
+            src.unlink()
+    return moved
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m tools.matrix.readdress", description=__doc__.splitlines()[0])
+    p.add_argument("--matrix", type=Path, default=spec.REPO / "tools/matrix/matrix.toml")
+    p.add_argument("--store", type=Path, default=spec.REPO / "results/matrix")
+    p.add_argument("--old-paths", nargs="+", default=list(OLD_PATHS), help="code paths of the old rule")
+    p.add_argument("--dry-run", action="store_true")
+    a = p.parse_args(argv)
+    old_code = spec.code_version(paths=a.old_paths)
+    print(f"old rule ({' '.join(a.old_paths)}): code version {old_code}; today's: {spec.code_version()}")
+    moved = readdress(a.matrix, Store(a.store), a.old_paths, dry_run=a.dry_run)
+    for key, src, dst in moved:
+        print(f"  {key}: {src} -> {dst}")
+    print(f"{'would move' if a.dry_run else 'moved'} {len(moved)} entries")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
