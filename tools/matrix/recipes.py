@@ -28,6 +28,14 @@ def _power_v2(defence: str, p: str) -> tuple[str, ...]:
             "--scenario", f"firmware_sim/world/scenario_node_power_{p}_d200.json")
 
 
+def _defence(attacked: str, *more: str) -> tuple[str, ...]:
+    return ("--recipe", "ijdef", "--init-from", f"training/policies/{attacked}/teacher.pt", "--demo", "", *more)
+
+
+def _jammer(attacked: str, power_w: str) -> tuple[str, ...]:
+    return ("--recipe", "jammer", "--uav-policy", attacked, "--power", power_w)
+
+
 # name -> (flags, expected wall time on one core in s: for ground the 800k env steps at ~860 env steps/s
 # (recipe ground's runs stop on total_steps); else the recipe's --max-wall-s (those runs stop on it:
 # ~865 env steps/s here, so 1.56M of the 3M steps in 30 min), or for fig9 the mean of the nine committed
@@ -55,11 +63,30 @@ RECIPES: dict[str, tuple[tuple[str, ...], float | None]] = {
     "fig9_d3qn": (("--recipe", "fig9", "--algo", "d3qn"), 300.0),
     "smoke_none": (("--defence", "none", *_SMOKE), None),
     "smoke_hst": (("--defence", "hst", *_SMOKE), None),
+    # the defences against the intelligent jammers (mk/defence_train.mk's train-defence J=<k> WARM=1, with the
+    # committed vd<k>'s PURSUER and STEPS): recipe ijdef warm-started from the attacked policy's teacher.pt; the
+    # task adds --uav-jammer <the matrix jammer's blob>. Expected: the committed vd<k>'s wall time.
+    "vd1": (_defence("none_d100", "--pursuer-every", "4", "--total-steps", "1200000"), 1600.0),
+    "vd2": (_defence("none_d200"), 600.0),
+    "vd3": (_defence("none_d100", "--pursuer-every", "4"), 1150.0),
+    "vd4": (_defence("none_d200"), 550.0),
+    "smoke_vd": (("--recipe", "ijdef", "--demo", "", *_SMOKE[2:]), None),
+    # the intelligent UAV jammers (python -m uavjam_rl.train_jammer, mk/jammer_train.mk's train-jammer J=<k>):
+    # recipe jammer against a committed policy header, at the paper's two powers. Expected: the committed j<k>'s.
+    "j1": (_jammer("none_d100", "3.3333333333333335e-4"), 480.0),
+    "j2": (_jammer("none_d200", "3.3333333333333335e-4"), 540.0),
+    "j3": (_jammer("none_d100", "1e-4"), 480.0),
+    "j4": (_jammer("none_d200", "1e-4"), 610.0),
+    "smoke_jammer": (("--uav-policy", "pilot", "--total-steps", "1024", "--n-envs", "16", "--learning-starts",
+                      "256", "--eval-every", "1024", "--eval-episodes", "8", "--log-every", "512", "--hidden",
+                      "32", "32", "--buffer-capacity", "4096"), None),
 }
+JAMMER_RECIPES: frozenset[str] = frozenset({"j1", "j2", "j3", "j4", "smoke_jammer"})
 
 
 def trainer_args(recipe: str, seed: int, extra: tuple[str, ...] = ()) -> list[str]:
-    """Flags of `python -m uavjam_rl.train` for one training (without --out and --lib, which the task adds).
+    """Flags of `python -m uavjam_rl.train` (a jammer recipe: `uavjam_rl.train_jammer`) for one training, without
+    --out and --lib (and a defence's --uav-jammer), which the task adds.
 
     `extra` flags come last, so they override the recipe's (argparse keeps the last value).
     Raises KeyError for an unknown recipe.
@@ -67,6 +94,19 @@ def trainer_args(recipe: str, seed: int, extra: tuple[str, ...] = ()) -> list[st
     if recipe not in RECIPES:
         raise KeyError(f"unknown recipe {recipe!r} (known: {', '.join(sorted(RECIPES))})")
     return [*RECIPES[recipe][0], "--seed", str(seed), "--threads", "1", "--no-progress", *extra]
+
+
+def inputs_of(args: list[str] | tuple[str, ...]) -> list[str]:
+    """Committed files (repository paths) a training reads besides the scenario: a warm start (--init-from) and
+    the frozen policy header a jammer flies against (--uav-policy NAME: libuavjam/policies/NAME.h; 'pilot' is
+    the world's scripted pilot, no file). Their sha256 go into the training's address."""
+    out = []
+    for i, a in enumerate(args[:-1]):
+        if a == "--init-from" and args[i + 1]:
+            out.append(args[i + 1])
+        elif a == "--uav-policy" and args[i + 1] != "pilot":
+            out.append(f"libuavjam/policies/{args[i + 1]}.h")
+    return out
 
 
 def scenario_of(args: list[str]) -> str:

@@ -88,9 +88,48 @@ def _where() -> str:
     return host
 
 
+JAMMER_FILES = ("jammer.ujpb", "provenance.json")   # what a defence or a row needs of a jammer training
+
+
+def _jammer_blob(work: Path, jdep: Mapping[str, Any]) -> Path:
+    """Write a jammer training's blob beside its provenance.json (the defence trainer and evaluate read both)."""
+    d = work / "jammer"
+    d.mkdir()
+    for name in JAMMER_FILES:
+        (d / name).write_bytes(jdep["files"][name])
+    return d / JAMMER_FILES[0]
+
+
+def _commands(task: Mapping[str, Any], dep: Mapping[str, Any] | None, jdep: Mapping[str, Any] | None,
+              work: Path, lib: str) -> tuple[list[list[str]], Path]:
+    """The subprocess command lines of a task, run in order, and where its result will be."""
+    py = [sys.executable, "-m"]
+    argv = list(task["argv"])
+    if jdep is not None:
+        argv += ["--uav-jammer", str(_jammer_blob(work, jdep))]
+    if task["kind"] == "train":
+        out = work / "out"
+        if task["spec"].get("trainer") == "jammer":
+            return [[*py, "uavjam_rl.train_jammer", *argv, "--out", str(out), "--lib", lib],
+                    [*py, "uavjam_rl.export", "--policy", str(out / "policy_best.pt"), "--name", "jammer",
+                     "--out", str(out / "jammer.h"), "--blob", str(out / "jammer.ujpb")]], out
+        return [[*py, "uavjam_rl.train", *argv, "--out", str(out), "--lib", lib]], out
+    assert dep is not None
+    pol = work / "policy"
+    pol.mkdir()
+    for name, data in dep["files"].items():
+        (pol / name).write_bytes(data)
+    out = work / "record.json"
+    return [[*py, "uavjam_rl.evaluate", "--policy", str(pol / task["spec"]["policy_file"]), *argv,
+             "--json", str(out), "--lib", lib]], out
+
+
 def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mapping[str, Any],
-            board: Any = None) -> Result:
-    """Run one task (a dict of spec.Task) here; returns the result (never raises for a failing command)."""
+            board: Any = None, jdep: Mapping[str, Any] | None = None) -> Result:
+    """Run one task (a dict of spec.Task) here; returns the result (never raises for a failing command).
+
+    dep: the result of the training an evaluation needs (or a committed policy's files); jdep: that of the
+    jammer training a defence or a row needs."""
     t0 = time.time()
     host = _where()
     if board is not None:   # wait for it: a worker that dies next must still count as a try
@@ -101,36 +140,32 @@ def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mappin
     repo = Path(opts.get("repo", REPO))
     want = task["spec"]["code"]
     if opts.get("check_code", True):
-        have = spec.code_version(repo)
+        have = spec.code_version(repo, extra=spec.JAMMER_CODE if task["spec"].get("trainer") == "jammer" else ())
         if have != want:
             return {**base, "wall_s": time.time() - t0,
                     "log": f"code version here ({host}:{repo}) is {have}, the matrix's is {want}\n".encode()}
     if task["kind"] == "eval" and (dep is None or not dep.get("ok")):
         return {**base, "blocked": True, "wall_s": time.time() - t0,
                 "log": f"blocked: training {task['needs']} did not finish\n".encode()}
+    if task.get("jammer_needs") and (jdep is None or not jdep.get("ok")):
+        return {**base, "blocked": True, "wall_s": time.time() - t0,
+                "log": f"blocked: jammer training {task['jammer_needs']} did not finish\n".encode()}
     with tempfile.TemporaryDirectory(prefix=f"uavjam-matrix-{task['address']}-") as work_s:
         work = Path(work_s)
-        py = [sys.executable, "-m"]
-        if task["kind"] == "train":
-            out = work / "out"
-            cmd = [*py, "uavjam_rl.train", *task["argv"], "--out", str(out), "--lib", str(opts["lib"])]
-        else:
-            assert dep is not None
-            pol = work / "policy"
-            pol.mkdir()
-            for name, data in dep["files"].items():
-                (pol / name).write_bytes(data)
-            out = work / "record.json"
-            cmd = [*py, "uavjam_rl.evaluate", "--policy", str(pol / task["spec"]["policy_file"]), *task["argv"],
-                   "--json", str(out), "--lib", str(opts["lib"])]
+        cmds, out = _commands(task, dep, jdep if task.get("jammer_needs") else None, work, str(opts["lib"]))
+        env = {**os.environ, "UAVJAM_WORLD_LIB": str(opts["lib"])}    # the export's calibration world
         log_path = work / "log.txt"
+        rc = 0
         with open(log_path, "wb") as log:
-            log.write(("$ " + " ".join(cmd) + "\n").encode())
-            log.flush()
-            proc = subprocess.Popen(cmd, cwd=repo, stdout=log, stderr=subprocess.STDOUT,
-                                    preexec_fn=_die_with_parent)
-            _inject_crash(task, opts, proc)
-            rc = proc.wait()
+            for cmd in cmds:
+                log.write(("$ " + " ".join(cmd) + "\n").encode())
+                log.flush()
+                proc = subprocess.Popen(cmd, cwd=repo, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                        preexec_fn=_die_with_parent)
+                _inject_crash(task, opts, proc)
+                rc = proc.wait()
+                if rc != 0:
+                    break
         res = {**base, "returncode": rc, "log": log_path.read_bytes(), "wall_s": time.time() - t0}
         if rc != 0:
             return res
@@ -321,19 +356,25 @@ def run_matrix(m: Matrix, store: Store, tasks: Sequence[Task], opts: Options) ->
     prog = Progress(entries, out=opts.out, live=live)
     todo = {t.key for t in tasks}
     refs: dict[str, Any] = {}
-    for t in tasks:                     # trainings come first in m.tasks, so their refs exist for the evaluations
+    def upstream(t: Task, key: str, names: tuple[str, ...]) -> Any:
+        """The ref of a training this run schedules, else its stored files put into the object store."""
+        if key in refs:
+            return refs[key]
+        tr = m.task(key)
+        if not store.done(tr):
+            raise RuntimeError(f"{t.key}: training {key} is neither done nor scheduled")
+        return ray.put({"ok": True, "files": store.train_files(tr, names)})
+
+    for t in tasks:   # jammers, then trainings, then evaluations in m.tasks: a task's upstream refs exist first
         dep: Any = None
-        if t.kind == "eval":
-            if t.needs in refs:
-                dep = refs[t.needs]
-            else:
-                tr = m.task(t.needs)
-                if not store.done(tr):
-                    raise RuntimeError(f"{t.key}: training {t.needs} is neither done nor scheduled")
-                pol = m.policies[t.policy]
-                names = (pol.evaluate, "provenance.json")
-                dep = ray.put({"ok": True, "files": store.train_files(tr, names)})
-        refs[t.key] = remote.remote(spec.as_dict(t), dep, wopts, board)
+        pol = m.policies[t.policy]
+        if t.kind == "eval" and pol.trainer == "committed":
+            files = {n: (REPO / pol.path / n).read_bytes() for n in (pol.evaluate, "provenance.json")}
+            dep = ray.put({"ok": True, "files": files})
+        elif t.kind == "eval":
+            dep = upstream(t, t.needs, (pol.evaluate, "provenance.json"))
+        jdep = upstream(t, t.jammer_needs, JAMMER_FILES) if t.jammer_needs else None
+        refs[t.key] = remote.remote(spec.as_dict(t), dep, wopts, board, jdep)
     pending = {refs[k]: k for k in todo}
     last_draw = 0.0
     while pending:
@@ -356,7 +397,8 @@ def run_matrix(m: Matrix, store: Store, tasks: Sequence[Task], opts: Options) ->
             try:
                 res = ray.get(ref)
             except Exception as exc:  # noqa: BLE001 - a worker that died more than max_retries times, a Ray error
-                blocked = e.task.kind == "eval" and e.task.needs in entries and entries[e.task.needs].state != "done"
+                blocked = any(k in entries and entries[k].state != "done" for k in (e.task.needs, e.task.jammer_needs)
+                              if k)
                 res = {"ok": False, "blocked": blocked, "log": f"{type(exc).__name__}: {exc}\n".encode(),
                        "wall_s": time.time() - (e.started or prog.t0), "host": e.host}
             e.wall_s = float(res.get("wall_s", 0.0))
@@ -423,36 +465,47 @@ ESTIMATE_CORES = (2, 16, 64, 256)
 
 def estimate_wall_s(tasks: Sequence[Task], cores: int, eval_s: float = EVAL_EXPECT_S,
                     unknown_train_s: float = 0.0) -> float:
-    """Makespan of `tasks` on `cores` one-core slots: longest trainings first, each evaluation as soon as its
-    training is done and a slot is free (what Ray's scheduler does with these dependencies, less its overhead)."""
+    """Makespan of `tasks` on `cores` one-core slots by list scheduling: a task may start when the tasks it
+    needs (its training, its jammer) are done, and of those that may, the one with the longest chain of work
+    after it goes first (critical path; with no jammers: longest trainings first, each evaluation as soon as
+    its training is done). What Ray's scheduler does with these dependencies, less its overhead; tasks done
+    before (not in `tasks`) count as done at 0."""
     import heapq
-    trains = sorted((t for t in tasks if t.kind == "train"), key=lambda t: -(t.expect_s or unknown_train_s))
-    evals_of: dict[str, int] = {}
-    for t in tasks:
-        if t.kind == "eval":
-            evals_of[t.needs] = evals_of.get(t.needs, 0) + 1
+    dur = {t.key: (t.expect_s or unknown_train_s) if t.kind == "train" else eval_s for t in tasks}
+    deps = {t.key: [k for k in (t.needs, t.jammer_needs) if k and k in dur] for t in tasks}
+    after: dict[str, list[str]] = {k: [] for k in dur}
+    for k, ds in deps.items():
+        for d in ds:
+            after[d].append(k)
+    tail: dict[str, float] = {}
+
+    def chain(k: str) -> float:                  # this task and the longest chain of tasks waiting on it
+        if k not in tail:
+            tail[k] = dur[k] + max((chain(a) for a in after[k]), default=0.0)
+        return tail[k]
+
+    end: dict[str, float] = {}
     free = [0.0] * cores
-    ready: list[float] = []                       # times at which an evaluation may start
-    for t in trains:
-        start = heapq.heappop(free)
-        end = start + (t.expect_s or unknown_train_s)
-        heapq.heappush(free, end)
-        ready += [end] * evals_of.pop(t.key, 0)
-    ready += [0.0] * sum(evals_of.values())       # evaluations of trainings done before
-    end_all = max(free)
-    for r in sorted(ready):
-        start = max(heapq.heappop(free), r)
-        heapq.heappush(free, start + eval_s)
-        end_all = max(end_all, start + eval_s)
-    return max(end_all, max(free))
+    left = sorted(dur, key=lambda k: -chain(k))
+    while left:
+        k = next(k for k in left if all(d in end for d in deps[k]))
+        left.remove(k)
+        start = max(heapq.heappop(free), max((end[d] for d in deps[k]), default=0.0))
+        end[k] = start + dur[k]
+        heapq.heappush(free, end[k])
+    return max(end.values(), default=0.0)
 
 
 def plan_lines(m: Matrix, store: Store, todo: Sequence[Task]) -> list[str]:
     done = [t.key for t in m.tasks if store.done(t)]
     lines = [spec.describe(m, done), f"store {store.root}"]
     for p in m.policies.values():
+        if p.trainer == "committed":
+            lines.append(f"  {p.name:16s} committed {p.path}  {p.group}")
+            continue
         n_done = sum(store.done(m.task(f"{p.name}_s{s}")) for s in p.seeds)
-        lines.append(f"  {p.name:16s} recipe {p.recipe:10s} seeds {p.n_seeds} ({n_done} trained)  {p.group}")
+        what = f"recipe {p.recipe:10s}" + (f" vs {p.jammer}" if p.jammer else "")
+        lines.append(f"  {p.name:16s} {what} seeds {p.n_seeds} ({n_done} trained)  {p.group}")
     train_s = [t.expect_s for t in todo if t.kind == "train" and t.expect_s]
     if train_s:
         n_eval = sum(t.kind == "eval" for t in todo)
@@ -486,7 +539,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if a.only:
         rx = re.compile(a.only)
         keep = {t.key for t in todo if rx.search(t.key)}
-        keep |= {t.needs for t in todo if t.key in keep and t.needs}
+        by_key = {t.key: t for t in todo}
+        grow = set(keep)
+        while grow:                              # what they need, and what that needs (a defence's jammer)
+            grow = {k for t in (by_key[g] for g in grow) for k in (t.needs, t.jammer_needs)
+                    if k in by_key and k not in keep}
+            keep |= grow
         todo = [t for t in todo if t.key in keep]
     for line in plan_lines(m, store, todo):
         print(line)

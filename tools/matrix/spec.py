@@ -42,7 +42,8 @@ NOT_CODE: frozenset[str] = frozenset(f"training/uavjam_rl/{m}.py" for m in (
 # What a jammer training runs besides: the jammer's trainer and the export of its blob (NOT_CODE for the others).
 JAMMER_CODE: tuple[str, ...] = ("training/uavjam_rl/train_jammer.py", "training/uavjam_rl/export.py")
 POLICY_FILES = ("policy_best.pt", "policy.pt")
-ROW_KEYS = ("jammer", "pos", "power_w", "on_s", "deadline_s", "threshold", "scenario")
+ROW_KEYS = ("jammer", "pos", "power_w", "on_s", "deadline_s", "threshold", "scenario", "uav_jammer")
+TRAINERS = ("train", "jammer", "committed")   # uavjam_rl.train | uavjam_rl.train_jammer + its blob | a folder
 ADDRESS_LEN = 16
 
 
@@ -84,7 +85,13 @@ def code_version(repo: Path = REPO, extra: Sequence[str] = (), paths: Sequence[s
 # ---------------------------------------------------------------- the matrix
 @dataclass(frozen=True)
 class Policy:
-    """A configuration trained over several seeds: name, trainer recipe, seeds 1..n_seeds."""
+    """A configuration trained over several seeds: name, trainer recipe, seeds 1..n_seeds.
+
+    trainer "train": `python -m uavjam_rl.train`; with `jammer` (a matrix jammer's name) it trains against that
+    jammer's blob, seed paired by `pair_seed`. trainer "jammer": `python -m uavjam_rl.train_jammer`, then the
+    blob export (`jammer.ujpb`, `jammer.h` beside its provenance.json) that defences and rows fly. trainer
+    "committed": no training, the committed folder `path` (its policy.pt and provenance.json) is evaluated as it is.
+    """
 
     name: str
     recipe: str
@@ -92,10 +99,18 @@ class Policy:
     extra: tuple[str, ...] = ()     # flags after the recipe's (overrides, e.g. a shorter wall limit)
     evaluate: str = POLICY_FILES[0]  # which file of the training is evaluated
     group: str = ""                  # what it is for (Table II, Fig. 9, ...)
+    trainer: str = "train"
+    jammer: str = ""                 # trainer "train": the matrix jammer it is trained against
+    path: str = ""                   # trainer "committed": the repository folder
 
     @property
     def seeds(self) -> list[int]:
         return list(range(1, self.n_seeds + 1))
+
+
+def pair_seed(seed: int, n_seeds: int) -> int:
+    """The seed of a jammer (n_seeds of them) that a policy's seed `seed` meets: the same one, cycling."""
+    return (seed - 1) % n_seeds + 1
 
 
 @dataclass(frozen=True)
@@ -142,8 +157,9 @@ class Task:
     seed: int
     row: str = ""
     episodes: int = 0
-    needs: str = ""                  # key of the training an evaluation needs
+    needs: str = ""                  # key of the training an evaluation needs ("" for a committed policy)
     expect_s: float | None = None    # expected wall time on one core (s), trainings only
+    jammer_needs: str = ""           # key of the jammer training a defence or a row needs
 
     @property
     def entry(self) -> str:
@@ -158,6 +174,7 @@ class Matrix:
     evals: list[EvalGroup]
     source: Path
     code: str = ""
+    code_jammer: str = ""            # the code version of jammer trainings (JAMMER_CODE counted)
     tasks: list[Task] = field(default_factory=list)
 
     def task(self, key: str) -> Task:
@@ -186,13 +203,10 @@ def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | No
     for p in doc.get("policy", []):
         if p["name"] in policies:
             raise ValueError(f"{path}: policy {p['name']} twice")
-        if p["recipe"] not in recipes.RECIPES:
-            raise ValueError(f"{path}: policy {p['name']}: unknown recipe {p['recipe']!r}")
         n = int(seeds if seeds is not None else p.get("seeds", default_seeds))
         if n < 1:
             raise ValueError(f"{path}: policy {p['name']}: seeds must be >= 1")
-        policies[p["name"]] = Policy(p["name"], p["recipe"], n, tuple(str(a) for a in p.get("extra_args", [])),
-                                     str(p.get("evaluate", POLICY_FILES[0])), str(p.get("group", "")))
+        policies[p["name"]] = _policy(Path(path), p, n)
     rows: dict[str, Row] = {}
     for name, s in doc.get("row", {}).items():
         bad = set(s) - set(ROW_KEYS)
@@ -210,44 +224,126 @@ def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | No
         evals.append(EvalGroup(str(e.get("name", "")), tuple(e["policies"]), tuple(e["rows"]),
                                int(e.get("episodes", top.get("episodes", 5000))),
                                int(e.get("seed", top.get("eval_seed", 1000)))))
+    for pol in policies.values():
+        if pol.jammer and (pol.jammer not in policies or policies[pol.jammer].trainer != "jammer"):
+            raise ValueError(f"{path}: policy {pol.name}: jammer {pol.jammer!r} is not a policy with trainer 'jammer'")
+    for r in rows.values():
+        j = r.settings.get("uav_jammer")
+        if j is not None and (j not in policies or policies[j].trainer != "jammer"):
+            raise ValueError(f"{path}: row {r.name}: uav_jammer {j!r} is not a policy with trainer 'jammer'")
     m = Matrix(str(top.get("name", Path(path).stem)), policies, rows, evals, Path(path))
     m.code = code if code is not None else code_version(repo)
+    m.code_jammer = (address({"code": code, "jammer_code": JAMMER_CODE}) if code is not None
+                     else code_version(repo, extra=JAMMER_CODE))
     m.tasks = expand(m, repo)
     return m
 
 
+def _policy(path: Path, p: Mapping[str, Any], n: int) -> Policy:
+    trainer = str(p.get("trainer", "train"))
+    if trainer not in TRAINERS:
+        raise ValueError(f"{path}: policy {p['name']}: trainer must be one of {TRAINERS}, got {trainer!r}")
+    if trainer == "committed":
+        if not p.get("path"):
+            raise ValueError(f"{path}: policy {p['name']}: a committed policy needs `path` (its folder)")
+        return Policy(p["name"], "", 1, (), str(p.get("evaluate", "policy.pt")), str(p.get("group", "")),
+                      trainer, "", str(p["path"]))
+    if p.get("recipe") not in recipes.RECIPES:
+        raise ValueError(f"{path}: policy {p['name']}: unknown recipe {p.get('recipe')!r}")
+    if (trainer == "jammer") != (p["recipe"] in recipes.JAMMER_RECIPES):
+        raise ValueError(f"{path}: policy {p['name']}: recipe {p['recipe']} is "
+                         f"{'' if p['recipe'] in recipes.JAMMER_RECIPES else 'not '}a jammer recipe, trainer {trainer}")
+    return Policy(p["name"], p["recipe"], n, tuple(str(a) for a in p.get("extra_args", [])),
+                  str(p.get("evaluate", POLICY_FILES[0])), str(p.get("group", "")), trainer, str(p.get("jammer", "")))
+
+
+def _inputs(repo: Path, argv: Sequence[str], cache: dict[str, str]) -> dict[str, str]:
+    """Committed files a training reads (recipes.inputs_of) -> their sha256; ValueError if one is missing."""
+    out = {}
+    for rel in recipes.inputs_of(argv):
+        if not (repo / rel).is_file():
+            raise ValueError(f"a training reads {rel}, which is not in {repo}")
+        out[rel] = _scenario_hash(repo, rel, cache)
+    return out
+
+
 def expand(m: Matrix, repo: Path = REPO) -> list[Task]:
-    """Tasks of a matrix with their addresses; an evaluation listed twice is kept once."""
+    """Tasks of a matrix with their addresses (jammers, then the other trainings, then evaluations); an
+    evaluation listed twice is kept once. A spec holds the keys below only where they apply, so the addresses
+    of plain trainings and rows do not depend on the jammer machinery."""
     hashes: dict[str, str] = {}
     trains: dict[str, Task] = {}
-    for p in m.policies.values():
+    order = sorted((p for p in m.policies.values() if p.trainer != "committed"), key=lambda p: p.trainer != "jammer")
+    for p in order:
         for seed in p.seeds:
             argv = recipes.trainer_args(p.recipe, seed, p.extra)
             scenario = recipes.scenario_of(argv)
+            jammer = p.trainer == "jammer"
             spec = {"kind": "train", "recipe": p.recipe, "argv": argv, "scenario": scenario,
-                    "scenario_sha256": _scenario_hash(repo, scenario, hashes), "seed": seed, "code": m.code}
+                    "scenario_sha256": _scenario_hash(repo, scenario, hashes), "seed": seed,
+                    "code": m.code_jammer if jammer else m.code}
+            if jammer:
+                spec["trainer"] = "jammer"
+            inputs = _inputs(repo, argv, hashes)
+            if inputs:
+                spec["inputs"] = inputs
+            jkey = ""
+            if p.jammer:
+                jkey = f"{p.jammer}_s{pair_seed(seed, m.policies[p.jammer].n_seeds)}"
+                spec["jammer"] = trains[jkey].address
             key = f"{p.name}_s{seed}"
             trains[key] = Task("train", key, address(spec), spec, tuple(argv), p.name, seed,
-                               expect_s=recipes.expected_wall_s(p.recipe))
+                               expect_s=recipes.expected_wall_s(p.recipe), jammer_needs=jkey)
     evals: dict[str, Task] = {}
     for g in m.evals:
         for pname in g.policies:
             p = m.policies[pname]
-            for seed in p.seeds:
-                tr = trains[f"{pname}_s{seed}"]
-                for rname in g.rows:
-                    row = m.rows[rname]
-                    argv = [*row.evaluate_args(), "--episodes", str(g.episodes), "--seed", str(g.seed),
-                            "--threads", "1", "--no-progress"]
-                    scenario = str(row.settings.get("scenario", recipes.DEFAULT_SCENARIO))
-                    spec = {"kind": "eval", "train": tr.address, "policy_file": p.evaluate,
-                            "row": {k: row.settings[k] for k in sorted(row.settings)}, "argv": argv,
-                            "scenario": scenario, "scenario_sha256": _scenario_hash(repo, scenario, hashes),
-                            "episodes": g.episodes, "seed": g.seed, "code": m.code}
+            for rname in g.rows:
+                row = m.rows[rname]
+                jname = row.settings.get("uav_jammer")
+                argv = [*row.evaluate_args(), "--episodes", str(g.episodes), "--seed", str(g.seed),
+                        "--threads", "1", "--no-progress"]
+                scenario = str(row.settings.get("scenario", recipes.DEFAULT_SCENARIO))
+                base = {"kind": "eval", "policy_file": p.evaluate,
+                        "row": {k: row.settings[k] for k in sorted(row.settings)}, "argv": argv,
+                        "scenario": scenario, "scenario_sha256": _scenario_hash(repo, scenario, hashes),
+                        "episodes": g.episodes, "seed": g.seed, "code": m.code}
+                if p.trainer == "committed":    # one evaluation, or one per seed of the row's jammer
+                    pairs = [(js, f"{pname}_j{js}@{rname}_e{g.episodes}") for js in m.policies[jname].seeds] \
+                        if jname else [(1, f"{pname}@{rname}_e{g.episodes}")]
+                    for js, key in pairs:
+                        spec = {**base, "committed": {n: _scenario_hash(repo, f"{p.path}/{n}", hashes)
+                                                      for n in (p.evaluate, "provenance.json")}}
+                        jkey = _row_jammer(spec, trains, jname, js)
+                        evals.setdefault(key, Task("eval", key, address(spec), spec, tuple(argv), pname, js,
+                                                   rname, g.episodes, jammer_needs=jkey))
+                    continue
+                for seed in p.seeds:
+                    tr = trains[f"{pname}_s{seed}"]
+                    spec = {**base, "train": tr.address}
+                    jkey = _row_jammer(spec, trains, jname, pair_seed(seed, m.policies[jname].n_seeds) if jname else 0)
                     key = f"{pname}_s{seed}@{rname}_e{g.episodes}"
                     evals.setdefault(key, Task("eval", key, address(spec), spec, tuple(argv), pname, seed,
-                                               rname, g.episodes, needs=tr.key))
+                                               rname, g.episodes, needs=tr.key, jammer_needs=jkey))
     return [*trains.values(), *evals.values()]
+
+
+def _row_jammer(spec: dict[str, Any], trains: Mapping[str, Task], jname: str | None, js: int) -> str:
+    """A row that flies a matrix jammer: its training's address goes into the spec; returns its key."""
+    if not jname:
+        return ""
+    jt = trains[f"{jname}_s{js}"]
+    spec["uav_jammer"] = jt.address
+    return jt.key
+
+
+def expected_seeds(m: Matrix, policy: str, row: str) -> list[int]:
+    """The seeds a (policy, row) cell has: the policy's, or for a committed policy the row's jammer's (else [1])."""
+    p = m.policies[policy]
+    if p.trainer != "committed":
+        return p.seeds
+    j = m.rows[row].settings.get("uav_jammer")
+    return m.policies[j].seeds if j else [1]
 
 
 def as_dict(t: Task) -> dict[str, Any]:

@@ -3,8 +3,8 @@
 Usage: python -m tools.matrix.stats [--matrix tools/matrix/matrix.toml] [--store results/matrix]
        [--out FILE.md] [--json FILE.json] [--reps 2000]
 
-For one configuration (a policy of the matrix, trained over seeds 1..N) and one evaluation row, each seed
-gives one SR and one DR (the metrics of `uavjam_rl.evaluate` over the row's episodes). Over the seeds:
+For one configuration (a policy of the matrix, trained over seeds 1..N; a committed policy on a row that flies
+a matrix jammer: over that jammer's seeds) and one evaluation row, each seed gives one SR and one DR (the metrics of `uavjam_rl.evaluate` over the row's episodes). Over the seeds:
 n, mean, sample std, min, max, and the interquartile mean (IQM, the 25%-trimmed mean of rliable:
 scipy.stats.trim_mean(x, 0.25)) with its stratified bootstrap 95% interval (rliable
 library.get_interval_estimates, percentile method, resampling seeds within each row). With fewer than 4
@@ -147,7 +147,7 @@ def policy_row_statistics(policy: str, row: str, episodes: int | None = None, st
     per = per_seed(m, Store(store), policy, row, episodes, exact)
     seeds = sorted(per)
     values = {k: np.array([per[s][k] for s in seeds]) for k in METRICS}
-    return _cell(policy, [row], seeds, values, per, m.policies[policy].seeds, reps)
+    return _cell(policy, [row], seeds, values, per, spec.expected_seeds(m, policy, row), reps)
 
 
 def table_statistics(policy: str, rows: Sequence[str], episodes: int | None = None, store: Path = DEFAULT_STORE,
@@ -160,7 +160,8 @@ def table_statistics(policy: str, rows: Sequence[str], episodes: int | None = No
     seeds = sorted(set.intersection(*(set(p) for p in pers.values()))) if pers else []
     values = {k: np.array([[pers[r][s][k] for r in rows] for s in seeds]).reshape(len(seeds), len(rows))
               for k in METRICS}
-    return _cell(policy, rows, seeds, values, pers, m.policies[policy].seeds, reps)
+    expected = sorted(set.intersection(*(set(spec.expected_seeds(m, policy, r)) for r in rows))) if rows else []
+    return _cell(policy, rows, seeds, values, pers, expected, reps)
 
 
 # ---------------------------------------------------------------- markdown
