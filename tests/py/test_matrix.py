@@ -26,6 +26,7 @@ from tools.matrix.store import Store  # noqa: E402
 
 REPO = spec.REPO
 SMOKE = REPO / "tools/matrix/smoke.toml"
+SMOKE_JAMMER = REPO / "tools/matrix/smoke_jammer.toml"
 PAPER = REPO / "tools/matrix/matrix.toml"
 LIB = Path(os.environ.get("UAVJAM_WORLD_LIB", REPO / "build/release/libujworld.so")).resolve()
 CODE = "0123456789abcdef"   # a fixed code version: the tree may change under a long test run
@@ -79,13 +80,114 @@ def test_paper_matrix_has_every_table_and_seeds() -> None:
         f"scenario_node_power_{p}_d200.json") for d in ("none", "hst") for p in ("p18", "p16"))
     positions = {tuple(r.settings.get("pos", ())) for r in m.rows.values() if r.settings["jammer"] == "continuous"}
     assert {(0, 0), (20, 20), (-20, 30), (-20, -10), (10, -10)} <= positions
-    assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 4 + 3 * 3
-    assert sum(t.kind == "train" for t in spec.load(PAPER, code=CODE, seeds=5).tasks) == 10 * 5
+    assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 4 + 3 * 3 + 4 + 4
+    assert sum(t.kind == "train" for t in spec.load(PAPER, code=CODE, seeds=5).tasks) == 18 * 5
+    # the intelligent jammer: J1-J4 against the committed pi^V_1 / pi^V_2 headers, pi^Vd_k against J_k's blob
+    assert {p.group for p in m.policies.values()} >= {"Table VII", "Table VIII", "Table IX"}
+    for k, attacked in ((1, "none_d100"), (2, "none_d200"), (3, "none_d100"), (4, "none_d200")):
+        j, vd = m.task(f"j{k}_s1"), m.task(f"vd{k}_s1")
+        assert j.spec["trainer"] == "jammer" and j.spec["code"] == m.code_jammer != m.code
+        assert list(j.spec["inputs"]) == [f"libuavjam/policies/{attacked}.h"]
+        assert vd.jammer_needs == j.key and vd.spec["jammer"] == j.address
+        assert list(vd.spec["inputs"]) == [f"training/policies/{attacked}/teacher.pt"]
+        assert m.task(f"vd{k}_s1@vs_j{k}_e5000").jammer_needs == j.key
+    assert [t.key for t in m.tasks if t.policy == "pi_v2"] == ["pi_v2@own_nojam_e5000", "pi_v2_j1@vs_j2_e5000",
+                                                               "pi_v2_j1@vs_j4_e5000"]
+    assert "train" not in m.task("pi_v2_j1@vs_j2_e5000").spec and not m.task("pi_v2_j1@vs_j2_e5000").needs
+    three = spec.load(PAPER, code=CODE, seeds=3)       # a defence seed meets the jammer of its own seed
+    assert three.task("vd2_s3").jammer_needs == "j2_s3"
+    assert {t.key for t in three.tasks if t.policy == "pi_v2" and "vs_j2" in t.key} == {
+        f"pi_v2_j{s}@vs_j2_e5000" for s in (1, 2, 3)}
+    assert spec.expected_seeds(three, "pi_v2", "vs_j2") == [1, 2, 3] and spec.pair_seed(5, 3) == 2
     # every matrix recipe names a recipe the trainer has
-    from uavjam_rl import train
+    from uavjam_rl import train, train_jammer
     for name, (flags, _) in recipes.RECIPES.items():
         if "--recipe" in flags:
-            assert flags[flags.index("--recipe") + 1] in train.RECIPES, name
+            known = train_jammer.RECIPES if name in recipes.JAMMER_RECIPES else train.RECIPES
+            assert flags[flags.index("--recipe") + 1] in known, name
+
+
+def test_jammer_addresses_chain() -> None:
+    """A jammer's code (its trainer, the blob export) or its recipe moves the jammer, its defences and their rows,
+    and nothing else; a committed policy's file is in its rows' addresses."""
+    a = spec.load(SMOKE_JAMMER, code=CODE)
+    assert [t.key for t in a.tasks] == ["smoke_j_s1", "smoke_vd_s1", "smoke_vd_s1@vs_j_e8", "none_d200_j1@vs_j_e8"]
+    b = spec.load(SMOKE_JAMMER, code=CODE)
+    b.code_jammer = "fedcba9876543210"
+    b.tasks = spec.expand(b)
+    moved = {t.key for t, u in zip(a.tasks, b.tasks) if t.address != u.address}
+    assert moved == {t.key for t in a.tasks}                  # every task here flies or trains against the jammer
+    plain = spec.load(SMOKE, code=CODE)
+    plain.code_jammer = "fedcba9876543210"
+    assert [t.address for t in spec.expand(plain)] == [t.address for t in spec.load(SMOKE, code=CODE).tasks]
+    ev = a.task("none_d200_j1@vs_j_e8")
+    assert ev.spec["committed"]["policy.pt"] == spec.sha256_file(REPO / "training/policies/none_d200/policy.pt")
+    with pytest.raises(ValueError, match="not a policy with trainer 'jammer'"):
+        bad = SMOKE_JAMMER.read_text().replace('jammer = "smoke_j"', 'jammer = "none_d200"')
+        spec.load(_write(bad), code=CODE)
+
+
+def _write(text: str) -> Path:
+    import tempfile
+    f = tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False)
+    f.write(text)
+    f.close()
+    return Path(f.name)
+
+
+def test_code_version_of_a_jammer_counts_its_trainer(tmp_path: Path) -> None:
+    repo = tmp_path / "r"
+    (repo / "training/uavjam_rl").mkdir(parents=True)
+    (repo / "training/uavjam_rl/a.py").write_text("x = 1\n")
+    subprocess.run(["git", "init", "-q"], cwd=repo, check=True)
+    base, jam = spec.code_version(repo), spec.code_version(repo, extra=spec.JAMMER_CODE)
+    (repo / "training/uavjam_rl/train_jammer.py").write_text("y = 1\n")
+    assert spec.code_version(repo) == base                                  # not what a plain training runs
+    assert spec.code_version(repo, extra=spec.JAMMER_CODE) != jam           # what a jammer training runs
+    (repo / "tools/matrix").mkdir(parents=True)
+    (repo / "tools/matrix/recipes.py").write_text("R = {}\n")
+    assert spec.code_version(repo) == base                                  # recipes: their flags are addressed
+    assert spec.code_version(repo, paths=(*spec.CODE_PATHS, "tools/matrix/recipes.py")) != base
+
+
+def test_readdress_moves_only_entries_of_these_files(tmp_path: Path) -> None:
+    from tools.matrix import readdress
+    old_paths = (*spec.CODE_PATHS, "tools/matrix/recipes.py")
+    old_code = spec.code_version(paths=old_paths)
+    old = spec.load(SMOKE, code=old_code)
+    new = spec.load(SMOKE)
+    stale = spec.load(SMOKE, code="0000000000000000")
+    st = Store(tmp_path)
+    rec = {"finished_utc": "2026-12-22T10:00:00+00:00"}
+    for t in old.tasks:
+        if t.kind == "train":
+            st.put_train(t, {"policy_best.pt": b"p"}, {**rec, "task": spec.as_dict(t)}, b"log")
+        else:
+            st.put_eval(t, {**rec, "task": spec.as_dict(t), "record": {"metrics": {}}}, b"log")
+    st.put_train(stale.task("smoke_hst_s1"), {"policy_best.pt": b"q"}, {**rec, "task": {}}, b"log")
+    moved = readdress.readdress(SMOKE, st, old_paths)
+    assert sorted(k for k, _, _ in moved) == sorted(t.key for t in new.tasks)
+    for t_new, t_old in zip(new.tasks, old.tasks):
+        assert st.done(t_new) and not st.done(t_old)
+        r = json.loads((st.train_dir(t_new) / "task.json").read_text()) if t_new.kind == "train" else st.read_eval(t_new)
+        assert r["task"]["address"] == t_new.address and r["readdressed"] == {"from": t_old.address, "old_code": old_code}
+        if t_new.kind == "eval":
+            assert r["task"]["spec"]["train"] == new.task(t_new.needs).address
+            assert st.eval_json(t_new).with_suffix(".log").read_bytes() == b"log"
+    assert st.done(stale.task("smoke_hst_s1"))                           # another code version stays put
+    assert readdress.readdress(SMOKE, st, old_paths) == []               # nothing left to move
+
+
+def test_plan_waits_for_the_jammer() -> None:
+    from tools.matrix.run import estimate_wall_s
+    j = spec.Task("train", "j_s1", "a" * 16, {}, (), "j", 1, expect_s=100.0)
+    d = spec.Task("train", "d_s1", "b" * 16, {}, (), "d", 1, expect_s=50.0, jammer_needs="j_s1")
+    e = spec.Task("eval", "d_s1@r", "c" * 16, {}, (), "d", 1, "r", 10, needs="d_s1", jammer_needs="j_s1")
+    t = spec.Task("train", "t_s1", "d" * 16, {}, (), "t", 1, expect_s=120.0)
+    e2 = spec.Task("eval", "t_s1@r", "e" * 16, {}, (), "t", 1, "r", 10, needs="t_s1")
+    assert estimate_wall_s([j, d, e, t, e2], 2, eval_s=10.0) == pytest.approx(160.0)   # j, d, e after one another
+    assert estimate_wall_s([j, d, e, t, e2], 1, eval_s=10.0) == pytest.approx(290.0)
+    assert estimate_wall_s([j, d, e, t, e2], 8, eval_s=10.0) == pytest.approx(160.0)   # the chain limits it
 
 
 def test_ray_stays_in_tools_matrix() -> None:
@@ -232,6 +334,26 @@ def test_cluster_worker_killed_and_retried_to_the_same_result(local, tmp_path: P
     finally:
         ray.shutdown()
         cluster.shutdown()
+
+
+def test_jammer_then_defence_on_a_local_ray(local, tmp_path: Path) -> None:
+    """smoke_jammer.toml: a jammer training and its blob, a defence trained against it, rows flying it."""
+    m = spec.load(SMOKE_JAMMER, code=CODE)
+    store = Store(tmp_path / "jam")
+    out = run_matrix(m, store, m.tasks, _opts())       # the module's local Ray (the fixture started it)
+    assert {k: e.state for k, e in out.entries.items()} == {t.key: "done" for t in m.tasks}
+    jd = store.train_dir(m.task("smoke_j_s1"))
+    assert (jd / "jammer.ujpb").read_bytes()[:4] and (jd / "jammer.h").is_file()
+    jprov = spec.sha256_file(jd / "provenance.json")
+    log = (store.train_dir(m.task("smoke_vd_s1")) / "train.log").read_text()
+    assert "uavjam_rl.train --recipe ijdef" in log and "--uav-jammer " in log and "jammer/jammer.ujpb" in log
+    prov = json.loads((store.train_dir(m.task("smoke_vd_s1")) / "provenance.json").read_text())
+    assert prov["world_config"]["layout"] == "ijdef"
+    for key in ("smoke_vd_s1@vs_j_e8", "none_d200_j1@vs_j_e8"):
+        rec = store.read_eval(m.task(key))["record"]
+        assert rec["episodes"] == 8 and rec["uav_jammer"]["frozen_jammer"]["provenance_sha256"] == jprov
+    cell = stats.policy_row_statistics("none_d200", "vs_j", store=store.root, m=m, reps=200)
+    assert cell["seeds"] == [1] and cell["missing_seeds"] == []
 
 
 def test_newest_entry_is_by_recorded_finish_not_file_time(tmp_path: Path) -> None:
