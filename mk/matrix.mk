@@ -7,7 +7,9 @@
 #   make matrix ONLY=REGEX      only the missing tasks whose key matches (and the trainings they need)
 #   make matrix SEEDS=5         every policy with 5 seeds (the file's per-policy numbers otherwise)
 #   make matrix-stats           the statistics over seeds of what the store holds: results/matrix/stats.md
-#   make matrix-smoke           two smoke trainings and two rows into $(BUILD)/matrix-smoke (~1-2 min)
+#   make matrix-smoke           two smoke trainings and two rows into $(BUILD)/matrix-smoke, then the jammer chain
+#                               (a smoke jammer, a defence against it, two rows flying it) into
+#                               $(BUILD)/matrix-smoke-jammer (~2 min)
 
 .PHONY: matrix matrix-smoke matrix-stats
 
@@ -26,8 +28,10 @@ matrix-stats: deps ## Statistics over training seeds (spread, IQM, bootstrap 95%
 	$(PY) -m tools.matrix.stats --matrix $(MATRIX) --store $(MATRIX_STORE) --out $(MATRIX_STORE)/stats.md \
 	  --json $(MATRIX_STORE)/stats.json
 
-matrix-smoke: deps world-release ## The smoke matrix (2 trainings of 1024 env steps, 2 rows of 16 episodes per seed) on a local Ray into $(BUILD)/matrix-smoke
+matrix-smoke: deps world-release ## The smoke matrices (2 trainings of 1024 env steps, 2 rows per seed; a jammer, its defence, 2 rows flying it) on a local Ray into $(BUILD)/matrix-smoke*
 	$(PY) -m tools.matrix.run --matrix tools/matrix/smoke.toml --store $(BUILD)/matrix-smoke --lib $(BUILD)/release/libujworld.so \
 	  $(if $(CPUS),--num-cpus $(CPUS))
+	$(PY) -m tools.matrix.run --matrix tools/matrix/smoke_jammer.toml --store $(BUILD)/matrix-smoke-jammer \
+	  --lib $(BUILD)/release/libujworld.so $(if $(CPUS),--num-cpus $(CPUS))
 	$(PY) -m tools.matrix.stats --matrix tools/matrix/smoke.toml --store $(BUILD)/matrix-smoke --reps 2000 \
 	  --out $(BUILD)/matrix-smoke/stats.md && cat $(BUILD)/matrix-smoke/stats.md

@@ -280,3 +280,20 @@ def test_table_u_flies_the_scripted_pursuer_the_whole_mission(out: Path) -> None
     assert tu["jammers"]["P1"]["pursuer"] and tu["jammers"]["P1"]["kind"] == "pursuer"
     md = (out / "intelligent_jammer.md").read_text()
     assert "Beyond the paper: jammers that no table names" in md and "the scripted pursuer" in md
+
+
+def test_matrix_section_puts_the_matrix_beside_the_committed_row(tmp_path: Path) -> None:
+    """A store with one row of the matrix's own jammer J2 against the committed pi^V_2: the report's matrix
+    section prints that seed's SR / DR beside the committed Table VIII row of the same label."""
+    from tools.matrix import spec as mspec
+    from tools.matrix import stats as mstats
+    from tools.matrix.store import Store
+    m = mspec.load(mstats.DEFAULT_MATRIX)
+    t = m.task("pi_v2_j1@vs_j2_e5000")
+    Store(tmp_path).write_json(Store(tmp_path).eval_json(t), {"task": mspec.as_dict(t), "record": {
+        "metrics": {"sr": {"value": 0.25}, "dr": {"value": 0.125}}}})
+    recs = {"8": {"results": [{"label": "pi^V_2 vs J2", "metrics": {"sr": {"value": 0.227}, "dr": {"value": 0.177}}}]}}
+    md = pi.matrix_markdown(recs, store=tmp_path)
+    assert "| pi^V_2 vs J2 | 1 | 25.0 / 12.5 | 22.7 / 17.7 |" in md
+    assert md.count("\n| pi") == 1                                   # only what the store holds
+    assert pi.matrix_markdown(recs, store=tmp_path / "none") == ""

@@ -784,6 +784,51 @@ def c_path_markdown(torch_rec: Record, c_rec: Record) -> str:
     return "\n".join(lines) + "\n"
 
 
+MATRIX_STORE = REPO / "results" / "matrix"
+MATRIX_LABELS = {"pi_v1": "pi^V_1", "pi_v2": "pi^V_2", **{f"vd{k}": f"pi^Vd_{k}" for k in range(1, 5)}}
+
+
+def matrix_markdown(recs: Mapping[str, Mapping[str, Any]], store: Path = MATRIX_STORE) -> str:
+    """The matrix's retraining of Tables VII-IX (tools/matrix: its own jammers j1-j4 and defences vd1-vd4, at the
+    code version of the run) beside the committed rows of the same name: one line per (policy, row) the store
+    holds. Empty when it holds none."""
+    if not (store / "eval").is_dir():
+        return ""
+    from tools.matrix import spec as mspec
+    from tools.matrix import stats as mstats
+    m = mspec.load(mstats.DEFAULT_MATRIX)
+    committed = {r["label"]: r["metrics"] for rec in recs.values() for r in rec.get("results", [])}
+    lines = []
+    for g in m.evals:
+        for pname in g.policies:
+            if pname not in MATRIX_LABELS:
+                continue
+            for rname in g.rows:
+                c = mstats.policy_row_statistics(pname, rname, g.episodes, store=store, m=m)
+                if not c["seeds"]:
+                    continue
+                j = m.rows[rname].settings.get("uav_jammer")
+                label = MATRIX_LABELS[pname] + (f" vs J{j[1:]}" if j else ", no jammer")
+                per = c["per_seed"]
+                cur = all(v["current"] for v in per.values())
+                vals = "; ".join(f"{100 * v['sr']:.1f} / {100 * v['dr']:.1f}" for _, v in sorted(per.items()))
+                mine = committed.get(label)
+                ref = (f"{100 * mine['sr']['value']:.1f} / {100 * mine['dr']['value']:.1f}" if mine else "-")
+                lines.append(f"| {label} | {len(per)}{'' if cur else ' (earlier code)'} | {vals} | {ref} |")
+    if not lines:
+        return ""
+    return ("## The matrix's retraining\n\n"
+            "`make matrix` (tools/matrix/matrix.toml) trains its own jammers J1-J4 (against the committed pi^V_1 and "
+            "pi^V_2 headers) and defences pi^Vd_1-4 (against the matrix jammer of the same seed, warm-started from the "
+            "attacked policy's committed teacher), and flies them on the same 5000 episodes of seed 1000. A matrix "
+            "policy is its training's float `policy_best.pt`; the committed pi^Vd are QAT students of earlier "
+            "trainings, and the committed rows fly the committed jammers. So the two columns compare two trainings "
+            "of the same recipe, not one policy on two engines. Figures are SR % / DR %, one value per seed "
+            "(`make matrix-stats` has the statistics over seeds).\n\n"
+            "| row | seeds | matrix SR / DR per seed | committed SR / DR |\n|---|---|---|---|\n"
+            + "\n".join(lines) + "\n")
+
+
 def write_report(out: Path) -> Path:
     """results/intelligent_jammer.md from the table JSON files present, with the hand-written notes merged in."""
     recs = {k: json.loads((out / SUBDIR / f"table{k}.json").read_text())
@@ -828,6 +873,11 @@ def write_report(out: Path) -> Path:
     parts.append("## The jammers\n\n" + jammers_markdown(done))
     if "jammers" in notes:
         parts.append(notes["jammers"] + "\n")
+    mx = matrix_markdown(recs)
+    if mx:
+        parts.append(mx)
+        if "matrix" in notes:
+            parts.append(notes["matrix"] + "\n")
     pol = policies_markdown(done)
     if pol:
         parts.append("## Policies\n\n" + pol)
