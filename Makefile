@@ -296,9 +296,11 @@ qat-all: deps world-release ## make qat for every committed policy, two at a tim
 DEFENCE_POLICIES ?= $(notdir $(wildcard training/policies/vd[1-4]))
 # The arms race's defences a next round's jammer flies against (mk/arms_race.mk) have headers too: ARMS_RACE_HEADERS.
 ARMS_RACE_HEADERS ?= ar1_d
-EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 $(DEFENCE_POLICIES) $(ARMS_RACE_HEADERS) $(if $(EXPORT_V1),none_d100 vj_d100 hst_d100)
-AGREEMENT_POLICIES ?= none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200 \
-  $(if $(EXPORT_V1),none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100)
+# The Table V policies have headers so that make paper-power can fly Table V through the C path (PARTS=table5c).
+POWER_HEADERS ?= none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200
+EXPORT_POLICIES ?= none_d200 vj_d200 hst_d200 $(DEFENCE_POLICIES) $(ARMS_RACE_HEADERS) $(POWER_HEADERS) \
+  $(if $(EXPORT_V1),none_d100 vj_d100 hst_d100)
+AGREEMENT_POLICIES ?= $(if $(EXPORT_V1),none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100)
 export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)
 	@for n in $(EXPORT_POLICIES); do \
 	  g=""; [ $$n = none_d100 ] && g="--golden tests/data/golden_none_d100.h"; \

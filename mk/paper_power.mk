@@ -8,11 +8,13 @@
 #                                  ONLY=fig9); writes results/power_study.md,
 #                                  results/power/*.json, results/fig9_convergence.png and a marked section
 #                                  of results/ground_jamming.md
-#   make paper-power PARTS=fig9    one part (table5, radii, fig9); EPISODES=N for fewer episodes
+#   make paper-power PARTS=fig9    one part (table5, table5c, radii, fig9); EPISODES=N for fewer episodes
+#   make paper-power PARTS=table5c Table V's policies through libuavjam's C fixed-point path (their committed
+#                                  headers: make export) beside PyTorch: results/power/table5_<p>_c.json
 #   make paper-power OUT=/tmp/x    write there instead of results/ (a small trial run must not
 #                                  replace the committed results)
 
 .PHONY: paper-power
 
-paper-power: deps all world-release ## Paper Table V, radii and Fig. 9 (DQN/DDQN/D3QN) from committed policies and logs (PARTS=table5,radii,fig9 EPISODES=5000 OUT=results)
+paper-power: deps all world-release ## Paper Table V, radii and Fig. 9 (DQN/DDQN/D3QN) from committed policies and logs (PARTS=table5,table5c,radii,fig9 EPISODES=5000 OUT=results)
 	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.power --episodes $(or $(EPISODES),5000) $(if $(PARTS),--parts $(PARTS)) $(if $(OUT),--out $(OUT))

@@ -11,6 +11,7 @@ import pytest
 from tools.paper import ground as pg
 from tools.paper import numbers
 from tools.paper import power as pp
+from tools.paper.report import pick
 from tools.paper import report as rp
 
 POLICIES = Path(__file__).resolve().parents[2] / "training" / "policies"
@@ -59,6 +60,37 @@ def test_table5_smoke(tmp_path: Path) -> None:
         assert c[3:] == [f"{sr:g}", f"{dr:g}", "-", "-", "-", "-", f"{reward:g}"]  # no DR (all episodes), TR, CR, NR printed
         ours = [float(x.split()[0]) for x in above[3:5]]   # our SR and DR point estimates are in the row above
         assert all(0.0 <= v <= 100.0 for v in ours)
+
+
+def test_table5_c_path_beside_pytorch(tmp_path: Path) -> None:
+    """PARTS=table5c flies both policies of a node power through libuavjam's uavjam_step (their committed
+    headers) on the same episodes; the report compares every SR and DR with PyTorch's."""
+    assert pp.main(["--parts", "table5,table5c", "--powers", "p16", "--episodes", "40", "--out", str(tmp_path)]) == 0
+    c = json.loads((tmp_path / "power" / "table5_p16_c.json").read_text())
+    t = json.loads((tmp_path / "power" / "table5_p16.json").read_text())
+    assert c["engine"] == "c" and c["table"] == "5_p16_c" and set(c["sources"]) == {"none", "hst"}
+    assert len(c["results"]) == 6
+    for k in ("none", "hst"):
+        src = c["sources"][k]
+        assert src["engine"] == "c" and src["header"] == f"libuavjam/policies/{k}_p16_d200.h" and src["header_sha256"]
+    md = (tmp_path / "power_study.md").read_text()
+    assert "Table V through the C fixed-point path" in md
+    worst = max(abs(100 * (pick(c, row, k)["metrics"][m]["value"] - pick(t, row, k)["metrics"][m]["value"]))
+                for row in t["rows"] for k in ("none", "hst") for m in ("sr", "dr")
+                if pick(t, row, k)["metrics"][m]["value"] is not None)
+    assert f"Largest difference: {worst:.1f} points" in md
+
+
+def test_c_path_markdown_known_answer() -> None:
+    def rec(sr: float, dr: float | None) -> dict:
+        m = {"sr": {"value": sr}, "dr": {"value": dr}}
+        return {"power": "p18", "label": "10^-1.8 W", "episodes": 10, "seed": 1000, "rows": ["no jammer"],
+                "results": [{"source": k, "row": "no jammer", "metrics": m} for k in ("none", "hst")]}
+    md, worst = pp.c_path_markdown([rec(0.990, 1.0)], {"p18": rec(0.984, 0.999)})
+    assert worst == pytest.approx(0.6) and "it misses the bar" in md and "| -0.6 |" in md
+    md, worst = pp.c_path_markdown([rec(0.99, None)], {"p18": rec(0.99, None)})
+    assert worst == pytest.approx(0.0) and "it meets the bar" in md
+    assert pp.c_path_markdown([rec(0.99, 1.0)], {}) == ("", None)
 
 
 def test_policy_of_another_scenario_is_refused() -> None:

@@ -61,7 +61,8 @@ FIG9_ALGOS = ("dqn", "ddqn", "d3qn")
 FIG9_SEEDS = (1, 2, 3)
 SR_TARGET = 0.95
 SECONDARY_TARGETS = (0.90, 0.80)   # reported beside the 95% target, which a 500k-step run may not reach
-ALL_PARTS = ("table5", "radii", "fig9")
+ALL_PARTS = ("table5", "table5c", "radii", "fig9")
+C_BAR_POINTS = 0.5     # the C fixed-point path within this many points of PyTorch on every SR and DR
 BEGIN, END = "<!-- power-study:begin -->", "<!-- power-study:end -->"
 JAM_POS = (0.0, 0.0)
 RADIUS_DISTANCES = (0.0, 10.0, 20.0, 30.0)
@@ -105,6 +106,12 @@ def sources(p: PowerSetting) -> dict[str, Source]:
             "oracle_ot": Source("oracle_ot", "oracle planner, on time", None, "oracle-on-time")}
 
 
+def c_sources(p: PowerSetting) -> dict[str, Source]:
+    """The same two policies flown by libuavjam's fixed-point path (their committed headers, make export)."""
+    return {"none": Source("none", f"D3QN, no defence, trained at {p.label}, C fixed point", f"none_{p.key}_d200", "c"),
+            "hst": Source("hst", f"D3QN, HST defence, trained at {p.label}, C fixed point", f"hst_{p.key}_d200", "c")}
+
+
 def check_scenario(p: PowerSetting) -> None:
     got = rp.scenario_facts(p.scenario).node_power_w
     if abs(got - p.node_power_w) > 1e-6 * p.node_power_w:
@@ -124,10 +131,13 @@ def rows_for(p: PowerSetting) -> list[Row]:
 # ---------------------------------------------------------------- Table V evaluation
 def play(src: Source, cfg: WorldConfig, scenario: Path, episodes: int, seed: int) -> Any:
     """uj_info_t rows of episodes 0..n-1 of `seed` in the world of `scenario`."""
-    from uavjam_rl.evaluate import load_policy, run_episodes
+    from uavjam_rl.evaluate import check_c_policy, load_policy, run_episodes
     if src.policy is None:  # the scripted pilot or the oracle planner (engine pilot / oracle / oracle-on-time)
         return run_episodes(src.engine, episodes, seed, cfg, scenario=scenario)
     net, meta = load_policy(rp.policy_path(src.policy))
+    if src.engine == "c":   # libuavjam's uavjam_step with the header exported from this very policy file
+        check_c_policy(src.policy, rp.policy_path(src.policy))
+        return run_episodes("onboard", episodes, seed, cfg, scenario=scenario, onboard=src.policy)
     trained = ((meta or {}).get("scenario") or {}).get("sha256")
     want = prov.scenario_record(scenario)["sha256"]
     if trained != want:
@@ -148,14 +158,16 @@ class PrintProgress(rp.Progress):
               f"({entry['wall_s']:.1f} s)", file=sys.stderr, flush=True)
 
 
-def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str]) -> Record:
-    """Every source on every row of one node power; one JSON record with its provenance."""
+def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str], engine: str = "torch") -> Record:
+    """Every source on every row of one node power (engine c: the two policies through the C path); one JSON
+    record with its provenance."""
     check_scenario(p)
     t0 = time.perf_counter()
-    srcs, rows = sources(p), rows_for(p)
+    srcs, rows = (c_sources(p) if engine == "c" else sources(p)), rows_for(p)
     results = rp.evaluate_rows(list(srcs.values()), rows, episodes,
                                lambda src, row, n: play(src, row.config, p.scenario, n, seed), {}, PrintProgress(p.key))
-    return {"table": f"5_{p.key}", "power": p.key, "label": p.label, "node_power_w": p.node_power_w,
+    return {"table": f"5_{p.key}" + ("_c" if engine == "c" else ""), "engine": engine, "power": p.key,
+            "label": p.label, "node_power_w": p.node_power_w,
             "deadline_s": rows[0].config.deadline_s,
             "jammers_w": list(p.jammers_w), "jammer_pos": list(JAM_POS), "episodes": episodes, "seed": seed,
             "episode_indices": [0, episodes - 1], "rows": [r.label for r in rows],
@@ -286,6 +298,39 @@ def agreement_markdown(recs: Sequence[Record]) -> str:
                          f"points from the paper on average over its 4 rows; the paper's value lies inside our 95% "
                          f"interval for {inside} of {total} SR/DR figures.")
     return "\n".join(lines) + "\n"
+
+
+def c_path_markdown(recs: Sequence[Record], c_recs: Mapping[str, Record]) -> tuple[str, float | None]:
+    """Table V through libuavjam's fixed-point path beside PyTorch: per row SR and DR and their differences in
+    points; returns the markdown and the largest difference (None: nothing to compare)."""
+    lines = ["| node power | who | row | SR % C | SR % PyTorch | SR diff | DR % C | DR % PyTorch | DR diff |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    worst: float | None = None
+    for rec in recs:
+        c = c_recs.get(rec["power"])
+        if c is None or c["episodes"] != rec["episodes"] or c["seed"] != rec["seed"]:
+            continue
+        for key in ("none", "hst"):
+            for row in rec["rows"]:
+                t, m = pick(rec, row, key)["metrics"], pick(c, row, key)["metrics"]
+                diffs = []
+                cells = []
+                for k in ("sr", "dr"):
+                    cv, tv = m[k]["value"], t[k]["value"]
+                    if cv is None or tv is None:
+                        cells += ["-", "-", "-"]
+                        continue
+                    d = 100 * (cv - tv)
+                    diffs.append(abs(d))
+                    cells += [f"{100 * cv:.1f}", f"{100 * tv:.1f}", f"{d:+.1f}"]
+                if diffs:
+                    worst = max(worst or 0.0, *diffs)
+                lines.append(rp.md_row([rec["label"], key, row, *cells]))
+    if worst is None:
+        return "", None
+    verdict = "meets" if worst <= C_BAR_POINTS + 1e-9 else "misses"
+    return ("\n".join(lines) + f"\n\nLargest difference: {worst:.1f} points; it {verdict} the bar "
+            f"(within {C_BAR_POINTS:g} points on every SR and DR).\n"), worst
 
 
 # ---------------------------------------------------------------- radii
@@ -784,6 +829,7 @@ def load_json(path: Path) -> Record | None:
 def report_body(out: Path, h: str) -> str:
     """The study's markdown with section headings at level `h` (## or ###)."""
     recs = [r for r in (load_json(out / "power" / f"table5_{p.key}.json") for p in POWERS) if r]
+    c_recs = {r["power"]: r for r in (load_json(out / "power" / f"table5_{p.key}_c.json") for p in POWERS) if r}
     by = {r["power"]: r for r in recs}
     radii = load_json(out / "power" / "radii.json")
     f9 = load_json(out / "power" / "fig9.json")
@@ -806,6 +852,13 @@ def report_body(out: Path, h: str) -> str:
                      + "Failure causes (mutually exclusive outcomes, as in Tables II-VI):\n\n" + rp.causes_table(recs) + "\n")
         if "2" in notes:
             parts.append(notes["2"] + "\n")
+        c_md, _ = c_path_markdown(recs, c_recs)
+        if c_md:
+            parts.append(f"{h} Table V through the C fixed-point path\n\n"
+                         "The two policies of each node power flown by libuavjam's uavjam_step inside the world (their "
+                         "committed headers, exported from the very policy files above: Q16, int8 weights and int16 "
+                         "activations), on the same episodes, beside PyTorch's float network (`make paper-power "
+                         "PARTS=table5c`, results/power/table5_<p>_c.json).\n\n" + c_md)
     if radii:
         parts.append(f"{h} Reliable-transmission radii of the Table V settings (libuavjam channel model)\n\n"
                      + radii_markdown(radii) + "\n" + radii_sentence(radii, checks) + "\n")
@@ -869,6 +922,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                     rec = evaluate_power(p, a.episodes, a.seed, list(sys.argv[1:] if argv is None else argv))
                     (out / "power" / f"table5_{p.key}.json").write_text(json.dumps(prov.portable(rec), indent=2))
                     print(f"table V {p.key}: {rec['wall_s']:.0f} s -> {out / 'power' / f'table5_{p.key}.json'}")
+        if "table5c" in parts:
+            for p in POWERS:
+                if p.key in keys:
+                    rec = evaluate_power(p, a.episodes, a.seed, list(sys.argv[1:] if argv is None else argv), "c")
+                    path = out / "power" / f"table5_{p.key}_c.json"
+                    path.write_text(json.dumps(prov.portable(rec), indent=2))
+                    print(f"table V {p.key}, C path: {rec['wall_s']:.0f} s -> {path}")
         if "radii" in parts:
             (out / "power" / "radii.json").write_text(json.dumps(prov.portable(radii_facts()), indent=2))
         if "fig9" in parts:
