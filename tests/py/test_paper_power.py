@@ -79,6 +79,10 @@ def test_table5_c_path_beside_pytorch(tmp_path: Path) -> None:
                 for row in t["rows"] for k in ("none", "hst") for m in ("sr", "dr")
                 if pick(t, row, k)["metrics"][m]["value"] is not None)
     assert f"Largest difference: {worst:.1f} points" in md
+    for r in c["results"]:                      # the pairing with PyTorch accounts for the SR difference
+        pr, t_sr = r["paired_with_torch"], pick(t, r["row"], r["source"])["metrics"]["sr"]["value"]
+        assert pr["episodes"] == 40 and 0 <= pr["same_trajectory"] <= 40
+        assert (pr["c_only_success"] - pr["torch_only_success"]) / 40 == pytest.approx(r["metrics"]["sr"]["value"] - t_sr)
 
 
 def test_c_path_markdown_known_answer() -> None:

@@ -164,8 +164,12 @@ def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str
     check_scenario(p)
     t0 = time.perf_counter()
     srcs, rows = (c_sources(p) if engine == "c" else sources(p)), rows_for(p)
-    results = rp.evaluate_rows(list(srcs.values()), rows, episodes,
-                               lambda src, row, n: play(src, row.config, p.scenario, n, seed), {}, PrintProgress(p.key))
+    if engine == "c":
+        results = paired_c_rows(p, list(srcs.values()), rows, episodes, seed)
+    else:
+        results = rp.evaluate_rows(list(srcs.values()), rows, episodes,
+                                   lambda src, row, n: play(src, row.config, p.scenario, n, seed), {},
+                                   PrintProgress(p.key))
     return {"table": f"5_{p.key}" + ("_c" if engine == "c" else ""), "engine": engine, "power": p.key,
             "label": p.label, "node_power_w": p.node_power_w,
             "deadline_s": rows[0].config.deadline_s,
@@ -176,6 +180,37 @@ def evaluate_power(p: PowerSetting, episodes: int, seed: int, argv: Sequence[str
             "git": prov.git_record(), "software": prov.software_record(),
             "command": prov.command("tools.paper.power", argv),
             "results": results, "wall_s": round(time.perf_counter() - t0, 1)}
+
+
+def paired(c_eps: Any, t_eps: Any) -> dict[str, int]:
+    """Episode by episode, the C path against PyTorch on the same episodes: how many fly the same trajectory (same
+    steps, collisions, success and data), and how many succeed on one engine only."""
+    from uavjam_rl.evaluate import outcome_arrays
+    c, t = outcome_arrays(c_eps), outcome_arrays(t_eps)
+    same = ((c["t_s"] == t["t_s"]) & (c["collided"] == t["collided"]) & (c["success"] == t["success"])
+            & (np.abs(c["collected"] - t["collected"]) < 1e-3))
+    return {"episodes": int(same.size), "same_trajectory": int(same.sum()),
+            "c_only_success": int((c["success"] & ~t["success"]).sum()),
+            "torch_only_success": int((t["success"] & ~c["success"]).sum())}
+
+
+def paired_c_rows(p: PowerSetting, srcs: Sequence[Source], rows: Sequence[Row], episodes: int,
+                  seed: int) -> list[Record]:
+    """Each C-path row with its metrics and its pairing with PyTorch's run of the same policy file and episodes."""
+    out = []
+    prog = PrintProgress(p.key + " C")
+    for src in srcs:
+        for row in rows:
+            t1 = time.perf_counter()
+            c_eps = play(src, row.config, p.scenario, episodes, seed)
+            wall = round(time.perf_counter() - t1, 2)
+            t_eps = play(replace(src, engine="torch"), row.config, p.scenario, episodes, seed)
+            entry = {"metrics": rp.row_metrics(c_eps), "causes": rp.failure_causes(c_eps), "wall_s": wall,
+                     "paired_with_torch": paired(c_eps, t_eps)}
+            prog.done(src, row, entry, True)
+            out.append({"row": row.label, "source": src.key, "config": rp.config_record(row.config),
+                        "episodes": episodes, **entry})
+    return out
 
 
 def paper_row(power: str, row: str, source: str) -> Mapping[str, float] | None:
@@ -303,8 +338,9 @@ def agreement_markdown(recs: Sequence[Record]) -> str:
 def c_path_markdown(recs: Sequence[Record], c_recs: Mapping[str, Record]) -> tuple[str, float | None]:
     """Table V through libuavjam's fixed-point path beside PyTorch: per row SR and DR and their differences in
     points; returns the markdown and the largest difference (None: nothing to compare)."""
-    lines = ["| node power | who | row | SR % C | SR % PyTorch | SR diff | DR % C | DR % PyTorch | DR diff |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| node power | who | row | SR % C | SR % PyTorch | SR diff | DR % C | DR % PyTorch | DR diff | "
+             "same trajectory % | success on C only / PyTorch only |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     worst: float | None = None
     for rec in recs:
         c = c_recs.get(rec["power"])
@@ -325,12 +361,17 @@ def c_path_markdown(recs: Sequence[Record], c_recs: Mapping[str, Record]) -> tup
                     cells += [f"{100 * cv:.1f}", f"{100 * tv:.1f}", f"{d:+.1f}"]
                 if diffs:
                     worst = max(worst or 0.0, *diffs)
+                pr = pick(c, row, key).get("paired_with_torch")
+                cells.append(f"{100 * pr['same_trajectory'] / pr['episodes']:.1f} | {pr['c_only_success']} / "
+                             f"{pr['torch_only_success']}" if pr else "- | -")
                 lines.append(rp.md_row([rec["label"], key, row, *cells]))
     if worst is None:
         return "", None
     verdict = "meets" if worst <= C_BAR_POINTS + 1e-9 else "misses"
     return ("\n".join(lines) + f"\n\nLargest difference: {worst:.1f} points; it {verdict} the bar "
-            f"(within {C_BAR_POINTS:g} points on every SR and DR).\n"), worst
+            f"(within {C_BAR_POINTS:g} points on every SR and DR). Same trajectory: the episode has the same steps, "
+            "collisions, outcome and data on both paths; the last column counts the episodes that succeed on one "
+            "path only (their difference over the episodes is the SR difference).\n"), worst
 
 
 # ---------------------------------------------------------------- radii
