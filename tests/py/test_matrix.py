@@ -203,6 +203,11 @@ def test_worker_refuses_another_code_version(tmp_path: Path) -> None:
     t = spec.load(SMOKE, code=CODE).task("smoke_hst_s1")
     res = execute(spec.as_dict(t), None, {"lib": str(LIB), "check_code": True})
     assert not res["ok"] and b"the matrix's is " + CODE.encode() in res["log"]
+    m = spec.load(PAPER)                                    # this tree's code: the check passes, the input does not
+    j = spec.as_dict(m.task("j2_s1"))
+    j["spec"] = {**j["spec"], "inputs": {"libuavjam/policies/none_d200.h": "0" * 64}}
+    res = execute(j, None, {"lib": str(LIB), "check_code": True})
+    assert not res["ok"] and b"libuavjam/policies/none_d200.h here" in res["log"] and b"the matrix's is 0000" in res["log"]
 
 
 # ---------------------------------------------------------------- statistics, known answers

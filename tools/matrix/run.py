@@ -144,6 +144,11 @@ def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mappin
         if have != want:
             return {**base, "wall_s": time.time() - t0,
                     "log": f"code version here ({host}:{repo}) is {have}, the matrix's is {want}\n".encode()}
+        for rel, sha in task["spec"].get("inputs", {}).items():   # committed files the training reads here
+            mine = spec.sha256_file(repo / rel) if (repo / rel).is_file() else "missing"
+            if mine != sha:
+                return {**base, "wall_s": time.time() - t0,
+                        "log": f"{rel} here ({host}:{repo}) has sha256 {mine}, the matrix's is {sha}\n".encode()}
     if task["kind"] == "eval" and (dep is None or not dep.get("ok")):
         return {**base, "blocked": True, "wall_s": time.time() - t0,
                 "log": f"blocked: training {task['needs']} did not finish\n".encode()}
