@@ -348,7 +348,7 @@ def test_jammer_then_defence_on_a_local_ray(local, tmp_path: Path) -> None:
     out = run_matrix(m, store, m.tasks, _opts())       # the module's local Ray (the fixture started it)
     assert {k: e.state for k, e in out.entries.items()} == {t.key: "done" for t in m.tasks}
     jd = store.train_dir(m.task("smoke_j_s1"))
-    assert (jd / "jammer.ujpb").read_bytes()[:4] and (jd / "jammer.h").is_file()
+    assert (jd / "jammer.ujpb").read_bytes()[:4] and b"/tmp/uavjam-matrix-" not in (jd / "jammer.h").read_bytes()
     jprov = spec.sha256_file(jd / "provenance.json")
     log = (store.train_dir(m.task("smoke_vd_s1")) / "train.log").read_text()
     assert "uavjam_rl.train --recipe ijdef" in log and "--uav-jammer " in log and "jammer/jammer.ujpb" in log

@@ -175,7 +175,9 @@ def execute(task: Mapping[str, Any], dep: Mapping[str, Any] | None, opts: Mappin
         if rc != 0:
             return res
         if task["kind"] == "train":
-            res["files"] = {p.name: (_portable_json(p.read_bytes(), work) if p.suffix == ".json" else p.read_bytes())
+            res["files"] = {p.name: (_portable_json(p.read_bytes(), work) if p.suffix == ".json"
+                                     else p.read_bytes().replace(f"{out}/".encode(), b"") if p.suffix == ".h"
+                                     else p.read_bytes())
                             for p in sorted(out.iterdir()) if p.is_file() and p.name not in KEEP_OUT}
             res["ok"] = any(n in res["files"] for n in spec.POLICY_FILES)
         else:
