@@ -80,10 +80,12 @@ def test_paper_matrix_has_every_table_and_seeds() -> None:
         f"scenario_node_power_{p}_d200.json") for d in ("none", "hst") for p in ("p18", "p16"))
     positions = {tuple(r.settings.get("pos", ())) for r in m.rows.values() if r.settings["jammer"] == "continuous"}
     assert {(0, 0), (20, 20), (-20, 30), (-20, -10), (10, -10)} <= positions
-    assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 4 + 3 * 3 + 4 + 4
-    assert sum(t.kind == "train" for t in spec.load(PAPER, code=CODE, seeds=5).tasks) == 18 * 5
+    assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 4 + 3 * 3 + 4 + 4 + 3
+    assert sum(t.kind == "train" for t in spec.load(PAPER, code=CODE, seeds=5).tasks) == 21 * 5
     # the intelligent jammer: J1-J4 against the committed pi^V_1 / pi^V_2 headers, pi^Vd_k against J_k's blob
-    assert {p.group for p in m.policies.values()} >= {"Table VII", "Table VIII", "Table IX"}
+    assert {p.group for p in m.policies.values()} >= {"Table VII", "Table VIII", "Table IX", "Fig. 8", "Fig. 10"}
+    assert m.task("fig10_dqn_s1").argv[m.task("fig10_dqn_s1").argv.index("--algo") + 1] == "dqn"
+    assert "--jammer-always-sensed" in m.task("vd2_a1_s1").argv and m.task("vd2_a1_s1").jammer_needs == "j2_s1"
     for k, attacked in ((1, "none_d100"), (2, "none_d200"), (3, "none_d100"), (4, "none_d200")):
         j, vd = m.task(f"j{k}_s1"), m.task(f"vd{k}_s1")
         assert j.spec["trainer"] == "jammer" and j.spec["code"] == m.code_jammer != m.code

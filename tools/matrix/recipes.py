@@ -70,6 +70,11 @@ RECIPES: dict[str, tuple[tuple[str, ...], float | None]] = {
     "vd2": (_defence("none_d200"), 600.0),
     "vd3": (_defence("none_d100", "--pursuer-every", "4"), 1150.0),
     "vd4": (_defence("none_d200"), 550.0),
+    # Fig. 8 (assumption-1: the jammer sensed everywhere) and Fig. 10 (DQN / DDQN against D3QN = vd2) of the
+    # defence against J2: train-defence J=2 WARM=1 ASSUMPTION=1 / ALGO=dqn|ddqn. Expected: ~the committed runs'.
+    "vd2_a1": (_defence("none_d200", "--jammer-always-sensed"), 600.0),
+    "vd2_dqn": (_defence("none_d200", "--algo", "dqn"), 950.0),
+    "vd2_ddqn": (_defence("none_d200", "--algo", "ddqn"), 1050.0),
     "smoke_vd": (("--recipe", "ijdef", "--demo", "", *_SMOKE[2:]), None),
     # the intelligent UAV jammers (python -m uavjam_rl.train_jammer, mk/jammer_train.mk's train-jammer J=<k>):
     # recipe jammer against a committed policy header, at the paper's two powers. Expected: the committed j<k>'s.
