@@ -109,7 +109,7 @@ def test_paper_matrix_has_every_table_and_seeds() -> None:
             assert flags[flags.index("--recipe") + 1] in known, name
 
 
-def test_jammer_addresses_chain() -> None:
+def test_jammer_addresses_chain(tmp_path: Path) -> None:
     """A jammer's code (its trainer, the blob export) or its recipe moves the jammer, its defences and their rows,
     and nothing else; a committed policy's file is in its rows' addresses."""
     a = spec.load(SMOKE_JAMMER, code=CODE)
@@ -124,17 +124,10 @@ def test_jammer_addresses_chain() -> None:
     assert [t.address for t in spec.expand(plain)] == [t.address for t in spec.load(SMOKE, code=CODE).tasks]
     ev = a.task("none_d200_j1@vs_j_e8")
     assert ev.spec["committed"]["policy.pt"] == spec.sha256_file(REPO / "training/policies/none_d200/policy.pt")
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SMOKE_JAMMER.read_text().replace('jammer = "smoke_j"', 'jammer = "none_d200"'))
     with pytest.raises(ValueError, match="not a policy with trainer 'jammer'"):
-        bad = SMOKE_JAMMER.read_text().replace('jammer = "smoke_j"', 'jammer = "none_d200"')
-        spec.load(_write(bad), code=CODE)
-
-
-def _write(text: str) -> Path:
-    import tempfile
-    f = tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False)
-    f.write(text)
-    f.close()
-    return Path(f.name)
+        spec.load(bad, code=CODE)
 
 
 def test_code_version_of_a_jammer_counts_its_trainer(tmp_path: Path) -> None:

@@ -184,10 +184,11 @@ class Matrix:
         raise KeyError(key)
 
 
-def _scenario_hash(repo: Path, scenario: str, cache: dict[str, str]) -> str:
-    if scenario not in cache:
-        cache[scenario] = sha256_file(repo / scenario)
-    return cache[scenario]
+def _file_sha256(repo: Path, rel: str, cache: dict[str, str]) -> str:
+    """sha256 of a repository file (a scenario, a committed input), computed once per expansion."""
+    if rel not in cache:
+        cache[rel] = sha256_file(repo / rel)
+    return cache[rel]
 
 
 def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | None = None) -> Matrix:
@@ -263,7 +264,7 @@ def _inputs(repo: Path, argv: Sequence[str], cache: dict[str, str]) -> dict[str,
     for rel in recipes.inputs_of(argv):
         if not (repo / rel).is_file():
             raise ValueError(f"a training reads {rel}, which is not in {repo}")
-        out[rel] = _scenario_hash(repo, rel, cache)
+        out[rel] = _file_sha256(repo, rel, cache)
     return out
 
 
@@ -280,7 +281,7 @@ def expand(m: Matrix, repo: Path = REPO) -> list[Task]:
             scenario = recipes.scenario_of(argv)
             jammer = p.trainer == "jammer"
             spec = {"kind": "train", "recipe": p.recipe, "argv": argv, "scenario": scenario,
-                    "scenario_sha256": _scenario_hash(repo, scenario, hashes), "seed": seed,
+                    "scenario_sha256": _file_sha256(repo, scenario, hashes), "seed": seed,
                     "code": m.code_jammer if jammer else m.code}
             if jammer:
                 spec["trainer"] = "jammer"
@@ -306,13 +307,13 @@ def expand(m: Matrix, repo: Path = REPO) -> list[Task]:
                 scenario = str(row.settings.get("scenario", recipes.DEFAULT_SCENARIO))
                 base = {"kind": "eval", "policy_file": p.evaluate,
                         "row": {k: row.settings[k] for k in sorted(row.settings)}, "argv": argv,
-                        "scenario": scenario, "scenario_sha256": _scenario_hash(repo, scenario, hashes),
+                        "scenario": scenario, "scenario_sha256": _file_sha256(repo, scenario, hashes),
                         "episodes": g.episodes, "seed": g.seed, "code": m.code}
                 if p.trainer == "committed":    # one evaluation, or one per seed of the row's jammer
                     pairs = [(js, f"{pname}_j{js}@{rname}_e{g.episodes}") for js in m.policies[jname].seeds] \
                         if jname else [(1, f"{pname}@{rname}_e{g.episodes}")]
                     for js, key in pairs:
-                        spec = {**base, "committed": {n: _scenario_hash(repo, f"{p.path}/{n}", hashes)
+                        spec = {**base, "committed": {n: _file_sha256(repo, f"{p.path}/{n}", hashes)
                                                       for n in (p.evaluate, "provenance.json")}}
                         jkey = _row_jammer(spec, trains, jname, js)
                         evals.setdefault(key, Task("eval", key, address(spec), spec, tuple(argv), pname, js,
