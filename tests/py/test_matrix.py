@@ -143,6 +143,28 @@ def test_code_version_of_a_jammer_counts_its_trainer(tmp_path: Path) -> None:
     (repo / "tools/matrix/recipes.py").write_text("R = {}\n")
     assert spec.code_version(repo) == base                                  # recipes: their flags are addressed
     assert spec.code_version(repo, paths=(*spec.CODE_PATHS, "tools/matrix/recipes.py")) != base
+    (repo / "firmware_sim/world").mkdir(parents=True)
+    (repo / "firmware_sim/world/scenario_x.json").write_text("{}\n")
+    assert spec.code_version(repo) == base                                  # scenarios: their sha256 is addressed
+    assert spec.code_version(repo, paths=(*spec.CODE_PATHS, "firmware_sim/world/scenario_x.json")) != base
+    (repo / "firmware_sim/world/world.cpp").write_text("int x;\n")
+    assert spec.code_version(repo) != base                                  # the world's code is code
+
+
+def test_eval_group_scenario_reaches_rows_that_name_none(tmp_path: Path) -> None:
+    m = spec.load(REPO / "tools/matrix/matrix.toml", code=CODE)
+    v3 = "firmware_sim/world/scenario_v3.json"
+    ev = m.task("vj_v3_s1@c_0_0_e5000")
+    assert ev.spec["scenario"] == v3 and ev.spec["row"]["scenario"] == v3
+    assert ev.argv[ev.argv.index("--scenario") + 1] == v3
+    assert ev.spec["scenario_sha256"] == spec.sha256_file(REPO / v3)
+    old = m.task("vj_d200_s1@c_0_0_e5000")                                # a group without one: the default
+    assert "scenario" not in old.spec["row"] and "--scenario" not in old.argv
+    assert old.spec["scenario"] == "firmware_sim/world/scenario_default.json"
+    bad = tmp_path / "bad.toml"
+    bad.write_text((REPO / "tools/matrix/matrix.toml").read_text().replace(v3, "firmware_sim/world/nope.json"))
+    with pytest.raises(ValueError, match="nope.json is not in"):
+        spec.load(bad, code=CODE)
 
 
 def test_readdress_moves_only_entries_of_these_files(tmp_path: Path) -> None:

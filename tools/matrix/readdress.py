@@ -4,8 +4,10 @@ their results depend on are the very files of this tree.
 Usage: python -m tools.matrix.readdress [--matrix tools/matrix/matrix.toml] [--store results/matrix]
        [--old-paths P ...] [--dry-run]
 
-The old rule is a list of code paths (default: today's CODE_PATHS plus tools/matrix/recipes.py, the rule
-before recipes stopped counting as code). Its code version is computed from this tree. An entry whose
+The old rule is a list of code paths (default: today's CODE_PATHS plus the scenario files of this tree, the
+rule before scenarios stopped counting as code; the one before it also held tools/matrix/recipes.py). Its
+code versions (plain and jammer trainings') are computed from this tree; `--old-paths` names the files it
+counted, so a scenario file added since is left out by naming the others. An entry whose
 recorded code version equals it was made by exactly these files. So it is the entry that today's rule would
 make, and it moves to that address:
 - a training folder is renamed;
@@ -24,15 +26,17 @@ from typing import Sequence
 from tools.matrix import spec
 from tools.matrix.store import Store
 
-OLD_PATHS: tuple[str, ...] = (*spec.CODE_PATHS, "tools/matrix/recipes.py")
+OLD_PATHS: tuple[str, ...] = (*spec.CODE_PATHS, *sorted(str(p.relative_to(spec.REPO))
+                                                         for p in spec.REPO.glob(spec.SCENARIOS)))
 
 
 def readdress(matrix: Path, store: Store, old_paths: Sequence[str] = OLD_PATHS, repo: Path = spec.REPO,
               dry_run: bool = False) -> list[tuple[str, str, str]]:
     """Move what matches; returns (key, old address, new address) per moved entry."""
     old_code = spec.code_version(repo, paths=old_paths)
+    old_jam = spec.code_version(repo, paths=old_paths, extra=spec.JAMMER_CODE)
     new = spec.load(matrix, repo=repo)
-    old = spec.load(matrix, repo=repo, code=old_code)
+    old = spec.load(matrix, repo=repo, code=old_code, code_jammer=old_jam)
     moved: list[tuple[str, str, str]] = []
     for t_new, t_old in zip(new.tasks, old.tasks):
         assert t_new.key == t_old.key
@@ -41,7 +45,7 @@ def readdress(matrix: Path, store: Store, old_paths: Sequence[str] = OLD_PATHS, 
         moved.append((t_new.key, t_old.address, t_new.address))
         if dry_run:
             continue
-        note = {"from": t_old.address, "old_code": old_code}
+        note = {"from": t_old.address, "old_code": old_jam if t_new.spec.get("trainer") == "jammer" else old_code}
         if t_new.kind == "train":
             src, dst = store.train_dir(t_old), store.train_dir(t_new)
             rec = json.loads((src / "task.json").read_text())

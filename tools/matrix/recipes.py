@@ -44,6 +44,10 @@ RECIPES: dict[str, tuple[tuple[str, ...], float | None]] = {
     "none": (("--recipe", "ground", "--defence", "none"), 1000.0),
     "vj": (("--recipe", "ground", "--defence", "vj"), 1000.0),
     "hst": (("--recipe", "ground", "--defence", "hst"), 1000.0),
+    # scenario v3 (v2 with the collision term re-weighted): the ground recipe's 800k env steps
+    "none_v3": (("--recipe", "ground", "--defence", "none", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
+    "vj_v3": (("--recipe", "ground", "--defence", "vj", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
+    "hst_v3": (("--recipe", "ground", "--defence", "hst", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
     "none_v1": (("--recipe", "ground-d100", "--defence", "none"), 1800.0),
     "vj_v1": (("--recipe", "ground-d100", "--defence", "vj"), 1800.0),
     "hst_v1": (("--recipe", "ground-d100", "--defence", "hst"), 1800.0),

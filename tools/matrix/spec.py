@@ -17,11 +17,14 @@ jammer's trainer, other front ends) are left out, so a re-export or a README edi
 A jammer training also runs the jammer's trainer and the blob export (JAMMER_CODE): its code version counts
 them too (`code_version(extra=JAMMER_CODE)`), so an edit of them retrains the jammers and what depends on
 them, and nothing else. The matrix's own recipe table (tools/matrix/recipes.py) is not code: the flags it
-gives are in each training's address already, so a new recipe retrains nothing.
+gives are in each training's address already, so a new recipe retrains nothing. Nor are the scenario files
+(SCENARIOS, firmware_sim/world/scenario_*.json): every task's address holds the sha256 of the scenario it runs,
+so a new or edited scenario retrains what flies it, and nothing else.
 """
 from __future__ import annotations
 
 import dataclasses
+import fnmatch
 import hashlib
 import json
 import subprocess
@@ -41,6 +44,9 @@ NOT_CODE: frozenset[str] = frozenset(f"training/uavjam_rl/{m}.py" for m in (
     "_gymnasium_hook"))
 # What a jammer training runs besides: the jammer's trainer and the export of its blob (NOT_CODE for the others).
 JAMMER_CODE: tuple[str, ...] = ("training/uavjam_rl/train_jammer.py", "training/uavjam_rl/export.py")
+# Scenario files: data that each task's address holds by sha256, not code (a path of `paths` that names one
+# explicitly still counts it: tools.matrix.readdress's rule before scenarios stopped counting).
+SCENARIOS = "firmware_sim/world/scenario_*.json"
 POLICY_FILES = ("policy_best.pt", "policy.pt")
 ROW_KEYS = ("jammer", "pos", "power_w", "on_s", "deadline_s", "threshold", "scenario", "uav_jammer")
 TRAINERS = ("train", "jammer", "committed")   # uavjam_rl.train | uavjam_rl.train_jammer + its blob | a folder
@@ -69,7 +75,8 @@ def _code_files(repo: Path, paths: Sequence[str] = CODE_PATHS, extra: Sequence[s
                          cwd=repo, check=True, capture_output=True).stdout
     names = sorted({n for n in out.decode().split("\0") if n})
     return [n for n in names if not n.endswith(".md") and (repo / n).is_file()
-            and not n.startswith("libuavjam/policies/") and (n not in NOT_CODE or n in extra)]
+            and not n.startswith("libuavjam/policies/") and (n not in NOT_CODE or n in extra)
+            and (not fnmatch.fnmatchcase(n, SCENARIOS) or n in paths)]
 
 
 def code_version(repo: Path = REPO, extra: Sequence[str] = (), paths: Sequence[str] = CODE_PATHS) -> str:
@@ -137,13 +144,16 @@ class Row:
 
 @dataclass(frozen=True)
 class EvalGroup:
-    """Policies x rows, each over `episodes` episodes 0..N-1 of world seed `seed`."""
+    """Policies x rows, each over `episodes` episodes 0..N-1 of world seed `seed`; `scenario` (a repository
+    path, or ""): the scenario of every row that names none (the policies' own, so the reward column prices
+    what they were trained on)."""
 
     name: str
     policies: tuple[str, ...]
     rows: tuple[str, ...]
     episodes: int
     seed: int
+    scenario: str = ""
 
 
 @dataclass(frozen=True)
@@ -191,10 +201,13 @@ def _file_sha256(repo: Path, rel: str, cache: dict[str, str]) -> str:
     return cache[rel]
 
 
-def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | None = None) -> Matrix:
+def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | None = None,
+         code_jammer: str | None = None) -> Matrix:
     """Read a matrix file and expand it into tasks (trainings first, then evaluations).
 
-    `seeds` overrides every policy's seed count (a quick way to ask for more or fewer seeds).
+    `seeds` overrides every policy's seed count (a quick way to ask for more or fewer seeds). `code` and
+    `code_jammer` override the code versions (tools.matrix.readdress: an older rule's; `code` alone derives the
+    jammers' from it).
     Raises ValueError on an inconsistent file (unknown recipe, policy or row; duplicate names).
     """
     doc = tomllib.loads(Path(path).read_text())
@@ -224,7 +237,9 @@ def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | No
                 raise ValueError(f"{path}: eval {e.get('name', '')}: unknown row {r}")
         evals.append(EvalGroup(str(e.get("name", "")), tuple(e["policies"]), tuple(e["rows"]),
                                int(e.get("episodes", top.get("episodes", 5000))),
-                               int(e.get("seed", top.get("eval_seed", 1000)))))
+                               int(e.get("seed", top.get("eval_seed", 1000))), str(e.get("scenario", ""))))
+        if evals[-1].scenario and not (repo / evals[-1].scenario).is_file():
+            raise ValueError(f"{path}: eval {e.get('name', '')}: scenario {evals[-1].scenario} is not in {repo}")
     for pol in policies.values():
         if pol.jammer and (pol.jammer not in policies or policies[pol.jammer].trainer != "jammer"):
             raise ValueError(f"{path}: policy {pol.name}: jammer {pol.jammer!r} is not a policy with trainer 'jammer'")
@@ -234,7 +249,8 @@ def load(path: Path, repo: Path = REPO, code: str | None = None, seeds: int | No
             raise ValueError(f"{path}: row {r.name}: uav_jammer {j!r} is not a policy with trainer 'jammer'")
     m = Matrix(str(top.get("name", Path(path).stem)), policies, rows, evals, Path(path))
     m.code = code if code is not None else code_version(repo)
-    m.code_jammer = (address({"code": code, "jammer_code": JAMMER_CODE}) if code is not None
+    m.code_jammer = (code_jammer if code_jammer is not None
+                     else address({"code": code, "jammer_code": JAMMER_CODE}) if code is not None
                      else code_version(repo, extra=JAMMER_CODE))
     m.tasks = expand(m, repo)
     return m
@@ -301,6 +317,8 @@ def expand(m: Matrix, repo: Path = REPO) -> list[Task]:
             p = m.policies[pname]
             for rname in g.rows:
                 row = m.rows[rname]
+                if g.scenario and "scenario" not in row.settings:
+                    row = Row(rname, {**row.settings, "scenario": g.scenario})
                 jname = row.settings.get("uav_jammer")
                 argv = [*row.evaluate_args(), "--episodes", str(g.episodes), "--seed", str(g.seed),
                         "--threads", "1", "--no-progress"]
