@@ -94,6 +94,8 @@ class Table:
 # The committed policies of these tables: training/policies/<defence>_<GROUND_SUFFIX>/ and their headers
 # libuavjam/policies/<defence>_<GROUND_SUFFIX>.h (scenario v2: deadline 200 s, the goal paid on arrival).
 GROUND_SUFFIX = "d200"
+# The scenario these tables fly (and their policies were trained in): every engine and record reads it.
+GROUND_SCENARIO = DEFAULT_SCENARIO
 
 
 def ground_policy(defence: str) -> str:
@@ -117,8 +119,8 @@ SOURCES = {
 
 def base_config() -> WorldConfig:
     """The test world: the scenario's deadline (200 s in v2) and threshold (3.5), no virtual jammer."""
-    cfg = WorldConfig.from_scenario(DEFAULT_SCENARIO, vj_enabled=False)  # the scenario's deadline
-    if abs(cfg.sinr_threshold - rp.scenario_facts(DEFAULT_SCENARIO).sinr_threshold) > 1e-6:
+    cfg = WorldConfig.from_scenario(GROUND_SCENARIO, vj_enabled=False)  # the scenario's deadline
+    if abs(cfg.sinr_threshold - rp.scenario_facts(GROUND_SCENARIO).sinr_threshold) > 1e-6:
         raise RuntimeError(f"test threshold {cfg.sinr_threshold} is not the scenario's")
     return cfg
 
@@ -135,7 +137,7 @@ def periodic_label(power_w: float, on_s: float) -> str:
 
 
 def periodic_rows(base: WorldConfig) -> list[Row]:
-    per = sorted(rp.scenario_facts(DEFAULT_SCENARIO).periodic, reverse=True)  # 1e-3/2 W first, as the paper
+    per = sorted(rp.scenario_facts(GROUND_SCENARIO).periodic, reverse=True)  # 1e-3/2 W first, as the paper
     out = [Row("no jammer", replace(base, jammer=JammerKind.NONE))]
     for power_w, on_s in per:
         out.append(Row(periodic_label(power_w, on_s),
@@ -152,7 +154,7 @@ def gen_positions() -> list[tuple[float, float]]:
 
 def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
     base = base_config()
-    paper_rows = continuous_rows(base, rp.scenario_facts(DEFAULT_SCENARIO).test_positions_m)
+    paper_rows = continuous_rows(base, rp.scenario_facts(GROUND_SCENARIO).test_positions_m)
     s = SOURCES
     oracles = [s["oracle"], s["oracle_ot"]]   # the full-knowledge bound (DESIGN.md, Oracle planner)
     return {
@@ -188,25 +190,25 @@ def _torch_engine(source: Source, config: WorldConfig, episodes: int, seed: int)
     assert source.policy is not None
     net, meta = load_policy(policy_path(source.policy))
     layout = (meta or {}).get("feature_layout", {}).get("name", "base")
-    return run_episodes(net, episodes, seed, replace(config, layout=Layout(layout)))
+    return run_episodes(net, episodes, seed, replace(config, layout=Layout(layout)), scenario=GROUND_SCENARIO)
 
 
 def _pilot_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
     from uavjam_rl.evaluate import run_episodes
-    return run_episodes("pilot", episodes, seed, config)
+    return run_episodes("pilot", episodes, seed, config, scenario=GROUND_SCENARIO)
 
 
 def _oracle_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
     """The world's full-knowledge oracle planner (uj_world_oracle_actions), engine 'oracle' or 'oracle-on-time'."""
     from uavjam_rl.evaluate import run_episodes
-    return run_episodes(source.engine, episodes, seed, config)
+    return run_episodes(source.engine, episodes, seed, config, scenario=GROUND_SCENARIO)
 
 
 def _c_engine(source: Source, config: WorldConfig, episodes: int, seed: int) -> npt.NDArray[Any]:
     """Decisions by libuavjam (uavjam_step) with the committed policy header <policy>.h (uavjam_rl.evaluate --engine c)."""
     from uavjam_rl.evaluate import run_episodes
     assert source.policy is not None
-    return run_episodes("onboard", episodes, seed, config, onboard=source.policy)
+    return run_episodes("onboard", episodes, seed, config, scenario=GROUND_SCENARIO, onboard=source.policy)
 
 
 Engine = Callable[[Source, WorldConfig, int, int], npt.NDArray[Any]]
@@ -258,7 +260,7 @@ def evaluate_table(tab: Table, seed: int, cache: dict[rp.CacheKey, Record], bar:
         "table": tab.key, "title": tab.title, "what": tab.what, "episodes": tab.episodes, "seed": seed,
         "episode_indices": [0, tab.episodes - 1],
         "rows": [r.label for r in tab.rows], "sources": {s.key: rp.source_record(s) for s in tab.sources},
-        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": rp.world_lib_record(),
+        "scenario": prov.scenario_record(GROUND_SCENARIO), "world_lib": rp.world_lib_record(),
         "git": prov.git_record(), "software": prov.software_record(),
         "command": prov.command("tools.paper.ground", sys.argv[1:]),
         "results": results, "wall_s": round(time.perf_counter() - t0, 1),
@@ -287,7 +289,7 @@ def node_outcomes(source: Source, config: WorldConfig, episodes: int, seed: int)
     if source.engine not in ("torch", "pilot"):
         raise ValueError(f"node analysis supports the torch and pilot engines, not {source.engine}")
     policy = _policy_fn(source)
-    with World(episodes, config, DEFAULT_SCENARIO) as world:
+    with World(episodes, config, GROUND_SCENARIO) as world:
         n = world.n_envs
         obs = world.reset(seed, np.arange(n, dtype=np.int64))
         lay = [world.nodes(i) for i in range(n)]
@@ -366,7 +368,7 @@ def evaluate_nodes(tab: Table, seed: int, bar: Any) -> Record:
         "table": tab.key, "title": tab.title, "what": tab.what, "episodes": tab.episodes, "seed": seed,
         "episode_indices": [0, tab.episodes - 1], "rows": [r.label for r in tab.rows],
         "sources": {s.key: rp.source_record(s) for s in tab.sources},
-        "scenario": prov.scenario_record(DEFAULT_SCENARIO), "world_lib": rp.world_lib_record(),
+        "scenario": prov.scenario_record(GROUND_SCENARIO), "world_lib": rp.world_lib_record(),
         "git": prov.git_record(), "command": prov.command("tools.paper.ground", sys.argv[1:]),
         "results": results, "wall_s": round(time.perf_counter() - t0, 1),
         "bins_rule": "nodes binned by their distance from (0, 0), where the jammer of these rows is; closest "
@@ -590,8 +592,8 @@ def channel_facts() -> dict[str, Any]:
     """Reliable-transmission radii (libuavjam) that explain the defences' behaviour."""
     from uavjam_rl.libuavjam import load as load_channel
 
-    scn, ch = rp.typed_scenario(DEFAULT_SCENARIO).channel, load_channel()
-    facts = rp.scenario_facts(DEFAULT_SCENARIO)
+    scn, ch = rp.typed_scenario(GROUND_SCENARIO).channel, load_channel()
+    facts = rp.scenario_facts(GROUND_SCENARIO)
     thr, thr_hst = facts.sinr_threshold, facts.sinr_threshold_train_hst
     alpha, h = scn.path_loss_exponent, scn.uav_altitude_m
 
@@ -638,7 +640,7 @@ def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) ->
     from uavjam_rl.libuavjam import load as load_channel
     from uavjam_rl.evaluate import load_policy, network_policy
 
-    scn, ch = load_scenario(DEFAULT_SCENARIO), load_channel()
+    scn, ch = load_scenario(GROUND_SCENARIO), load_channel()
     base = base_config()
     paths, recs = [], []
     for name in policies:
@@ -656,7 +658,7 @@ def draw_figures(out: Path, seed: int, episode: int, policies: Sequence[str]) ->
     draw_named_figure("fig4_periodic.png", p4, ch, scn, seed=0)
     paths.append(p4)
     (out / "ground" / "figures.json").write_text(json.dumps(
-        {"fig3": recs, "fig4": {"file": p4.name, "node_layout_seed": 0, "scenario": prov.scenario_record(DEFAULT_SCENARIO)},
+        {"fig3": recs, "fig4": {"file": p4.name, "node_layout_seed": 0, "scenario": prov.scenario_record(GROUND_SCENARIO)},
          "world_lib": rp.world_lib_record(), "git": prov.git_record()}, indent=2, default=str))
     return paths
 
