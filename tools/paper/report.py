@@ -158,10 +158,19 @@ def wall_text(rec: Record) -> str:
             f"run at git {', '.join(reused)} with the same policy and header files and reused; this run {rec['wall_s']:.0f} s)")
 
 
+# who plays a row that has no policy file, by its engine
+ENGINE_WHO = {
+    "pilot": "the world's scripted pilot",
+    "oracle": "the world's full-knowledge oracle planner (uj_world_oracle_actions), collecting everything",
+    "oracle-on-time": "the world's full-knowledge oracle planner (uj_world_oracle_actions), leaving in time",
+}
+
+
 def provenance_lines(rec: Record, json_name: str) -> str:
     """One paragraph: who played (policy files, sha256), scenario, world library, episodes, git, wall time."""
     srcs = "; ".join(f"{s['label']}: `{s['policy']}` (sha256 {s['policy_sha256'][:16]}...)" if "policy" in s
-                     else f"{s['label']}: the world's scripted pilot" for s in rec["sources"].values())
+                     else f"{s['label']}: {ENGINE_WHO.get(str(s.get('engine')), 'engine ' + str(s.get('engine')))}"
+                     for s in rec["sources"].values())
     g = rec["git"]
     return (f"Provenance: {srcs}; scenario `{rec['scenario']['path']}` (hash {rec['scenario']['fnv1a32']}); "
             f"world library `{rec['world_lib']['path']}` (sha256 {rec['world_lib']['sha256'][:16]}..."
