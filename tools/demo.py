@@ -1,7 +1,7 @@
 """`make demo`: the mission flown through libuavjam's C path with the committed policies.
 
-For each committed policy header that exists (none_d200: no defence; hst_d200: the HST defence,
-both trained in the default scenario, v2: deadline 200 s),
+For each committed policy header that exists (none_v3: no defence; hst_v3: the HST defence,
+both trained in scenario v3: deadline 200 s, the collision term alpha2 100 with a 6 m buffer),
 on no jammer and on a continuous 1e-3/3 W ground jammer at (0, 0): episodes 0..N-1 of world
 seed 1000 (default N = 1000; never training seeds), every decision made by `uavjam_step` in
 fixed point (Q16: int8 weights, int16 activations) inside the world's onboard contexts. No
@@ -25,7 +25,8 @@ from uavjam_rl.libuavjam import load
 from uavjam_rl.metrics import summarize
 from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, WorldConfig, policy_info, policy_names
 
-POLICIES = [("none_d200", "no defence"), ("hst_d200", "HST defence")]
+POLICIES = [("none_v3", "no defence"), ("hst_v3", "HST defence")]
+SCENARIO = DEFAULT_SCENARIO.with_name("scenario_v3.json")  # the policies' own (v2 but for the collision term)
 CASES = [("no jammer", JammerKind.NONE, (0.0, 0.0)), ("jammer (0, 0)", JammerKind.CONTINUOUS, (0.0, 0.0))]
 
 
@@ -44,8 +45,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not todo:
         p.error(f"no committed policy header among {[n for n, _ in POLICIES]} (have {sorted(have)})")
     args.out.mkdir(parents=True, exist_ok=True)
-    base = WorldConfig.from_scenario(DEFAULT_SCENARIO, args.lib)  # the scenario's deadline (200 s in v2)
-    scn = load_scenario(DEFAULT_SCENARIO, args.lib)
+    base = WorldConfig.from_scenario(SCENARIO, args.lib)  # the scenario's deadline (200 s)
+    scn = load_scenario(SCENARIO, args.lib)
     ch = load(args.channel_lib)
     rows: list[dict[str, Any]] = []
     print(f"== the mission through libuavjam (uavjam_step, fixed point): {args.episodes} episodes of seed "
@@ -60,7 +61,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             wall = time.perf_counter() - t0
             m = summarize(info)
             png = args.out / f"demo_{name}_{'nojam' if jk is JammerKind.NONE else 'jam00'}.png"
-            traj = run_episode(args.seed, 0, cfg, DEFAULT_SCENARIO, args.lib, policy=onboard_policy, onboard=name)
+            traj = run_episode(args.seed, 0, cfg, SCENARIO, args.lib, policy=onboard_policy, onboard=name)
             draw(png, traj, scn, cfg, ch, episode_title(args.seed, 0, f"{name}.h through libuavjam ({kind})", cfg, traj))
             rows.append({"policy": name, "what": what, "kind": kind, "source_sha256": src, "case": case,
                          "metrics": m.as_dict(), "wall_s": wall, "png": str(png)})

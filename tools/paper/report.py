@@ -97,6 +97,12 @@ def typed_scenario(path: str | Path = DEFAULT_SCENARIO) -> Scenario:
     return load_scenario(path)
 
 
+def scenario_version_name(path: str | Path) -> str:
+    """'v<version>' of a scenario file (its top-level "version"), e.g. 'v3'."""
+    with open(path) as f:
+        return f"v{json.load(f)['version']}"
+
+
 def scenario_facts(path: str | Path = DEFAULT_SCENARIO) -> ScenarioFacts:
     """The one place the paper scripts read their facts from the scenario file (through its typed view)."""
     scn = typed_scenario(path)
