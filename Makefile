@@ -222,14 +222,12 @@ policy-record: deps all world-release ## Per-episode records of each committed p
 
 # The committed ground-jamming policies (Tables II-IV, VI) come out of the experiment matrix (make matrix): seed
 # PROMOTE_SEED of each configuration's matrix training becomes training/policies/<def>_$(GROUND) (teacher.pt = its
-# policy_best.pt). GROUND=d200: scenario v2 (matrix policies none/vj/hst_d200, seeds 1-3); GROUND=v3: scenario v3
-# (none/vj/hst_v3, seed 1).
+# policy_best.pt). GROUND=d200: scenario v2 (matrix policies none/vj/hst_d200); GROUND=v3: scenario v3
+# (none/vj/hst_v3); seeds 1-3 of each.
 PROMOTE_SEED ?= 1
 GROUND ?= d200
 GROUND_WHAT_d200 = scenario v2, deadline 200 s
 GROUND_WHAT_v3 = scenario v3 (collision term alpha2 100, buffer 6 m), deadline 200 s
-GROUND_SEEDS_d200 = seeds 1-3
-GROUND_SEEDS_v3 = seed 1
 PROMOTE_DEFS ?= none vj hst
 promote-ground: deps ## Copy the matrix's seed-$(PROMOTE_SEED) none/vj/hst_$(GROUND) trainings (GROUND=d200|v3) to training/policies/<def>_$(GROUND) (then make qat NAME=...)
 	@test -n "$(GROUND_WHAT_$(GROUND))" || { echo "promote-ground: GROUND must be d200 or v3 (got '$(GROUND)')" >&2; exit 2; }
@@ -238,7 +236,7 @@ promote-ground: deps ## Copy the matrix's seed-$(PROMOTE_SEED) none/vj/hst_$(GRO
 	    hst) w="the HST-defence D3QN policy (SINR threshold 3.9 in training, tested at 3.5)";; esac; \
 	  $(PY) -m tools.promote --matrix $${d}_$(GROUND)_s$(PROMOTE_SEED) --store $(MATRIX_STORE) --name $${d}_$(GROUND) --force --what "$$w; $(GROUND_WHAT_$(GROUND))" \
 	    --made-by "make matrix (tools/matrix/matrix.toml: $${d}_$(GROUND), seed $(PROMOTE_SEED))" \
-	    --note "The matrix trained $(GROUND_SEEDS_$(GROUND)) of this configuration; seed $(PROMOTE_SEED) is committed (chosen before any test, by number)$(if $(filter d200,$(GROUND)),; the others give the spread over seeds in the tables (make matrix-stats))."; \
+	    --note "The matrix trained seeds 1-3 of this configuration; seed $(PROMOTE_SEED) is committed (chosen before any test, by number), the others give the spread over seeds in the tables (make matrix-stats)."; \
 	done
 
 # Training recipes of the trainer (python -m uavjam_rl.train --help lists their values): ground makes
