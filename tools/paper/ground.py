@@ -122,8 +122,7 @@ SOURCES = {
 
 def horizon_s() -> float:
     """The episode horizon of these tables (horizon_factor x deadline of GROUND_SCENARIO)."""
-    from uavjam_rl.scenario import load_scenario
-    return float(load_scenario(GROUND_SCENARIO).time.horizon_s)
+    return float(rp.typed_scenario(GROUND_SCENARIO).time.horizon_s)
 
 
 def base_config() -> WorldConfig:

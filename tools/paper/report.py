@@ -98,9 +98,8 @@ def typed_scenario(path: str | Path = DEFAULT_SCENARIO) -> Scenario:
 
 
 def scenario_version_name(path: str | Path) -> str:
-    """'v<version>' of a scenario file (its top-level "version"), e.g. 'v3'."""
-    with open(path) as f:
-        return f"v{json.load(f)['version']}"
+    """'v<version>' of a scenario file (its "version", read by the world's loader), e.g. 'v3'."""
+    return f"v{typed_scenario(path).version}"
 
 
 def scenario_facts(path: str | Path = DEFAULT_SCENARIO) -> ScenarioFacts:
