@@ -19,14 +19,16 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from tools.paper.draw_episode import draw, episode_title, run_episode
+from tools.paper.ground import GROUND_SCENARIO, ground_policy
 from uavjam_rl.rollout import evaluate, onboard_policy
 from uavjam_rl.scenario import load_scenario
 from uavjam_rl.libuavjam import load
 from uavjam_rl.metrics import summarize
-from uavjam_rl.world import DEFAULT_SCENARIO, JammerKind, WorldConfig, policy_info, policy_names
+from uavjam_rl.world import JammerKind, WorldConfig, policy_info, policy_names
 
-POLICIES = [("none_v3", "no defence"), ("hst_v3", "HST defence")]
-SCENARIO = DEFAULT_SCENARIO.with_name("scenario_v3.json")  # the policies' own (v2 but for the collision term)
+# the ground-jamming tables' committed policies and the scenario they were trained and are tested in
+POLICIES = [(ground_policy("none"), "no defence"), (ground_policy("hst"), "HST defence")]
+SCENARIO = GROUND_SCENARIO
 CASES = [("no jammer", JammerKind.NONE, (0.0, 0.0)), ("jammer (0, 0)", JammerKind.CONTINUOUS, (0.0, 0.0))]
 
 

@@ -894,7 +894,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
     ap.add_argument("--no-reuse", action="store_true",
                     help="evaluate again even what results/ground/*.json already records for the same policy file")
-    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds <defence>_v3/policy.pt (none, vj, hst)")
+    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help=f"holds <defence>_{GROUND_SUFFIX}/policy.pt (none, vj, hst)")
     ap.add_argument("--world-lib-note", default="", help="recorded beside the world library's path and sha256 "
                     "(e.g. how a UJWORLD_LIB build was made)")
     a = ap.parse_args(argv)
