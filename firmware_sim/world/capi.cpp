@@ -179,6 +179,10 @@ int uj_config_default(const char* scenario_path, uj_config_t* cfg) {
     cfg->vj_pos_m[0] = s.vj_pos_m[0];
     cfg->vj_pos_m[1] = s.vj_pos_m[1];
     cfg->vj_power_w = s.vj_power_w;
+    cfg->vj_intermittent = 0;
+    cfg->vj_on_min_s = 60.0f;
+    cfg->vj_on_max_s = 60.0f;
+    cfg->vj_power_max_w = s.vj_power_w;
     cfg->deadline_s = s.deadline_s;
     cfg->layout = UAVJAM_LAYOUT_BASE;
     cfg->jammer_agent = 0;

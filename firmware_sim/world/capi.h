@@ -48,6 +48,16 @@ typedef struct {
    *  0 (default): only inside its sensing radius, libuavjam's velocity filter estimates it outside
    *  (assumption-2, Section VI-C-3). */
   int32_t jammer_always_sensed;
+  /** Intermittent virtual jammer (training only; needs vj_enabled). 0 (default): continuous at vj_power_w,
+   *  the paper's. 1: per episode, drawn from its own random stream (every other draw of the episode is
+   *  unchanged), the VJ is on during [phase, phase + on) of every 60 s, on uniform in
+   *  [vj_on_min_s, vj_on_max_s] (0 <= min <= max <= 60; 60 is always on), phase uniform in [0, 60), and
+   *  it transmits at a power uniform in [vj_power_w, vj_power_max_w] (vj_power_max_w <= vj_power_w:
+   *  vj_power_w), so that a defence also rehearses a jammer that comes and goes. */
+  int32_t vj_intermittent;
+  float vj_on_min_s;
+  float vj_on_max_s;
+  float vj_power_max_w;
 } uj_config_t;
 
 /** Per-episode outcome, valid in the step where the episode ends (and kept until reset). */

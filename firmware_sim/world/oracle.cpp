@@ -68,7 +68,8 @@ float Oracle::rate_at(const Slot& s, int n, const Vec2& p, bool on) const {
     const float hj = c.jammer_kind == UJ_JAMMER_UAV ? c.jammer_altitude_m : 0.0f;
     in += uavjam_jammer_interference_w(c.jammer_power_w, sc.path_loss_exp, (p - s.jpos).norm(), sc.altitude_m, hj);
   }
-  if (c.vj_enabled) in += uavjam_jammer_interference_w(c.vj_power_w, sc.path_loss_exp, (p - s.ep.vj_pos).norm(), sc.altitude_m, 0.0f);
+  // a virtual jammer (training only) is planned for as always on at this episode's power, intermittent or not
+  if (c.vj_enabled) in += uavjam_jammer_interference_w(s.ep.vj_power_w, sc.path_loss_exp, (p - s.ep.vj_pos).norm(), sc.altitude_m, 0.0f);
   const float sinr = uavjam_sinr(rx, in, 0.0f);
   return sinr >= c.sinr_threshold * kSinrMargin ? uavjam_rate_max(sinr) : 0.0f;
 }

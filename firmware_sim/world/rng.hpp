@@ -41,6 +41,7 @@ enum Stream : uint64_t {
   kStreamJammer = 4,
   kStreamOtherGoals = 5,
   kStreamJammerAgent = 6,  // the UAV jammer agent's start and goal
+  kStreamVirtualJammer = 7,  // an intermittent virtual jammer's on-time, phase and power
 };
 
 }  // namespace uj

@@ -46,6 +46,11 @@ World::World(const Scenario& s, const uj_config_t& cfg, uint32_t n_envs)
   if (cfg.jammer_kind == UJ_JAMMER_PERIODIC && !(cfg.jammer_on_s >= 0.0f && cfg.jammer_on_s <= 60.0f)) {
     throw std::runtime_error("config: periodic jammer on-time must be in [0, 60] s");
   }
+  if (cfg.vj_intermittent && !(cfg.vj_on_min_s >= 0.0f && cfg.vj_on_min_s <= cfg.vj_on_max_s &&
+                               cfg.vj_on_max_s <= 60.0f && std::isfinite(cfg.vj_power_max_w))) {
+    throw std::runtime_error("config: intermittent virtual jammer needs 0 <= vj_on_min_s <= vj_on_max_s <= 60 s "
+                             "and a finite vj_power_max_w");
+  }
   if (!(cfg.sinr_threshold > 0.0f) || !(cfg.deadline_s > 0.0f)) {
     throw std::runtime_error("config: sinr_threshold and deadline_s must be > 0");
   }
@@ -134,6 +139,15 @@ Episode World::make_episode(uint64_t seed, uint64_t index) const {
   Rng gj(seed, index, kStreamJammer);
   e.periodic_phase_s = gj.uniform(0.0f, 60.0f);
   e.vj_pos = cfg_.vj_random_pos ? uniform_in(gj, scn_.area) : Vec2(cfg_.vj_pos_m[0], cfg_.vj_pos_m[1]);
+  e.vj_on_s = 60.0f;
+  e.vj_phase_s = 0.0f;
+  e.vj_power_w = cfg_.vj_power_w;
+  if (cfg_.vj_enabled && cfg_.vj_intermittent) {  // its own stream: every other draw is unchanged
+    Rng gv(seed, index, kStreamVirtualJammer);
+    e.vj_on_s = gv.uniform(cfg_.vj_on_min_s, cfg_.vj_on_max_s);
+    e.vj_phase_s = gv.uniform(0.0f, 60.0f);
+    if (cfg_.vj_power_max_w > cfg_.vj_power_w) e.vj_power_w = gv.uniform(cfg_.vj_power_w, cfg_.vj_power_max_w);
+  }
   if (cfg_.jammer_agent) {  // its own stream: every other episode is unchanged
     Rng ga(seed, index, kStreamJammerAgent);
     e.jstart = uniform_in(ga, scn_.uj.start_area);
@@ -170,6 +184,14 @@ bool World::jammer_on(const Slot& s, float t_s) const {
   }
 }
 
+bool World::vj_on(const Slot& s, float t_s) const {
+  if (!cfg_.vj_enabled) return false;
+  if (!(s.ep.vj_on_s < 60.0f)) return true;
+  double u = std::fmod(static_cast<double>(t_s) - static_cast<double>(s.ep.vj_phase_s), 60.0);
+  if (u < 0.0) u += 60.0;
+  return u < static_cast<double>(s.ep.vj_on_s);
+}
+
 float World::interference_w(const Slot& s, const Vec2& p, float t_s, Vec2 jpos) const {
   float i_w = 0.0f;
   const float a = scn_.path_loss_exp, h = scn_.altitude_m;
@@ -177,8 +199,8 @@ float World::interference_w(const Slot& s, const Vec2& p, float t_s, Vec2 jpos) 
     const float hj = cfg_.jammer_kind == UJ_JAMMER_UAV ? cfg_.jammer_altitude_m : 0.0f;
     i_w += uavjam_jammer_interference_w(cfg_.jammer_power_w, a, (p - jpos).norm(), h, hj);
   }
-  if (cfg_.vj_enabled) {
-    i_w += uavjam_jammer_interference_w(cfg_.vj_power_w, a, (p - s.ep.vj_pos).norm(), h, 0.0f);
+  if (vj_on(s, t_s)) {
+    i_w += uavjam_jammer_interference_w(s.ep.vj_power_w, a, (p - s.ep.vj_pos).norm(), h, 0.0f);
   }
   return i_w;
 }

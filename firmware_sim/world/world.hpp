@@ -31,6 +31,9 @@ struct Episode {
   std::array<Vec2, kMaxOther> other_start, other_goal;
   float periodic_phase_s = 0.0f;
   Vec2 vj_pos;
+  float vj_on_s = 60.0f;     // the virtual jammer's on-time per 60 s (60: continuous)
+  float vj_phase_s = 0.0f;
+  float vj_power_w = 0.0f;   // its power in this episode
   Vec2 jstart, jgoal;  // the UAV jammer agent's start and destination (jammer_agent only)
 };
 
@@ -136,6 +139,7 @@ class World {
   // Exposed for tests and tools.
   Episode make_episode(uint64_t seed, uint64_t episode) const;
   bool jammer_on(const Slot& s, float t_s) const;
+  bool vj_on(const Slot& s, float t_s) const;  // the virtual jammer transmits at t_s (vj_enabled)
   float interference_w(const Slot& s, const Vec2& p, float t_s, Vec2 jpos) const;
 
  private:

@@ -88,6 +88,10 @@ class UjConfig(ctypes.Structure):
         ("jammer_agent", ctypes.c_int32),
         ("jammer_deadline_s", ctypes.c_float),
         ("jammer_always_sensed", ctypes.c_int32),
+        ("vj_intermittent", ctypes.c_int32),
+        ("vj_on_min_s", ctypes.c_float),
+        ("vj_on_max_s", ctypes.c_float),
+        ("vj_power_max_w", ctypes.c_float),
     ]
 
 
@@ -214,6 +218,12 @@ class WorldConfig:
     jammer_agent: bool = False         # the UAV jammer is an agent (uavjam_rl.jammer_env; needs jammer="uav")
     jammer_deadline_s: float = 0.0     # its deadline (from_scenario: uav_jammer.deadline_s)
     jammer_always_sensed: bool = False  # the typical UAV senses the UAV jammer everywhere (assumption-1)
+    # an intermittent virtual jammer (training only): per episode on for U[vj_on_min_s, vj_on_max_s] s of every
+    # 60 s at a random phase, at a power U[vj_power_w, vj_power_max_w]; off (the default): continuous, the paper's
+    vj_intermittent: bool = False
+    vj_on_min_s: float = 60.0
+    vj_on_max_s: float = 60.0
+    vj_power_max_w: float = 0.0        # from_scenario: vj_power_w (a fixed power)
 
     def __post_init__(self) -> None:
         # Accept plain strings and sequences; store the canonical types.
@@ -249,6 +259,8 @@ class WorldConfig:
             deadline_s=c.deadline_s, layout=layout, jammer_reward=bool(c.jammer_reward),
             jammer_agent=bool(c.jammer_agent), jammer_deadline_s=c.jammer_deadline_s,
             jammer_always_sensed=bool(c.jammer_always_sensed),
+            vj_intermittent=bool(c.vj_intermittent), vj_on_min_s=c.vj_on_min_s, vj_on_max_s=c.vj_on_max_s,
+            vj_power_max_w=c.vj_power_max_w,
         )
 
     def to_c(self) -> UjConfig:
@@ -269,6 +281,10 @@ class WorldConfig:
         c.jammer_agent = int(self.jammer_agent)
         c.jammer_deadline_s = self.jammer_deadline_s
         c.jammer_always_sensed = int(self.jammer_always_sensed)
+        c.vj_intermittent = int(self.vj_intermittent)
+        c.vj_on_min_s = self.vj_on_min_s
+        c.vj_on_max_s = self.vj_on_max_s
+        c.vj_power_max_w = self.vj_power_max_w
         return c
 
 
