@@ -21,7 +21,7 @@ import argparse
 import json
 import os
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Callable, Sequence
 
 from tools.matrix import spec
 from tools.matrix.store import Store
@@ -30,37 +30,54 @@ OLD_PATHS: tuple[str, ...] = (*spec.CODE_PATHS, *sorted(str(p.relative_to(spec.R
                                                          for p in spec.REPO.glob(spec.SCENARIOS)))
 
 
+def movable(matrix: Path, store: Store, old_code: str, old_jam: str, repo: Path = spec.REPO
+            ) -> list[tuple[spec.Task, spec.Task]]:
+    """(old task, today's task) pairs whose entry the store holds at the old code versions' address only."""
+    new = spec.load(matrix, repo=repo)
+    old = spec.load(matrix, repo=repo, code=old_code, code_jammer=old_jam)
+    out: list[tuple[spec.Task, spec.Task]] = []
+    for t_new, t_old in zip(new.tasks, old.tasks):
+        assert t_new.key == t_old.key
+        if t_new.address == t_old.address or store.done(t_new) or not store.done(t_old):
+            continue
+        out.append((t_old, t_new))
+    return out
+
+
+def move(store: Store, pairs: Sequence[tuple[spec.Task, spec.Task]], note_key: str,
+         note: Callable[[spec.Task, spec.Task], dict[str, Any]]) -> None:
+    """Move each old entry to today's address; its record gains `note_key: note(old, new)`."""
+    for t_old, t_new in pairs:
+        _move_one(store, t_old, t_new, note_key, note(t_old, t_new))
+
+
 def readdress(matrix: Path, store: Store, old_paths: Sequence[str] = OLD_PATHS, repo: Path = spec.REPO,
               dry_run: bool = False) -> list[tuple[str, str, str]]:
     """Move what matches; returns (key, old address, new address) per moved entry."""
     old_code = spec.code_version(repo, paths=old_paths)
     old_jam = spec.code_version(repo, paths=old_paths, extra=spec.JAMMER_CODE)
-    new = spec.load(matrix, repo=repo)
-    old = spec.load(matrix, repo=repo, code=old_code, code_jammer=old_jam)
-    moved: list[tuple[str, str, str]] = []
-    for t_new, t_old in zip(new.tasks, old.tasks):
-        assert t_new.key == t_old.key
-        if t_new.address == t_old.address or store.done(t_new) or not store.done(t_old):
-            continue
-        moved.append((t_new.key, t_old.address, t_new.address))
-        if dry_run:
-            continue
-        note = {"from": t_old.address, "old_code": old_jam if t_new.spec.get("trainer") == "jammer" else old_code}
-        if t_new.kind == "train":
-            src, dst = store.train_dir(t_old), store.train_dir(t_new)
-            rec = json.loads((src / "task.json").read_text())
-            rec.update(task=spec.as_dict(t_new), readdressed=note)
-            store.write_json(src / "task.json", rec)
-            os.rename(src, dst)
-        else:
-            src, dst = store.eval_json(t_old), store.eval_json(t_new)
-            rec = json.loads(src.read_text())
-            rec.update(task=spec.as_dict(t_new), readdressed=note)
-            if src.with_suffix(".log").is_file():
-                os.rename(src.with_suffix(".log"), dst.with_suffix(".log"))
-            store.write_json(dst, rec)
-            src.unlink()
-    return moved
+    pairs = movable(matrix, store, old_code, old_jam, repo)
+    if not dry_run:
+        move(store, pairs, "readdressed", lambda o, n: {
+            "from": o.address, "old_code": old_jam if n.spec.get("trainer") == "jammer" else old_code})
+    return [(n.key, o.address, n.address) for o, n in pairs]
+
+
+def _move_one(store: Store, t_old: spec.Task, t_new: spec.Task, note_key: str, note: dict[str, Any]) -> None:
+    if t_new.kind == "train":
+        src, dst = store.train_dir(t_old), store.train_dir(t_new)
+        rec = json.loads((src / "task.json").read_text())
+        rec.update({"task": spec.as_dict(t_new), note_key: note})
+        store.write_json(src / "task.json", rec)
+        os.rename(src, dst)
+    else:
+        src, dst = store.eval_json(t_old), store.eval_json(t_new)
+        rec = json.loads(src.read_text())
+        rec.update({"task": spec.as_dict(t_new), note_key: note})
+        if src.with_suffix(".log").is_file():
+            os.rename(src.with_suffix(".log"), dst.with_suffix(".log"))
+        store.write_json(dst, rec)
+        src.unlink()
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -89,6 +89,23 @@ def code_version(repo: Path = REPO, extra: Sequence[str] = (), paths: Sequence[s
     return h.hexdigest()[:ADDRESS_LEN]
 
 
+def code_version_at(rev: str, repo: Path = REPO, extra: Sequence[str] = (), paths: Sequence[str] = CODE_PATHS) -> str:
+    """code_version of the committed tree `rev` (a commit, tag or branch of `repo`'s git), by the same rule:
+    the files of `paths` at that commit, less documentation, policy headers, NOT_CODE (but `extra`) and the
+    scenario files (tools.matrix.carry: the code version of the commit a store was made at)."""
+    out = subprocess.run(["git", "ls-tree", "-r", "-z", "--name-only", rev, "--", *paths],
+                         cwd=repo, check=True, capture_output=True).stdout
+    names = sorted({n for n in out.decode().split("\0") if n})
+    names = [n for n in names if not n.endswith(".md") and not n.startswith("libuavjam/policies/")
+             and (n not in NOT_CODE or n in extra) and (not fnmatch.fnmatchcase(n, SCENARIOS) or n in paths)]
+    h = hashlib.sha256()
+    for name in names:
+        blob = subprocess.run(["git", "cat-file", "blob", f"{rev}:{name}"], cwd=repo, check=True,
+                              capture_output=True).stdout
+        h.update(name.encode() + b"\0" + bytes.fromhex(hashlib.sha256(blob).hexdigest()) + b"\n")
+    return h.hexdigest()[:ADDRESS_LEN]
+
+
 # ---------------------------------------------------------------- the matrix
 @dataclass(frozen=True)
 class Policy:
