@@ -182,7 +182,7 @@ int uj_config_default(const char* scenario_path, uj_config_t* cfg) {
     cfg->vj_intermittent = 0;
     cfg->vj_on_min_s = 60.0f;
     cfg->vj_on_max_s = 60.0f;
-    cfg->vj_power_max_w = s.vj_power_w;
+    cfg->vj_equal_energy = 0;
     cfg->deadline_s = s.deadline_s;
     cfg->layout = UAVJAM_LAYOUT_BASE;
     cfg->jammer_agent = 0;

@@ -51,13 +51,14 @@ typedef struct {
   /** Intermittent virtual jammer (training only; needs vj_enabled). 0 (default): continuous at vj_power_w,
    *  the paper's. 1: per episode, drawn from its own random stream (every other draw of the episode is
    *  unchanged), the VJ is on during [phase, phase + on) of every 60 s, on uniform in
-   *  [vj_on_min_s, vj_on_max_s] (0 <= min <= max <= 60; 60 is always on), phase uniform in [0, 60), and
-   *  it transmits at a power uniform in [vj_power_w, vj_power_max_w] (vj_power_max_w <= vj_power_w:
-   *  vj_power_w), so that a defence also rehearses a jammer that comes and goes. */
+   *  [vj_on_min_s, vj_on_max_s] (0 <= min <= max <= 60; 60 is always on) and phase uniform in [0, 60), so
+   *  that a defence also rehearses a jammer that comes and goes. Its power is vj_power_w, or with
+   *  vj_equal_energy = 1 vj_power_w x 60 / on: the energy of the continuous VJ, as the paper builds its
+   *  periodic jammers from the continuous one (needs vj_on_min_s > 0). */
   int32_t vj_intermittent;
   float vj_on_min_s;
   float vj_on_max_s;
-  float vj_power_max_w;
+  int32_t vj_equal_energy;
 } uj_config_t;
 
 /** Per-episode outcome, valid in the step where the episode ends (and kept until reset). */

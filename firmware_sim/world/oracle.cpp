@@ -52,10 +52,13 @@ Oracle::Oracle(const World& w) : w_(w), st_(w.n_envs()) {
 
 float Oracle::next_switch(const Slot& s, float t) const {
   const uj_config_t& c = w_.config();
-  if (c.jammer_kind != UJ_JAMMER_PERIODIC || !(c.jammer_on_s > 0.0f) || !(c.jammer_on_s < 60.0f)) return INFINITY;
-  double u = std::fmod(static_cast<double>(t) - static_cast<double>(s.ep.periodic_phase_s), 60.0);
+  const bool vj = vj_switches();
+  if (!vj && c.jammer_kind != UJ_JAMMER_PERIODIC) return INFINITY;
+  const float on_s = vj ? s.ep.vj_on_s : c.jammer_on_s;
+  if (!(on_s > 0.0f) || !(on_s < 60.0f)) return INFINITY;
+  double u = std::fmod(static_cast<double>(t) - static_cast<double>(vj ? s.ep.vj_phase_s : s.ep.periodic_phase_s), 60.0);
   if (u < 0.0) u += 60.0;
-  const double on = c.jammer_on_s;
+  const double on = on_s;
   return static_cast<float>(static_cast<double>(t) + (u < on ? on - u : 60.0 - u));
 }
 
@@ -68,8 +71,8 @@ float Oracle::rate_at(const Slot& s, int n, const Vec2& p, bool on) const {
     const float hj = c.jammer_kind == UJ_JAMMER_UAV ? c.jammer_altitude_m : 0.0f;
     in += uavjam_jammer_interference_w(c.jammer_power_w, sc.path_loss_exp, (p - s.jpos).norm(), sc.altitude_m, hj);
   }
-  // a virtual jammer (training only) is planned for as always on at this episode's power, intermittent or not
-  if (c.vj_enabled) in += uavjam_jammer_interference_w(s.ep.vj_power_w, sc.path_loss_exp, (p - s.ep.vj_pos).norm(), sc.altitude_m, 0.0f);
+  // a virtual jammer (training only) at this episode's power; an intermittent one only while it is on
+  if (c.vj_enabled && (on || !vj_switches())) in += uavjam_jammer_interference_w(s.ep.vj_power_w, sc.path_loss_exp, (p - s.ep.vj_pos).norm(), sc.altitude_m, 0.0f);
   const float sinr = uavjam_sinr(rx, in, 0.0f);
   return sinr >= c.sinr_threshold * kSinrMargin ? uavjam_rate_max(sinr) : 0.0f;
 }
@@ -147,7 +150,7 @@ float Oracle::route(const Vec2& a, const Vec2& b, Vec2* first) const {
 void Oracle::make_cands(const Slot& s, OracleSlot& o) const {
   const Scenario& sc = w_.scenario();
   const uj_config_t& c = w_.config();
-  const bool periodic = c.jammer_kind == UJ_JAMMER_PERIODIC;
+  const bool periodic = c.jammer_kind == UJ_JAMMER_PERIODIC || vj_switches();
   const bool always_on = c.jammer_kind == UJ_JAMMER_CONTINUOUS || c.jammer_kind == UJ_JAMMER_UAV;
   const Rect inner = grow(sc.area, -1.0f);
   const int nmax = static_cast<int>(o.cands.size() / kOracleCands);
@@ -480,7 +483,7 @@ int32_t Oracle::action(uint32_t i, int mode) {
     o.index = s.ep.index;
     o.mode = mode;
     plan(s, o, true);
-  } else if (cfg.jammer_kind == UJ_JAMMER_PERIODIC && on_at(s, s.t_s) != o.jam_on_at_plan) {
+  } else if ((cfg.jammer_kind == UJ_JAMMER_PERIODIC || vj_switches()) && on_at(s, s.t_s) != o.jam_on_at_plan) {
     plan(s, o, true);
   } else if (uavjam_ledger_n_active(&s.ledger) != o.n_active_at_plan || o.steps_since_plan >= 10 ||
              (cfg.jammer_kind == UJ_JAMMER_UAV && o.steps_since_plan >= 5)) {

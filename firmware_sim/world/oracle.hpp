@@ -62,7 +62,13 @@ class Oracle {
   int32_t action(uint32_t i, int mode);
 
  private:
-  bool on_at(const Slot& s, float t) const { return w_.jammer_on(s, t); }
+  // An intermittent virtual jammer without a real one (VJ training) switches like a periodic jammer: the
+  // oracle plans with its on-time and phase as it does with the periodic jammer's.
+  bool vj_switches() const {
+    const uj_config_t& c = w_.config();
+    return c.jammer_kind == UJ_JAMMER_NONE && c.vj_enabled && c.vj_intermittent;
+  }
+  bool on_at(const Slot& s, float t) const { return vj_switches() ? w_.vj_on(s, t) : w_.jammer_on(s, t); }
   float next_switch(const Slot& s, float t) const;
   float rate_at(const Slot& s, int n, const Vec2& p, bool on) const;
   float finish_time(const Slot& s, float rem, float r_on, float r_off, float t_start) const;

@@ -47,9 +47,9 @@ World::World(const Scenario& s, const uj_config_t& cfg, uint32_t n_envs)
     throw std::runtime_error("config: periodic jammer on-time must be in [0, 60] s");
   }
   if (cfg.vj_intermittent && !(cfg.vj_on_min_s >= 0.0f && cfg.vj_on_min_s <= cfg.vj_on_max_s &&
-                               cfg.vj_on_max_s <= 60.0f && std::isfinite(cfg.vj_power_max_w))) {
+                               cfg.vj_on_max_s <= 60.0f && (!cfg.vj_equal_energy || cfg.vj_on_min_s > 0.0f))) {
     throw std::runtime_error("config: intermittent virtual jammer needs 0 <= vj_on_min_s <= vj_on_max_s <= 60 s "
-                             "and a finite vj_power_max_w");
+                             "(vj_on_min_s > 0 with vj_equal_energy)");
   }
   if (!(cfg.sinr_threshold > 0.0f) || !(cfg.deadline_s > 0.0f)) {
     throw std::runtime_error("config: sinr_threshold and deadline_s must be > 0");
@@ -146,7 +146,7 @@ Episode World::make_episode(uint64_t seed, uint64_t index) const {
     Rng gv(seed, index, kStreamVirtualJammer);
     e.vj_on_s = gv.uniform(cfg_.vj_on_min_s, cfg_.vj_on_max_s);
     e.vj_phase_s = gv.uniform(0.0f, 60.0f);
-    if (cfg_.vj_power_max_w > cfg_.vj_power_w) e.vj_power_w = gv.uniform(cfg_.vj_power_w, cfg_.vj_power_max_w);
+    if (cfg_.vj_equal_energy) e.vj_power_w = cfg_.vj_power_w * (60.0f / e.vj_on_s);
   }
   if (cfg_.jammer_agent) {  // its own stream: every other episode is unchanged
     Rng ga(seed, index, kStreamJammerAgent);

@@ -14,14 +14,16 @@ N = 24
 SEED = 4242
 
 
-def _fly(config: WorldConfig) -> npt.NDArray[np.void]:
-    """The world's scripted pilot over N episodes of SEED; the uj_info_t row of each episode's end."""
+def _fly(config: WorldConfig, pilot: str = "pilot") -> npt.NDArray[np.void]:
+    """The world's scripted pilot (or its oracle, "collect-all") over N episodes of SEED; the uj_info_t row of each
+    episode's end."""
     rows: list[npt.NDArray[np.void] | None] = [None] * N
     with World(N, config) as w:
         w.reset(SEED, np.arange(N))
         live = np.ones(N, bool)
         while live.any():
-            _, _, _, _, info = w.step(w.pilot_actions().copy())
+            acts = w.pilot_actions() if pilot == "pilot" else w.oracle_actions(pilot)
+            _, _, _, _, info = w.step(acts.copy())
             for i in np.flatnonzero(live & (info["done"] == 1)):
                 rows[i] = info[i].copy()
             live &= info["done"] == 0
@@ -42,12 +44,11 @@ def vj() -> WorldConfig:
 def test_default_config_is_the_continuous_paper_vj(vj: WorldConfig) -> None:
     assert not vj.vj_intermittent
     assert vj.vj_on_min_s == vj.vj_on_max_s == 60.0
-    assert np.float32(vj.vj_power_max_w) == np.float32(vj.vj_power_w)
+    assert not vj.vj_equal_energy
 
 
 def test_always_on_fixed_power_is_the_continuous_vj(vj: WorldConfig) -> None:
-    same = dataclasses.replace(vj, vj_intermittent=True, vj_on_min_s=60.0, vj_on_max_s=60.0,
-                               vj_power_max_w=vj.vj_power_w)
+    same = dataclasses.replace(vj, vj_intermittent=True, vj_on_min_s=60.0, vj_on_max_s=60.0, vj_equal_energy=True)
     assert _key(_fly(same)) == _key(_fly(vj))
 
 
@@ -68,14 +69,25 @@ def test_intermittent_lies_between_none_and_continuous(vj: WorldConfig) -> None:
                for a, b in zip(half, cont))  # same episodes: same nodes, same data
 
 
-def test_stronger_vj_power_slows_the_pilot(vj: WorldConfig) -> None:
-    strong = _fly(dataclasses.replace(vj, vj_intermittent=True, vj_power_max_w=3.0 * vj.vj_power_w))
-    assert float(np.mean(strong["steps"])) > float(np.mean(_fly(vj)["steps"]))
+def test_equal_energy_jams_harder_while_on(vj: WorldConfig) -> None:
+    """At 30 s a minute, the equal-energy VJ transmits at twice the power: the pilot, which hovers over a node
+    until it is silent, needs longer than at the continuous VJ's power."""
+    half = dict(vj_intermittent=True, vj_on_min_s=30.0, vj_on_max_s=30.0)
+    plain = _fly(dataclasses.replace(vj, **half))
+    strong = _fly(dataclasses.replace(vj, **half, vj_equal_energy=True))
+    assert float(np.mean(strong["steps"])) > float(np.mean(plain["steps"]))
 
 
-@pytest.mark.parametrize("lo,hi,pmax", [(-1.0, 60.0, 0.0), (40.0, 30.0, 0.0), (0.0, 61.0, 0.0),
-                                        (0.0, 60.0, float("nan"))])
-def test_bad_intermittent_settings_are_refused(vj: WorldConfig, lo: float, hi: float, pmax: float) -> None:
-    bad = dataclasses.replace(vj, vj_intermittent=True, vj_on_min_s=lo, vj_on_max_s=hi, vj_power_max_w=pmax)
+def test_the_oracle_waits_for_an_intermittent_vj(vj: WorldConfig) -> None:
+    """The oracle plans with the VJ's on-time and phase, as with a periodic jammer: where a node near the VJ has no
+    reliable position while it is on (twice the power, 30 s a minute), it still collects everything."""
+    world = dataclasses.replace(vj, vj_intermittent=True, vj_on_min_s=30.0, vj_on_max_s=30.0, vj_equal_energy=True)
+    rows = _fly(world, "collect-all")
+    assert float(np.sum(rows["collected"]) / np.sum(rows["total"])) > 0.995
+    assert float(np.mean(rows["arrived"])) == 1.0
+@pytest.mark.parametrize("lo,hi,equal", [(-1.0, 60.0, False), (40.0, 30.0, False), (0.0, 61.0, False),
+                                         (0.0, 60.0, True)])
+def test_bad_intermittent_settings_are_refused(vj: WorldConfig, lo: float, hi: float, equal: bool) -> None:
+    bad = dataclasses.replace(vj, vj_intermittent=True, vj_on_min_s=lo, vj_on_max_s=hi, vj_equal_energy=equal)
     with pytest.raises((WorldError, RuntimeError), match="intermittent virtual jammer"):
         World(2, bad)

@@ -2,7 +2,7 @@
 
   python -m uavjam_rl.train --recipe ground-d100 --defence none|vj|hst --seed 1 --out training/runs/<name>
   python -m uavjam_rl.train --defence hst --total-steps N [--algo d3qn|ddqn|dqn] [--vj-pos X Y] \
-      [--vj-power W] [--vj-on MIN MAX] [--vj-power-max W] [--hst-threshold 3.9] [--gamma ...] [--target-sync ...] [--replay-ratio ...] ...
+      [--vj-power W] [--vj-on MIN MAX] [--no-vj-equal-energy] [--hst-threshold 3.9] [--gamma ...] [--target-sync ...] [--replay-ratio ...] ...
   python -m uavjam_rl.train --recipe ijdef --uav-jammer training/runs/j1_s1/j1.ujpb [--jammer-always-sensed] \
       --seed 1 --out training/runs/vd1_s1          # pi^Vd: the defence against a frozen intelligent jammer
 
@@ -114,8 +114,9 @@ class Args:
     vj_on: tuple[float, float] = _opt((60.0, 60.0), "vj: the virtual jammer's on-time MIN MAX in s per 60 s, drawn "
                                                     "per episode uniform in [MIN, MAX] at a random phase (60 60: "
                                                     "always on, the paper's VJ)")
-    vj_power_max: float = _opt(0.0, "vj: with a value above --vj-power, the virtual jammer's power is drawn per "
-                                    "episode uniform in [--vj-power, this] W (0: fixed at --vj-power)")
+    vj_equal_energy: bool = _opt(True, "vj with --vj-on below 60: the virtual jammer transmits at --vj-power x 60 / "
+                                       "on-time, the continuous VJ's energy, as the paper's periodic jammers are "
+                                       "built from its continuous one (--no-vj-equal-energy: at --vj-power)")
     hst_threshold: float = _opt(SCENARIO_VALUE, "hst: the training SINR threshold (default: the scenario's "
                                                 "channel.sinr_threshold_train_hst)")
     uav_jammer: str = _opt("", "the frozen intelligent UAV jammer, flown inside the world by libuavjam's forward "
@@ -292,10 +293,10 @@ def parse_args(argv: Sequence[str] | None = None) -> Args:
         p.error("--vj-pos takes X Y")
     if len(a.vj_on) != 2 or not (0.0 <= a.vj_on[0] <= a.vj_on[1] <= 60.0):
         p.error(f"--vj-on takes MIN MAX with 0 <= MIN <= MAX <= 60, got {a.vj_on!r}")
-    if not (math.isfinite(a.vj_power_max) and a.vj_power_max >= 0.0):
-        p.error(f"--vj-power-max must be a finite power >= 0 W, got {a.vj_power_max!r}")
-    if a.defence != "vj" and (tuple(a.vj_on) != (60.0, 60.0) or a.vj_power_max > 0.0):
-        p.error("--vj-on and --vj-power-max shape the virtual jammer: they need --defence vj")
+    if a.vj_equal_energy and tuple(a.vj_on) != (60.0, 60.0) and not a.vj_on[0] > 0.0:
+        p.error("--vj-on MIN must be > 0 with --vj-equal-energy (the power is --vj-power x 60 / on-time)")
+    if a.defence != "vj" and tuple(a.vj_on) != (60.0, 60.0):
+        p.error("--vj-on shapes the virtual jammer: it needs --defence vj")
     if a.demo not in DEMONSTRATORS:
         p.error(f"--demo must be one of {', '.join(repr(d) for d in DEMONSTRATORS)}, got {a.demo!r}")
     if a.demo and a.demo_anneal_steps <= 0:
@@ -388,10 +389,10 @@ def world_config(a: Args) -> WorldConfig:
     over: dict[str, Any] = {"deadline_s": a.deadline, "layout": Layout(a.layout)}
     if a.defence == "vj":
         power = scn.jammers.virtual_jammer.power_w if math.isnan(a.vj_power) else a.vj_power
-        intermittent = tuple(a.vj_on) != (60.0, 60.0) or a.vj_power_max > power
+        intermittent = tuple(a.vj_on) != (60.0, 60.0)
         over.update(vj_enabled=True, vj_random_pos=a.vj_random, vj_pos=tuple(a.vj_pos), vj_power_w=power,
                     vj_intermittent=intermittent, vj_on_min_s=float(a.vj_on[0]), vj_on_max_s=float(a.vj_on[1]),
-                    vj_power_max_w=max(power, a.vj_power_max))
+                    vj_equal_energy=intermittent and a.vj_equal_energy)
     elif a.defence == "hst":
         thr = scn.channel.sinr_threshold_train_hst if math.isnan(a.hst_threshold) else a.hst_threshold
         over["sinr_threshold"] = float(thr)

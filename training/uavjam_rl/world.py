@@ -91,7 +91,7 @@ class UjConfig(ctypes.Structure):
         ("vj_intermittent", ctypes.c_int32),
         ("vj_on_min_s", ctypes.c_float),
         ("vj_on_max_s", ctypes.c_float),
-        ("vj_power_max_w", ctypes.c_float),
+        ("vj_equal_energy", ctypes.c_int32),
     ]
 
 
@@ -219,11 +219,12 @@ class WorldConfig:
     jammer_deadline_s: float = 0.0     # its deadline (from_scenario: uav_jammer.deadline_s)
     jammer_always_sensed: bool = False  # the typical UAV senses the UAV jammer everywhere (assumption-1)
     # an intermittent virtual jammer (training only): per episode on for U[vj_on_min_s, vj_on_max_s] s of every
-    # 60 s at a random phase, at a power U[vj_power_w, vj_power_max_w]; off (the default): continuous, the paper's
+    # 60 s at a random phase, at vj_power_w or (vj_equal_energy) vj_power_w x 60 / on, the continuous VJ's
+    # energy; off (the default): continuous, the paper's
     vj_intermittent: bool = False
     vj_on_min_s: float = 60.0
     vj_on_max_s: float = 60.0
-    vj_power_max_w: float = 0.0        # from_scenario: vj_power_w (a fixed power)
+    vj_equal_energy: bool = False
 
     def __post_init__(self) -> None:
         # Accept plain strings and sequences; store the canonical types.
@@ -260,7 +261,7 @@ class WorldConfig:
             jammer_agent=bool(c.jammer_agent), jammer_deadline_s=c.jammer_deadline_s,
             jammer_always_sensed=bool(c.jammer_always_sensed),
             vj_intermittent=bool(c.vj_intermittent), vj_on_min_s=c.vj_on_min_s, vj_on_max_s=c.vj_on_max_s,
-            vj_power_max_w=c.vj_power_max_w,
+            vj_equal_energy=bool(c.vj_equal_energy),
         )
 
     def to_c(self) -> UjConfig:
@@ -284,7 +285,7 @@ class WorldConfig:
         c.vj_intermittent = int(self.vj_intermittent)
         c.vj_on_min_s = self.vj_on_min_s
         c.vj_on_max_s = self.vj_on_max_s
-        c.vj_power_max_w = self.vj_power_max_w
+        c.vj_equal_energy = int(self.vj_equal_energy)
         return c
 
 
