@@ -1,6 +1,6 @@
 """Carry the matrix store across a code change that leaves results as they were, once a rerun here shows it.
 
-Usage: python -m tools.matrix.carry --from REV [--verify-evals K] [--also KEY ...] [--train-steps N] [--skip-train-check]
+Usage: python -m tools.matrix.carry --from REV [--verify-evals K] [--also KEY ...] [--train-key KEY] [--train-steps N] [--skip-train-check]
        [--lib build/release/libujworld.so] [--matrix tools/matrix/matrix.toml] [--store results/matrix] [--dry-run]
 
 An edit of the code a result depends on (tools.matrix.spec.CODE_PATHS) gives every task a new address, so
@@ -141,6 +141,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--verify-evals", type=int, default=6, help="evaluations rerun with today's code (default 6)")
     p.add_argument("--also", nargs="+", default=[], metavar="KEY",
                    help="evaluations to rerun besides (keys such as vj_v3_s1@p_2_40_e5000: the rows an edit touches)")
+    p.add_argument("--train-key", default="", metavar="KEY",
+                   help="the training whose flags the training check runs (default: the first movable one; name "
+                        "one whose code path the edit touches, e.g. vj_v3_s1 for a virtual-jammer edit)")
     p.add_argument("--train-steps", type=int, default=20_000, help="env steps of the training check (default 20000)")
     p.add_argument("--skip-train-check", action="store_true",
                    help="no training check (only when today's edit cannot reach the trainer; the record says so)")
@@ -176,7 +179,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     evals = check_evals(m, store, chosen, a.lib)
     verified: dict[str, Any] = {"evals": evals}
     if not a.skip_train_check:
-        first = next((n for o, n in pairs if n.kind == "train" and n.spec.get("trainer", "train") == "train"), None)
+        trains = [n for o, n in pairs if n.kind == "train" and n.spec.get("trainer", "train") == "train"]
+        if a.train_key and a.train_key not in {n.key for n in trains}:
+            p.error(f"--train-key {a.train_key} is not a movable training of the typical UAV (see --dry-run)")
+        first = next((n for n in trains if n.key == a.train_key or not a.train_key), None)
         if first is not None:
             verified["training"] = check_training(a.rev, first.argv, a.train_steps, a.lib)
     else:
