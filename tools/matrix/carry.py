@@ -170,7 +170,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if not a.lib.is_file():
         p.error(f"{a.lib} is missing: make world-release")
-    chosen = pick_evals(pairs, a.verify_evals)
+    def rerunnable(t: spec.Task) -> bool:   # a committed policy, or a training whose files are on this machine
+        pol = m.policies[t.policy]
+        if pol.trainer == "committed":
+            return True
+        try:
+            _old_train_files(store, t.needs, pol.evaluate)
+            return True
+        except FileNotFoundError:
+            return False
+    can = [(o, n) for o, n in pairs if n.kind == "eval" and rerunnable(n)]
+    print(f"{len(can)} of the evaluations can be rerun here (the others' trainings left their .pt files elsewhere)")
+    chosen = pick_evals(can, a.verify_evals)
     by_key = {n.key: (o, n) for o, n in pairs if n.kind == "eval"}
     unknown = [k for k in a.also if k not in by_key]
     if unknown:
