@@ -90,13 +90,18 @@ def test_paper_ground_smoke(tmp_path: Path) -> None:
 
     from tools.paper import ground as paper_ground
 
-    assert paper_ground.main(["--tables", "3,6", "--episodes", "12", "--no-figures", "--out", str(tmp_path)]) == 0
+    assert paper_ground.main(["--tables", "3,6,on", "--episodes", "12", "--no-figures", "--out", str(tmp_path)]) == 0
     rec = json.loads((tmp_path / "ground" / "table3.json").read_text())
     assert rec["episodes"] == 12 and rec["sources"]["vj"]["policy"] == "training/policies/vj_v3/policy.pt"
     assert all(r["config"]["vj_enabled"] is False and r["config"]["sinr_threshold"] == pytest.approx(3.5)
                for r in rec["results"])
     md = (tmp_path / "ground_jamming.md").read_text()
     assert "Table III" in md and "Table VI" in md and "quality bar needs tables 2, 4" in md
+    on = json.loads((tmp_path / "ground" / "tableon.json").read_text())
+    powers = sorted(r["config"]["jammer_power_w"] for r in on["results"] if r["source"] == "oracle")
+    assert [r["config"]["jammer"] for r in on["results"]] == ["continuous"] * len(on["results"])
+    assert powers == pytest.approx([1e-3 / 3, 1e-3 / 2.5, 1e-3 / 2], rel=1e-6)   # the periodic powers, held on
+    assert "on-phase, held on" in md
 
 
 JAMMER_RECORDS = {  # (typical UAV policy, intelligent jammer): its committed per-episode record (make policy-record)

@@ -72,7 +72,7 @@ REPO = rp.REPO
 GEN_SEED = 5          # numpy default_rng seed of the generalisation positions
 GEN_COUNT = 8
 GEN_BOX = (-30.0, 30.0)
-ALL_TABLES = ("2", "3", "4", "6", "c", "gen", "nodes")
+ALL_TABLES = ("2", "3", "4", "6", "on", "c", "gen", "nodes")
 ROMAN = {"2": "II", "3": "III", "4": "IV", "6": "VI"}
 POWER_BEGIN, POWER_END = "<!-- power-study:begin -->", "<!-- power-study:end -->"   # tools/paper/power.py's section
 
@@ -154,6 +154,17 @@ def periodic_rows(base: WorldConfig) -> list[Row]:
     return out
 
 
+def on_phase_rows(base: WorldConfig) -> list[Row]:
+    """The periodic jammers' on-phase held on: a continuous jammer at (0, 0) at each periodic power, beside the
+    continuous 1e-3/3 W one. What a policy or planner that does not wait for the off-phase faces while it is on."""
+    facts = rp.scenario_facts(GROUND_SCENARIO)
+    out = [Row("(0, 0)", replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0)))]
+    for power_w, on_s in sorted(facts.periodic, reverse=True):
+        out.append(Row(f"always on at 1e-3/{1e-3 / power_w:.2g} W (the {on_s:g} s/min jammer's power)",
+                       replace(base, jammer=JammerKind.CONTINUOUS, jammer_pos=(0.0, 0.0), jammer_power_w=power_w)))
+    return out
+
+
 def gen_positions() -> list[tuple[float, float]]:
     rng = np.random.default_rng(GEN_SEED)
     xy = rng.uniform(GEN_BOX[0], GEN_BOX[1], size=(GEN_COUNT, 2))
@@ -178,6 +189,11 @@ def tables(episodes: int, gen_episodes: int) -> dict[str, Table]:
                    [s["none"], s["vj"], s["hst"], s["pilot"], *oracles], episodes,
                    "the no-defence, VJ and HST policies, the scripted pilot (which hovers until a node is done, "
                    "so it waits out the jammer) and the oracle planner"),
+        "on": Table("on", "The periodic jammers' on-phase, held on (why the periodic jammer is the harsher one here)",
+                    on_phase_rows(base), [s["none"], s["vj"], s["hst"], *oracles], min(gen_episodes, episodes),
+                    "every policy and the oracle planner under a continuous jammer at (0, 0) at the power of each "
+                    "periodic jammer (equal energy: 1e-3/3 W x 60 / on-time), beside the 1e-3/3 W one; the collect-all "
+                    "oracle's DR is the share of the data that can be collected while the periodic jammer is on"),
         "c": Table("c", "The mission through libuavjam's fixed-point path beside PyTorch",
                    [paper_rows[0], paper_rows[1]],
                    [s["none"], s["none_c"], s["vj"], s["vj_c"], s["hst"], s["hst_c"]], episodes,
@@ -813,7 +829,7 @@ def write_report(out: Path) -> Path:
                      + "\n" + markdown_table(rec) + "\n" + provenance_lines(rec) + "\n")
         if k == "c":
             parts.append(c_vs_torch(rec) + "\n")
-        elif k != "gen":
+        elif k not in ("gen", "on"):
             parts.append(agreement_sentence(rec) + "\n")
             seeds_md, cells = seed_statistics(k)
             if seeds_md:
@@ -821,7 +837,7 @@ def write_report(out: Path) -> Path:
             if cells:
                 (out / "ground" / f"seeds{k}.json").write_text(
                     json.dumps(prov.portable(json.loads(json.dumps(cells, default=str))), indent=1, sort_keys=True))
-        else:
+        elif k == "gen":
             parts.append(gen_summary(rec, recs) + "\n")
         if k in notes:
             parts.append(notes[k] + "\n")
@@ -835,7 +851,7 @@ def write_report(out: Path) -> Path:
                      + nodes_markdown(rec, facts) + "\n" + provenance_lines(rec) + "\n")
         if "nodes" in notes:
             parts.append(notes["nodes"] + "\n")
-    main = [r for k, r in recs.items() if k not in ("gen", "nodes")]
+    main = [r for k, r in recs.items() if k not in ("gen", "nodes", "on")]
     if main:
         parts.append("## Failure causes\n\nMutually exclusive outcomes of every episode: success (on time, no "
                      "collision), collision (any), late arrival (no collision, arrived after the deadline), no "
