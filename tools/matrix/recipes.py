@@ -48,6 +48,9 @@ RECIPES: dict[str, tuple[tuple[str, ...], float | None]] = {
     "none_v3": (("--recipe", "ground", "--defence", "none", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
     "vj_v3": (("--recipe", "ground", "--defence", "vj", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
     "hst_v3": (("--recipe", "ground", "--defence", "hst", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
+    # scenario v4 (v3 with the data term alpha1 2) for the defences: the ground recipe's 800k env steps
+    "vj_v4": (("--recipe", "ground", "--defence", "vj", "--scenario", "firmware_sim/world/scenario_v4.json"), 1000.0),
+    "hst_v4": (("--recipe", "ground", "--defence", "hst", "--scenario", "firmware_sim/world/scenario_v4.json"), 1000.0),
     "none_v1": (("--recipe", "ground-d100", "--defence", "none"), 1800.0),
     "vj_v1": (("--recipe", "ground-d100", "--defence", "vj"), 1800.0),
     "hst_v1": (("--recipe", "ground-d100", "--defence", "hst"), 1800.0),
