@@ -19,7 +19,7 @@ from uavjam_rl.scenario import policy_scenario
 from uavjam_rl.world import JammerKind, WorldConfig
 
 ROOT = Path(__file__).resolve().parents[2]
-POLICIES = ("none_d100", "vj_d100", "hst_d100", "none_d200", "vj_d200", "hst_d200", "none_v3", "vj_v3", "hst_v3")
+POLICIES = ("none_d100", "vj_d100", "hst_d100", "none_d200", "vj_d200", "hst_d200", "none_v3", "vj_v4", "hst_v4")
 CASES = {"none": "seed1000_200", "jammer_0_0": "jam00_seed1000_200"}
 EPISODES, SEED = 200, 1000
 
@@ -92,7 +92,7 @@ def test_paper_ground_smoke(tmp_path: Path) -> None:
 
     assert paper_ground.main(["--tables", "3,6,on", "--episodes", "12", "--no-figures", "--out", str(tmp_path)]) == 0
     rec = json.loads((tmp_path / "ground" / "table3.json").read_text())
-    assert rec["episodes"] == 12 and rec["sources"]["vj"]["policy"] == "training/policies/vj_v3/policy.pt"
+    assert rec["episodes"] == 12 and rec["sources"]["vj"]["policy"] == "training/policies/vj_v4/policy.pt"
     assert all(r["config"]["vj_enabled"] is False and r["config"]["sinr_threshold"] == pytest.approx(3.5)
                for r in rec["results"])
     md = (tmp_path / "ground_jamming.md").read_text()

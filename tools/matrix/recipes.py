@@ -48,6 +48,9 @@ RECIPES: dict[str, tuple[tuple[str, ...], float | None]] = {
     "none_v3": (("--recipe", "ground", "--defence", "none", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
     "vj_v3": (("--recipe", "ground", "--defence", "vj", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
     "hst_v3": (("--recipe", "ground", "--defence", "hst", "--scenario", "firmware_sim/world/scenario_v3.json"), 1000.0),
+    # the no-defence policy of the ground tables: the ground recipe at twice its budget, 1.6M env steps, in v3
+    "none_v3_long": (("--recipe", "ground", "--defence", "none", "--total-steps", "1600000", "--scenario",
+                      "firmware_sim/world/scenario_v3.json"), 2000.0),
     # scenario v4 (v3 with the data term alpha1 2) for the defences: the ground recipe's 800k env steps
     "vj_v4": (("--recipe", "ground", "--defence", "vj", "--scenario", "firmware_sim/world/scenario_v4.json"), 1000.0),
     "hst_v4": (("--recipe", "ground", "--defence", "hst", "--scenario", "firmware_sim/world/scenario_v4.json"), 1000.0),

@@ -91,19 +91,19 @@ class Table:
     what: str                       # one sentence on what is evaluated
 
 
-# The committed policies of these tables: training/policies/<defence>_<GROUND_SUFFIX>/ and their headers
-# libuavjam/policies/<defence>_<GROUND_SUFFIX>.h (scenario v3: v2's deadline 200 s and goal paid on arrival, the
-# collision term alpha2 100 with a 6 m buffer).
-GROUND_SUFFIX = "v3"
-# The scenario these tables fly (and their policies were trained in): every engine and record reads it. It differs
-# from scenario_default.json (v2) in the reward's collision term only, so SR, DR, TR, CR and NR of a policy are the
-# same in both; the reward column prices v3's collision term.
+# The committed policies of these tables (training/policies/<name>/ and their headers libuavjam/policies/<name>.h):
+# the no-defence policy of scenario v3 (v2's deadline 200 s and goal paid on arrival, the collision term alpha2 100
+# with a 6 m buffer) and the defences of scenario v4 (v3 with the data term alpha1 2; the reasons are in the
+# scenario files' `changes`).
+GROUND_POLICIES = {"none": "none_v3", "vj": "vj_v4", "hst": "hst_v4"}
+# The scenario these tables fly: every engine and record reads it. v2, v3 and v4 differ in reward weights only, so
+# SR, DR, TR, CR and NR of a policy are the same in all three; the reward column prices v3's terms for every policy.
 GROUND_SCENARIO = DEFAULT_SCENARIO.with_name("scenario_v3.json")
 
 
 def ground_policy(defence: str) -> str:
     """The committed policy name of a defence (none | vj | hst) in these tables, e.g. none_v3."""
-    return f"{defence}_{GROUND_SUFFIX}"
+    return GROUND_POLICIES[defence]
 
 
 SOURCES = {
@@ -910,7 +910,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="torch threads (fixed for determinism)")
     ap.add_argument("--no-reuse", action="store_true",
                     help="evaluate again even what results/ground/*.json already records for the same policy file")
-    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help=f"holds <defence>_{GROUND_SUFFIX}/policy.pt (none, vj, hst)")
+    ap.add_argument("--policy-dir", default=str(rp.POLICY_DIR), help="holds " + ", ".join(f"{n}/policy.pt" for n in GROUND_POLICIES.values()))
     ap.add_argument("--world-lib-note", default="", help="recorded beside the world library's path and sha256 "
                     "(e.g. how a UJWORLD_LIB build was made)")
     a = ap.parse_args(argv)
