@@ -224,15 +224,16 @@ policy-record: deps all world-release ## Per-episode records of each committed p
 # PROMOTE_SEED of each configuration's matrix training becomes training/policies/<def>_$(GROUND) (teacher.pt = its
 # policy_best.pt). GROUND=d200: scenario v2 (matrix policies none/vj/hst_d200); GROUND=v3: scenario v3
 # (none/vj/hst_v3); GROUND=v4 PROMOTE_DEFS="vj hst": scenario v4 (vj/hst_v4, the defences the tables fly beside
-# none_v3); seeds 1-3 of each.
+# none_v3); GROUND=v3_long PROMOTE_DEFS=none: none_v3_long, the no-defence policy the tables fly; seeds 1-3 of each.
 PROMOTE_SEED ?= 1
 GROUND ?= d200
 GROUND_WHAT_d200 = scenario v2, deadline 200 s
 GROUND_WHAT_v3 = scenario v3 (collision term alpha2 100, buffer 6 m), deadline 200 s
 GROUND_WHAT_v4 = scenario v4 (v3 with the data term alpha1 2), deadline 200 s
+GROUND_WHAT_v3_long = scenario v3, the ground recipe at 1.6M env steps (twice its budget), deadline 200 s
 PROMOTE_DEFS ?= none vj hst
-promote-ground: deps ## Copy the matrix's seed-$(PROMOTE_SEED) none/vj/hst_$(GROUND) trainings (GROUND=d200|v3|v4) to training/policies/<def>_$(GROUND) (then make qat NAME=...)
-	@test -n "$(GROUND_WHAT_$(GROUND))" || { echo "promote-ground: GROUND must be d200, v3 or v4 (got '$(GROUND)')" >&2; exit 2; }
+promote-ground: deps ## Copy the matrix's seed-$(PROMOTE_SEED) none/vj/hst_$(GROUND) trainings (GROUND=d200|v3|v4|v3_long) to training/policies/<def>_$(GROUND) (then make qat NAME=...)
+	@test -n "$(GROUND_WHAT_$(GROUND))" || { echo "promote-ground: GROUND must be d200, v3, v4 or v3_long (got '$(GROUND)')" >&2; exit 2; }
 	@set -e; for d in $(PROMOTE_DEFS); do \
 	  case $$d in none) w="the no-defence D3QN policy";; vj) w="the VJ-defence D3QN policy (virtual 1e-3/3 W jammer at (0,0) in training only)";; \
 	    hst) w="the HST-defence D3QN policy (SINR threshold 3.9 in training, tested at 3.5)";; esac; \
