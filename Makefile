@@ -204,7 +204,7 @@ paper: paper-ground paper-power paper-intelligent ## Every paper table and figur
 paper-ground: deps all world-release ## Paper Tables II, III, IV, VI, C path vs PyTorch, quality bar, generalisation, Figs. 3 a-d and 4 (TABLES=2,3,4,6,c,gen,nodes EPISODES=5000 OUT=results)
 	UAVJAM_WORLD_LIB=$${UAVJAM_WORLD_LIB:-$(BUILD)/release/libujworld.so} $(PY) -m tools.paper.ground --episodes $(or $(EPISODES),5000) $(if $(TABLES),--tables $(TABLES)) $(if $(OUT),--out $(OUT))
 
-RECORD_POLICIES ?= none_d100 vj_d100 hst_d100 none_d200 vj_d200 hst_d200 none_v3 vj_v4 hst_v4
+RECORD_POLICIES ?= none_d100 vj_d100 hst_d100 none_d200 vj_d200 hst_d200 none_v3_long vj_v4 hst_v4
 policy-record: deps all world-release ## Per-episode records of each committed policy (RECORD_POLICIES) on 200 episodes, in its own scenario and deadline, of none_d200 and vd2 against the jammer J2 on 50, and the scripted pilot's figure on 5000 (tests/data), checked by make test
 	@set -e; for p in $(RECORD_POLICIES); do \
 	  echo "policy-record: $$p"; \
@@ -224,7 +224,7 @@ policy-record: deps all world-release ## Per-episode records of each committed p
 # PROMOTE_SEED of each configuration's matrix training becomes training/policies/<def>_$(GROUND) (teacher.pt = its
 # policy_best.pt). GROUND=d200: scenario v2 (matrix policies none/vj/hst_d200); GROUND=v3: scenario v3
 # (none/vj/hst_v3); GROUND=v4 PROMOTE_DEFS="vj hst": scenario v4 (vj/hst_v4, the defences the tables fly beside
-# none_v3); GROUND=v3_long PROMOTE_DEFS=none: none_v3_long, the no-defence policy the tables fly; seeds 1-3 of each.
+# none_v3, the earlier 800k-step one); GROUND=v3_long PROMOTE_DEFS=none: none_v3_long, the no-defence policy the tables fly; seeds 1-3 of each.
 PROMOTE_SEED ?= 1
 GROUND ?= d200
 GROUND_WHAT_d200 = scenario v2, deadline 200 s
@@ -282,7 +282,7 @@ train-fig9: deps world-release ## One Fig. 9 run by hand: ALGO=dqn|ddqn|d3qn, SE
 
 # Quantisation-aware distillation (training/uavjam_rl/qat.py): training/policies/<name>/teacher.pt (the trained float
 # policy, kept) -> policy.pt (the committed policy: int8-grid weights) + the "qat" section of provenance.json.
-QAT_POLICIES ?= none_v3 vj_v4 hst_v4 none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200 \
+QAT_POLICIES ?= none_v3_long vj_v4 hst_v4 none_d200 vj_d200 hst_d200 none_d100 vj_d100 hst_d100 none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200 \
   none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100 \
   $(DEFENCE_POLICIES) $(notdir $(wildcard training/policies/vd[1-4]_a1 training/policies/ar[0-9]_d))
 qat: deps world-release ## int8-grid student policy.pt of committed policy NAME from its teacher.pt (about 3 min)
@@ -308,7 +308,7 @@ DEFENCE_POLICIES ?= $(notdir $(wildcard training/policies/vd[1-4]))
 ARMS_RACE_HEADERS ?= ar1_d
 # The Table V policies have headers so that make paper-power can fly Table V through the C path (PARTS=table5c).
 POWER_HEADERS ?= none_p18_d200 none_p16_d200 hst_p18_d200 hst_p16_d200
-EXPORT_POLICIES ?= none_v3 vj_v4 hst_v4 none_d200 vj_d200 hst_d200 $(DEFENCE_POLICIES) $(ARMS_RACE_HEADERS) $(POWER_HEADERS) \
+EXPORT_POLICIES ?= none_v3_long vj_v4 hst_v4 none_d200 vj_d200 hst_d200 $(DEFENCE_POLICIES) $(ARMS_RACE_HEADERS) $(POWER_HEADERS) \
   $(if $(EXPORT_V1),none_d100 vj_d100 hst_d100)
 AGREEMENT_POLICIES ?= $(if $(EXPORT_V1),none_p18_d100 none_p16_d100 hst_p18_d100 hst_p16_d100)
 export: deps all world-release ## Regenerate every committed policy header, golden vectors and results/export/<name>.json (agreement on 100k states)

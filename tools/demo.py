@@ -1,7 +1,7 @@
 """`make demo`: the mission flown through libuavjam's C path with the committed policies.
 
-For each committed policy header that exists (the ground tables' no-defence and HST policies, none_v3 and
-hst_v4: deadline 200 s, the collision term alpha2 100 with a 6 m buffer, and for hst_v4 the data term alpha1 2;
+For each committed policy header that exists (the ground tables' no-defence and HST policies, none_v3_long
+and hst_v4: deadline 200 s, the collision term alpha2 100 with a 6 m buffer, and for hst_v4 the data term alpha1 2;
 flown in the tables' scenario v3), on no jammer and on a continuous 1e-3/3 W ground jammer at (0, 0): episodes 0..N-1 of world
 seed 1000 (default N = 1000; never training seeds), every decision made by `uavjam_step` in
 fixed point (Q16: int8 weights, int16 activations) inside the world's onboard contexts. No

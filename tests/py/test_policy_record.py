@@ -19,7 +19,8 @@ from uavjam_rl.scenario import policy_scenario
 from uavjam_rl.world import JammerKind, WorldConfig
 
 ROOT = Path(__file__).resolve().parents[2]
-POLICIES = ("none_d100", "vj_d100", "hst_d100", "none_d200", "vj_d200", "hst_d200", "none_v3", "vj_v4", "hst_v4")
+POLICIES = ("none_d100", "vj_d100", "hst_d100", "none_d200", "vj_d200", "hst_d200", "none_v3_long", "vj_v4",
+            "hst_v4")
 CASES = {"none": "seed1000_200", "jammer_0_0": "jam00_seed1000_200"}
 EPISODES, SEED = 200, 1000
 

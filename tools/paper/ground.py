@@ -93,16 +93,16 @@ class Table:
 
 # The committed policies of these tables (training/policies/<name>/ and their headers libuavjam/policies/<name>.h):
 # the no-defence policy of scenario v3 (v2's deadline 200 s and goal paid on arrival, the collision term alpha2 100
-# with a 6 m buffer) and the defences of scenario v4 (v3 with the data term alpha1 2; the reasons are in the
+# with a 6 m buffer; trained at twice the ground recipe's budget, 1.6M env steps) and the defences of scenario v4 (v3 with the data term alpha1 2; the reasons are in the
 # scenario files' `changes`).
-GROUND_POLICIES = {"none": "none_v3", "vj": "vj_v4", "hst": "hst_v4"}
+GROUND_POLICIES = {"none": "none_v3_long", "vj": "vj_v4", "hst": "hst_v4"}
 # The scenario these tables fly: every engine and record reads it. v2, v3 and v4 differ in reward weights only, so
 # SR, DR, TR, CR and NR of a policy are the same in all three; the reward column prices v3's terms for every policy.
 GROUND_SCENARIO = DEFAULT_SCENARIO.with_name("scenario_v3.json")
 
 
 def ground_policy(defence: str) -> str:
-    """The committed policy name of a defence (none | vj | hst) in these tables, e.g. none_v3."""
+    """The committed policy name of a defence (none | vj | hst) in these tables, e.g. vj_v4."""
     return GROUND_POLICIES[defence]
 
 
