@@ -80,9 +80,9 @@ def test_paper_matrix_has_every_table_and_seeds() -> None:
         f"scenario_node_power_{p}_d200.json") for d in ("none", "hst") for p in ("p18", "p16"))
     positions = {tuple(r.settings.get("pos", ())) for r in m.rows.values() if r.settings["jammer"] == "continuous"}
     assert {(0, 0), (20, 20), (-20, 30), (-20, -10), (10, -10)} <= positions
-    # d200 and v3 (3 x 3 each), v4 (2 x 3), Table V, Fig. 9, J1-J4, vd1-vd4, vd2_a1 + Fig. 10's two
-    assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 3 * 3 + 2 * 3 + 4 + 3 * 3 + 4 + 4 + 3
-    assert sum(t.kind == "train" for t in spec.load(PAPER, code=CODE, seeds=5).tasks) == 26 * 5
+    # d200 and v3 (3 x 3 each), none_v3_long (3), v4 (2 x 3), Table V, Fig. 9, J1-J4, vd1-vd4, vd2_a1 + Fig. 10's two
+    assert sum(t.kind == "train" for t in m.tasks) == 3 * 3 + 3 * 3 + 3 + 2 * 3 + 4 + 3 * 3 + 4 + 4 + 3
+    assert sum(t.kind == "train" for t in spec.load(PAPER, code=CODE, seeds=5).tasks) == 27 * 5
     for d in ("none", "vj", "hst"):                      # the committed ground policies: scenario v3, 3 seeds
         assert m.policies[f"{d}_v3"].n_seeds == 3
         assert recipes.scenario_of(recipes.trainer_args(m.policies[f"{d}_v3"].recipe, 1)).endswith("scenario_v3.json")
@@ -90,6 +90,8 @@ def test_paper_matrix_has_every_table_and_seeds() -> None:
         assert m.policies[f"{d}_v4"].n_seeds == 3
         assert recipes.scenario_of(recipes.trainer_args(m.policies[f"{d}_v4"].recipe, 1)).endswith("scenario_v4.json")
         assert m.task(f"{d}_v4_s1@c_0_0_e5000").spec["scenario"].endswith("scenario_v3.json")
+    assert m.policies["none_v3_long"].n_seeds == 3                 # the committed no-defence policy: 1.6M env steps
+    assert "1600000" in recipes.trainer_args(m.policies["none_v3_long"].recipe, 1)
     # the intelligent jammer: J1-J4 against the committed pi^V_1 / pi^V_2 headers, pi^Vd_k against J_k's blob
     assert {p.group for p in m.policies.values()} >= {"Table VII", "Table VIII", "Table IX", "Fig. 8", "Fig. 10"}
     assert m.task("fig10_dqn_s1").argv[m.task("fig10_dqn_s1").argv.index("--algo") + 1] == "dqn"
