@@ -64,8 +64,8 @@ def check_evals(m: spec.Matrix, store: Store, chosen: Sequence[tuple[spec.Task, 
         pol = m.policies[t_new.policy]
         if pol.trainer == "committed":
             files = {n: (spec.REPO / pol.path / n).read_bytes() for n in (pol.evaluate, "provenance.json")}
-        else:  # the training may still be at its old address (this run moves it with the rest)
-            files = _old_train_files(store, t_new.needs, pol.evaluate)
+        else:  # the training this evaluation was made from: at its old address (this run moves it with the rest)
+            files = _old_train_files(store, t_new.needs, pol.evaluate, t_old.spec.get("train", ""))
         t0 = time.time()
         res = execute(spec.as_dict(t_new), {"ok": True, "files": files}, {"lib": str(lib), "repo": str(spec.REPO)})
         if not res.get("ok"):
@@ -79,9 +79,10 @@ def check_evals(m: spec.Matrix, store: Store, chosen: Sequence[tuple[spec.Task, 
     return out
 
 
-def _old_train_files(store: Store, key: str, evaluate: str) -> dict[str, bytes]:
-    """A training's files from wherever the store holds it (newest recorded finish)."""
-    for d in store.find_trains(key):
+def _old_train_files(store: Store, key: str, evaluate: str, address: str = "") -> dict[str, bytes]:
+    """A training's files: the one at `address` when given, else wherever the store holds it (newest finish)."""
+    dirs = [store.root / "train" / f"{key}-{address}"] if address else store.find_trains(key)
+    for d in dirs:
         got = {n: (d / n).read_bytes() for n in (evaluate, "provenance.json") if (d / n).is_file()}
         if evaluate in got:
             return got
@@ -175,10 +176,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if pol.trainer == "committed":
             return True
         try:
-            _old_train_files(store, t.needs, pol.evaluate)
+            _old_train_files(store, t.needs, pol.evaluate, by_new[t.key].spec.get("train", ""))
             return True
         except FileNotFoundError:
             return False
+    by_new = {n.key: o for o, n in pairs}
     can = [(o, n) for o, n in pairs if n.kind == "eval" and rerunnable(n)]
     print(f"{len(can)} of the evaluations can be rerun here (the others' trainings left their .pt files elsewhere)")
     chosen = pick_evals(can, a.verify_evals)
