@@ -79,15 +79,19 @@ def check_evals(m: spec.Matrix, store: Store, chosen: Sequence[tuple[spec.Task, 
     return out
 
 
-def _old_train_files(store: Store, key: str, evaluate: str, address: str = "") -> dict[str, bytes]:
-    """A training's files: the one at `address` when given, else wherever the store holds it (newest finish)."""
-    dirs = [store.root / "train" / f"{key}-{address}"] if address else store.find_trains(key)
-    for d in dirs:
-        got = {n: (d / n).read_bytes() for n in (evaluate, "provenance.json") if (d / n).is_file()}
-        if evaluate in got:
-            return got
-    raise FileNotFoundError(f"the store has no {evaluate} of training {key} (a fresh clone holds records only: "
-                            f"the .pt files stay on the machine that trained them)")
+def _old_train_dir(store: Store, key: str, evaluate: str, address: str) -> Path | None:
+    """The stored training `key` at `address` if its `evaluate` file is on this machine (a fresh clone holds the
+    records only: the .pt files stay on the machine that trained them)."""
+    d = store.root / "train" / f"{key}-{address}"
+    return d if (d / evaluate).is_file() else None
+
+
+def _old_train_files(store: Store, key: str, evaluate: str, address: str) -> dict[str, bytes]:
+    """That training's policy file and provenance.json, for the rerun."""
+    d = _old_train_dir(store, key, evaluate, address)
+    if d is None:
+        raise FileNotFoundError(f"the store has no {evaluate} of training {key}-{address} on this machine")
+    return {n: (d / n).read_bytes() for n in (evaluate, "provenance.json") if (d / n).is_file()}
 
 
 def _train(repo: Path, lib: Path, argv: Sequence[str], steps: int, out: Path, pythonpath: str | None) -> None:
@@ -171,17 +175,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if not a.lib.is_file():
         p.error(f"{a.lib} is missing: make world-release")
-    def rerunnable(t: spec.Task) -> bool:   # a committed policy, or a training whose files are on this machine
-        pol = m.policies[t.policy]
-        if pol.trainer == "committed":
-            return True
-        try:
-            _old_train_files(store, t.needs, pol.evaluate, by_new[t.key].spec.get("train", ""))
-            return True
-        except FileNotFoundError:
-            return False
-    by_new = {n.key: o for o, n in pairs}
-    can = [(o, n) for o, n in pairs if n.kind == "eval" and rerunnable(n)]
+    def rerunnable(t_old: spec.Task, t_new: spec.Task) -> bool:   # a committed policy, or its training is here
+        pol = m.policies[t_new.policy]
+        return pol.trainer == "committed" or _old_train_dir(store, t_new.needs, pol.evaluate,
+                                                            t_old.spec.get("train", "")) is not None
+    can = [(o, n) for o, n in pairs if n.kind == "eval" and rerunnable(o, n)]
     print(f"{len(can)} of the evaluations can be rerun here (the others' trainings left their .pt files elsewhere)")
     chosen = pick_evals(can, a.verify_evals)
     by_key = {n.key: (o, n) for o, n in pairs if n.kind == "eval"}
